@@ -1,0 +1,48 @@
+# DroneGo: `make run` runs the workflow, `make test` lints and tests it.
+# Both create .venv from environment.lock when it is missing.
+PYTHON ?= python3
+VENV := .venv
+BIN := $(VENV)/bin
+STAMP := $(VENV)/.installed
+# The one lint finding we accept: every rule runs in the single pinned environment
+# (environment.lock) rather than a per-rule conda environment or container.
+ALLOWED_LINT := Specify a conda environment or container for each rule
+
+.PHONY: run test lint pytest lock clean
+
+$(STAMP): environment.lock pyproject.toml
+	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
+	$(BIN)/python -m pip install --quiet --disable-pip-version-check -r environment.lock
+	$(BIN)/python -m pip install --quiet --disable-pip-version-check --no-deps --no-build-isolation -e .
+	touch $(STAMP)
+
+run: $(STAMP)
+	$(BIN)/snakemake --cores all
+
+test: lint pytest
+
+lint: $(STAMP)
+	$(BIN)/ruff check .
+	$(BIN)/ruff format --check .
+	@$(BIN)/snakemake --lint > .snakemake-lint.log 2>&1; \
+	if ! grep -qE '^(Lints for|Congratulations)' .snakemake-lint.log; then \
+	  cat .snakemake-lint.log; echo "snakemake --lint did not run"; exit 1; fi; \
+	findings=$$(grep -E '^    \* ' .snakemake-lint.log | grep -vF '$(ALLOWED_LINT)'); \
+	if [ -n "$$findings" ]; then cat .snakemake-lint.log; \
+	  echo "snakemake --lint findings:"; echo "$$findings"; exit 1; fi; \
+	echo "snakemake --lint: no finding other than '$(ALLOWED_LINT)'"
+
+pytest: $(STAMP)
+	$(BIN)/python -m pytest
+
+# Re-resolve every dependency of requirements.in, pinned with hashes, into environment.lock
+# (Python 3.11, Linux x86_64). Uses uv in a throw-away virtual environment.
+lock:
+	$(PYTHON) -m venv .venv-lock
+	.venv-lock/bin/python -m pip install --quiet uv==0.13.14
+	.venv-lock/bin/uv pip compile requirements.in --python-version 3.11 \
+	  --python-platform x86_64-manylinux_2_28 --generate-hashes -o environment.lock
+	rm -rf .venv-lock
+
+clean:
+	rm -rf results resources logs .snakemake .snakemake-lint.log

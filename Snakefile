@@ -1,0 +1,19 @@
+# DroneGo: drone disaster-response design workflow (Puerto Rico 2017 scenario).
+# Thin entry point: configuration, validation, rule modules and the default target.
+from snakemake.utils import min_version
+
+min_version("9.0")
+
+
+configfile: os.path.join(workflow.basedir, "config", "config.yaml")
+
+
+include: "workflow/rules/common.smk"
+include: "workflow/rules/data.smk"
+include: "workflow/rules/field.smk"
+
+
+rule all:
+    default_target: True
+    input:
+        rules.build_field.output,

@@ -1,0 +1,65 @@
+# DroneGo configuration: the Puerto Rico 2017 scenario.
+# Defaults equal ../shared/spec/MODEL.md; workflow/schemas/config.schema.yaml validates this file
+# at start (unknown keys and out-of-range values stop the run, naming the key).
+# Relative paths are relative to the project root (the folder that holds the Snakefile).
+
+run:
+  # Label of this scenario in figures and reports.
+  name: Puerto Rico
+
+region:
+  # Area of interest in lon/lat degrees (EPSG:4326): [west, south, east, north].
+  # The field covers the land inside it plus field.margin_m; download mode fetches the
+  # elevation tiles and roads that cover it.
+  bbox: [-67.40, 17.85, -65.50, 18.60]
+
+# Delivery locations and daily demand (MODEL.md section 1): id, name, lat, lon, MED1, MED2, MED3.
+destinations: config/destinations.csv
+
+data:
+  # Where raw inputs come from: "mirror" (a local folder with MANIFEST.csv, verified by sha256),
+  # "download" (the internet: Overpass for roads, USGS 3DEP for elevation) or "auto"
+  # (mirror if data.mirror holds a MANIFEST.csv, else download).
+  source: auto
+  # Offline copy of the raw inputs (the default is the shared Puerto Rico mirror).
+  mirror: ../shared/data/puerto-rico
+  # HTTP settings of every download.
+  http:
+    timeout_s: 60       # seconds per request
+    retries: 3          # extra attempts after a failure (connection error, timeout, HTTP 5xx/429)
+    backoff_s: 2        # pause before the first retry, doubled for each further one (seconds)
+  download:
+    # USGS 3DEP 1-arc-second GeoTIFF tiles, named by their north-west corner (e.g. n19w067).
+    elevation_url: "https://prd-tnm.s3.amazonaws.com/StagedProducts/Elevation/1/TIFF/current/{tile}/USGS_1_{tile}.tif"
+    # Land outline (path or http(s) URL of a single-file vector layer: GeoPackage, GeoJSON, ...).
+    # null: land = cells above 0 m connected to the region's largest landmass.
+    land: null
+    # Contour lines (path or URL) used to fill land cells without a DEM value; null: fill
+    # from the surrounding elevation values. Their elevation attribute is field.contour_attribute.
+    contours: null
+    # Overpass API used by osmnx for the roads.
+    overpass_url: https://overpass-api.de/api
+    overpass_timeout_s: 180   # seconds (osmnx requests_timeout)
+    use_cache: true           # keep Overpass answers in cache_folder (osmnx use_cache)
+    cache_folder: resources/cache/osmnx
+  # OpenStreetMap highway classes retrieved ("*_link" ways take their parent's weight).
+  highway_classes: [motorway, motorway_link, trunk, trunk_link, primary, primary_link,
+                    secondary, secondary_link]
+
+field:
+  # Equal-area Albers for Puerto Rico and the Virgin Islands (the National Atlas CRS).
+  crs: "+proj=aea +lat_0=15 +lon_0=-66.5 +lat_1=8 +lat_2=18 +x_0=0 +y_0=0 +datum=NAD83 +units=m +no_defs"
+  cell_size_m: 100      # cell edge (m); cell edges snap to multiples of it
+  margin_m: 2000        # sea margin around the land (m)
+  road_buffer_m: 50     # the camera films roads within this distance (m)
+  # Importance weight per road class; classes not listed weigh 0. Overlaps keep the highest.
+  importance:
+    motorway: 2.0
+    trunk: 1.7320508075688772      # sqrt(3)
+    primary: 1.4142135623730951    # sqrt(2)
+    secondary: 1.0
+  # Attribute of the contour layer that holds the elevation (m).
+  contour_attribute: Contour
+  # Without a land outline, DEM voids up to this distance (m) from valid cells are filled
+  # before land is derived from elevation.
+  fill_max_distance_m: 1000

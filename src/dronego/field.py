@@ -1,0 +1,301 @@
+"""Build the field: the raster of elevation, road importance and land the drones walk on.
+
+MODEL.md section 2. Everything is on one :class:`~dronego.grid.Grid` in an
+equal-area projection with square cells (metres).
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+import os
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import geopandas as gpd
+import numpy as np
+import rasterio
+import rasterio.features
+import shapely
+from scipy import ndimage
+from shapely.geometry import box
+
+from dronego import elevation as elev
+from dronego.errors import InputDataError
+from dronego.files import atomic_path
+from dronego.grid import Grid, grid_for_bounds
+
+log = logging.getLogger(__name__)
+
+#: Band names of the field GeoTIFF, in band order.
+BANDS = ("elevation", "importance", "land", "elevation_source")
+BAND_UNITS = {"elevation": "m", "importance": "", "land": "", "elevation_source": ""}
+
+
+@dataclass
+class Field:
+    """The walkable field. Arrays have the grid's shape (rows, columns).
+
+    elevation: metres above sea level (float32; 0 on sea);
+    importance: road importance weight of the cell (float32; 0 off road and on sea);
+    land: 1 where a drone may fly (uint8); elevation_source: codes of
+    :data:`dronego.elevation.SOURCE_NAMES` (uint8).
+    """
+
+    grid: Grid
+    elevation: np.ndarray
+    importance: np.ndarray
+    land: np.ndarray
+    elevation_source: np.ndarray
+
+    def band(self, name: str) -> np.ndarray:
+        """One layer by its band name."""
+        return getattr(self, name)
+
+
+def region_land(land: gpd.GeoDataFrame, bbox: Sequence[float]) -> shapely.Geometry:
+    """Land of the region: the land outline (any CRS) clipped to ``bbox`` (lon/lat W, S, E, N),
+    returned in EPSG:4326."""
+    outline = shapely.union_all(land.to_crs("EPSG:4326").geometry.values)
+    clipped = shapely.intersection(outline, box(*bbox))
+    if clipped.is_empty:
+        raise InputDataError(f"the land outline does not intersect region.bbox {list(bbox)}")
+    return clipped
+
+
+def field_grid(
+    bbox: Sequence[float],
+    land: shapely.Geometry | None,
+    crs: str,
+    cell_size_m: float,
+    margin_m: float,
+) -> Grid:
+    """The grid covering the region's land (or the whole bbox when no outline is given),
+    widened by ``margin_m`` metres and snapped to multiples of ``cell_size_m``."""
+    area = land if land is not None else box(*bbox)
+    projected = gpd.GeoSeries([area], crs="EPSG:4326").to_crs(crs)
+    bounds = tuple(float(v) for v in projected.total_bounds)
+    return grid_for_bounds(bounds, cell_size_m, margin_m, crs)
+
+
+def rasterize_land(land: shapely.Geometry, grid: Grid) -> np.ndarray:
+    """1 where a cell's centre lies inside the land polygon (EPSG:4326), else 0 (uint8)."""
+    projected = gpd.GeoSeries([land], crs="EPSG:4326").to_crs(grid.crs).iloc[0]
+    return rasterio.features.rasterize(
+        [(projected, 1)], out_shape=grid.shape, transform=grid.transform, fill=0, dtype="uint8"
+    )
+
+
+def largest_landmass(above_sea: np.ndarray) -> np.ndarray:
+    """The largest 8-connected patch of True cells (uint8 mask)."""
+    labels, count = ndimage.label(above_sea, structure=np.ones((3, 3), dtype=bool))
+    if count == 0:
+        raise InputDataError("no cell above 0 m: cannot derive land from elevation")
+    sizes = np.bincount(labels.ravel())
+    sizes[0] = 0
+    return (labels == int(np.argmax(sizes))).astype(np.uint8)
+
+
+def road_weight(highway: str, weights: Mapping[str, float]) -> float:
+    """Importance weight of an OSM ``highway`` class: ``*_link`` takes its parent's, unknown 0."""
+    parent = highway[: -len("_link")] if highway.endswith("_link") else highway
+    return float(weights.get(parent, 0.0))
+
+
+def road_importance(
+    roads: gpd.GeoDataFrame, grid: Grid, weights: Mapping[str, float], buffer_m: float
+) -> np.ndarray:
+    """Rasterise roads buffered by ``buffer_m`` metres: a cell whose centre lies in a buffer
+    takes that road class's weight; where classes overlap the highest weight wins (float32)."""
+    if "highway" not in roads.columns:
+        raise InputDataError("roads layer has no 'highway' attribute")
+    roads = roads.to_crs(grid.crs)
+    weight = roads["highway"].astype(str).map(lambda h: road_weight(h, weights))
+    roads = roads.assign(weight=weight)[weight > 0]
+    out = np.zeros(grid.shape, dtype=np.float32)
+    if roads.empty:
+        log.warning("no road of a weighted class (%s) inside the grid", dict(weights))
+        return out
+    # Burn in ascending weight so that a heavier class overwrites a lighter one.
+    for w, group in sorted(roads.groupby("weight"), key=lambda item: item[0]):
+        buffered = shapely.buffer(group.geometry.values, buffer_m)
+        mask = rasterio.features.geometry_mask(
+            buffered, out_shape=grid.shape, transform=grid.transform, invert=True
+        )
+        out[mask] = w
+    return out
+
+
+def build_field(
+    *,
+    bbox: Sequence[float],
+    crs: str,
+    cell_size_m: float,
+    margin_m: float,
+    tiles: Sequence[str | os.PathLike[str]],
+    roads: gpd.GeoDataFrame,
+    weights: Mapping[str, float],
+    road_buffer_m: float,
+    land: gpd.GeoDataFrame | None = None,
+    contours: gpd.GeoDataFrame | None = None,
+    contour_attribute: str = "Contour",
+    fill_max_distance_m: float = 1000.0,
+) -> tuple[Field, dict[str, Any]]:
+    """Build the field of MODEL.md section 2.
+
+    Land is the outline ``land`` clipped to ``bbox`` when given, otherwise the
+    cells above 0 m that connect to the largest landmass. Elevation is the DEM
+    mosaic averaged onto the grid; land cells without a DEM value are filled by
+    linear interpolation of the contour lines (coastline = 0 m) when
+    ``contours`` is given (needs ``land``), else from the surrounding values.
+    Returns the field and diagnostics (e.g. contour-vs-DEM agreement).
+    """
+    land_geom = region_land(land, bbox) if land is not None else None
+    grid = field_grid(bbox, land_geom, crs, cell_size_m, margin_m)
+    log.info("grid %d rows x %d columns of %.0f m", grid.height, grid.width, grid.cell_size)
+
+    dem = elev.mosaic_to_grid(tiles, grid)
+    has_dem = ~np.isnan(dem)
+    log.info("DEM covers %.1f %% of the grid", 100 * has_dem.mean())
+    source = np.where(has_dem, elev.SOURCE_DEM, elev.SOURCE_NONE).astype(np.uint8)
+    elevation = np.where(has_dem, dem, np.nan).astype(np.float32)
+    fill_cells = max(1, math.ceil(fill_max_distance_m / grid.cell_size))
+    diagnostics: dict[str, Any] = {}
+
+    if land_geom is not None:
+        land_mask = rasterize_land(land_geom, grid)
+    else:
+        filled = elev.fill_from_neighbours(elevation, has_dem, fill_cells)
+        land_mask = largest_landmass(filled > 0)
+        elevation = np.where(land_mask == 1, filled, elevation)
+        source[(land_mask == 1) & ~has_dem] = elev.SOURCE_NEIGHBOURS
+        if contours is not None:
+            log.warning("contours are used only with a land outline (the coastline is 0 m)")
+    on_land = land_mask == 1
+    if not on_land.any():
+        raise InputDataError("the region has no land cell")
+
+    gap = on_land & np.isnan(elevation)
+    if contours is not None and land_geom is not None:
+        xs, ys = grid.centres()
+        xmin, ymin, xmax, ymax = grid.bounds
+        pad = 10 * grid.cell_size + margin_m
+        layer = contours.to_crs(grid.crs).cx[xmin - pad : xmax + pad, ymin - pad : ymax + pad]
+        coast = (
+            gpd.GeoSeries(
+                [shapely.union_all(land.to_crs("EPSG:4326").geometry.values)], crs="EPSG:4326"
+            )
+            .to_crs(grid.crs)
+            .iloc[0]
+            .boundary
+        )
+        coast = shapely.intersection(coast, box(xmin - pad, ymin - pad, xmax + pad, ymax + pad))
+        points, values = elev.contour_points(layer, contour_attribute, coast, grid.cell_size)
+        log.info(
+            "interpolating %d contour and coastline points onto %d land cells",
+            len(points),
+            int(on_land.sum()),
+        )
+        targets = np.column_stack([xs[on_land], ys[on_land]])
+        surface = np.full(grid.shape, np.nan, dtype=np.float32)
+        surface[on_land] = elev.interpolate_points(points, values, targets)
+        both = on_land & has_dem
+        diagnostics["contours_vs_dem"] = elev.agreement(dem[both], surface[both])
+        elevation[gap] = surface[gap]
+        source[gap] = elev.SOURCE_CONTOURS
+    elif gap.any():
+        filled = elev.fill_from_neighbours(elevation, ~np.isnan(elevation), max(grid.shape))
+        elevation[gap] = filled[gap]
+        source[gap] = elev.SOURCE_NEIGHBOURS
+    still = on_land & np.isnan(elevation)
+    if still.any():
+        raise InputDataError(f"{int(still.sum())} land cells have no elevation from any source")
+
+    elevation = np.where(on_land, elevation, 0.0).astype(np.float32)
+    source = np.where(on_land, source, elev.SOURCE_NONE).astype(np.uint8)
+    importance = road_importance(roads, grid, weights, road_buffer_m)
+    importance[~on_land] = 0.0
+    field = Field(grid, elevation, importance, land_mask.astype(np.uint8), source)
+    return field, diagnostics
+
+
+def write_field(field: Field, path: str | os.PathLike[str]) -> None:
+    """Write the field as one float32 GeoTIFF with named bands (see :data:`BANDS`), atomically."""
+    profile = {
+        "driver": "GTiff",
+        "width": field.grid.width,
+        "height": field.grid.height,
+        "count": len(BANDS),
+        "dtype": "float32",
+        "crs": field.grid.crs,
+        "transform": field.grid.transform,
+        "compress": "deflate",
+        "tiled": True,
+        "blockxsize": 256,
+        "blockysize": 256,
+    }
+    with atomic_path(path) as tmp, rasterio.open(tmp, "w", **profile) as dst:
+        for i, name in enumerate(BANDS, start=1):
+            dst.write(field.band(name).astype(np.float32), i)
+            dst.set_band_description(i, name)
+            dst.update_tags(i, name=name, units=BAND_UNITS[name])
+        dst.update_tags(
+            elevation_source_codes=";".join(f"{k}={v}" for k, v in elev.SOURCE_NAMES.items()),
+            description="DroneGo field: elevation (m), road importance, land, elevation source",
+        )
+
+
+def read_field(path: str | os.PathLike[str]) -> Field:
+    """Read a field GeoTIFF written by :func:`write_field`."""
+    with rasterio.open(path) as src:
+        names = list(src.descriptions)
+        missing = [b for b in BANDS if b not in names]
+        if missing:
+            raise InputDataError(f"{path}: field GeoTIFF lacks band(s) {missing} (has {names})")
+        grid = Grid(
+            crs=src.crs.to_wkt(), transform=src.transform, width=src.width, height=src.height
+        )
+        arrays = {b: src.read(names.index(b) + 1) for b in BANDS}
+    return Field(
+        grid,
+        arrays["elevation"].astype(np.float32),
+        arrays["importance"].astype(np.float32),
+        arrays["land"].astype(np.uint8),
+        arrays["elevation_source"].astype(np.uint8),
+    )
+
+
+def field_summary(
+    field: Field, weights: Mapping[str, float], diagnostics: Mapping[str, Any] | None = None
+) -> dict[str, Any]:
+    """Summary figures of a field: shape, cell size, CRS, land cells, road cells per weight,
+    elevation range (m) on land and the share of land cells per elevation source."""
+    on_land = field.land == 1
+    roads = []
+    values, counts = np.unique(field.importance[field.importance > 0], return_counts=True)
+    for value, count in zip(values, counts, strict=True):
+        classes = sorted(k for k, w in weights.items() if math.isclose(w, value, rel_tol=1e-6))
+        roads.append({"weight": round(float(value), 6), "classes": classes, "cells": int(count)})
+    land_sources = field.elevation_source[on_land]
+    n_land = int(on_land.sum())
+    return {
+        "shape": {"rows": field.grid.height, "columns": field.grid.width},
+        "cell_size_m": field.grid.cell_size,
+        "crs": field.grid.crs,
+        "bounds_m": [round(v, 1) for v in field.grid.bounds],
+        "land_cells": n_land,
+        "land_area_km2": round(n_land * field.grid.cell_size**2 / 1e6, 1),
+        "road_cells": int((field.importance > 0).sum()),
+        "road_cells_per_weight": roads,
+        "elevation_m": {
+            "min": round(float(field.elevation[on_land].min()), 1),
+            "max": round(float(field.elevation[on_land].max()), 1),
+        },
+        "elevation_source_share": {
+            name: round(float((land_sources == code).sum()) / n_land, 4)
+            for code, name in elev.SOURCE_NAMES.items()
+            if code != elev.SOURCE_NONE
+        },
+        **dict(diagnostics or {}),
+    }

@@ -1,0 +1,84 @@
+"""Figures of the field (matplotlib, non-interactive backend)."""
+
+from __future__ import annotations
+
+import os
+
+import matplotlib
+
+matplotlib.use("Agg")
+
+import matplotlib.pyplot as plt
+import numpy as np
+import pandas as pd
+from matplotlib.colors import LightSource, ListedColormap
+
+from dronego.field import Field
+from dronego.files import atomic_path
+
+
+def plot_field(
+    field: Field,
+    destinations: pd.DataFrame,
+    path: str | os.PathLike[str],
+    title: str = "DroneGo field",
+    dpi: int = 150,
+) -> None:
+    """Quick-look map: hillshaded elevation, roads coloured by importance, destinations.
+
+    ``destinations`` needs columns id, x, y (metres, grid CRS).
+    """
+    grid = field.grid
+    xmin, ymin, xmax, ymax = grid.bounds
+    extent = (xmin / 1000, xmax / 1000, ymin / 1000, ymax / 1000)
+    on_land = field.land == 1
+    aspect = grid.width / grid.height
+    width_in = 14.0 if aspect >= 1 else 9.0
+    fig, ax = plt.subplots(figsize=(width_in, width_in / aspect * 0.85 + 1.0), dpi=dpi)
+    ax.set_facecolor("#cfe3f0")
+    shade = LightSource(azdeg=315, altdeg=45).shade(
+        field.elevation.astype(float),
+        cmap=plt.get_cmap("gist_earth"),
+        blend_mode="soft",
+        vert_exag=3,
+        dx=grid.cell_size,
+        dy=grid.cell_size,
+        vmin=-200,
+        vmax=max(1000.0, float(field.elevation[on_land].max())),
+    )
+    shade[~on_land] = (0.81, 0.89, 0.94, 1.0)
+    ax.imshow(shade, extent=extent, interpolation="nearest")
+    roads = np.ma.masked_where(field.importance <= 0, field.importance)
+    cmap = ListedColormap(["#ffd23f", "#f78c1f", "#e8341c", "#8e0c3a"])
+    image = ax.imshow(roads, extent=extent, cmap=cmap, vmin=0.9, vmax=2.1, interpolation="nearest")
+    fig.colorbar(image, ax=ax, shrink=0.7, pad=0.01, label="road importance")
+    if len(destinations):
+        ax.scatter(
+            destinations["x"] / 1000,
+            destinations["y"] / 1000,
+            marker="*",
+            s=160,
+            c="#1d4ed8",
+            edgecolors="white",
+            linewidths=0.8,
+            zorder=5,
+            label="destinations",
+        )
+        for _, d in destinations.iterrows():
+            ax.annotate(
+                d["id"],
+                (d["x"] / 1000, d["y"] / 1000),
+                xytext=(5, 5),
+                textcoords="offset points",
+                fontsize=8,
+                color="#0b1f66",
+                weight="bold",
+            )
+        ax.legend(loc="lower right", fontsize=8)
+    ax.set_xlabel("x (km, Albers)")
+    ax.set_ylabel("y (km, Albers)")
+    ax.set_title(title)
+    fig.tight_layout()
+    with atomic_path(path) as tmp:
+        fig.savefig(tmp, format="png")
+    plt.close(fig)

@@ -1,0 +1,40 @@
+# Helpers shared by the workflow modules: config validation and path resolution.
+from dronego.config import data_source, validate_config
+from dronego.retrieve import manifest_entries
+
+ROOT = workflow.basedir
+
+validate_config(config, os.path.join(ROOT, "workflow", "schemas", "config.schema.yaml"))
+
+DATA_SOURCE = data_source(config, ROOT)
+
+
+def project_path(path):
+    """A config path, resolved relative to the project root unless absolute (or a URL)."""
+    if path is None or path.startswith(("http://", "https://")) or os.path.isabs(path):
+        return path
+    return os.path.join(ROOT, path)
+
+
+MIRROR = project_path(config["data"]["mirror"])
+
+
+def dataset_available(role):
+    """Whether an optional dataset (land outline, contours) is configured for this source."""
+    if DATA_SOURCE == "mirror":
+        return len(manifest_entries(MIRROR, role)) > 0
+    return config["data"]["download"][role] is not None
+
+
+def field_inputs(wildcards):
+    """Inputs of build_field: the datasets this source provides."""
+    inputs = {
+        "elevation": rules.retrieve_elevation.output[0],
+        "roads": rules.retrieve_roads.output[0],
+        "destinations": project_path(config["destinations"]),
+    }
+    if dataset_available("land"):
+        inputs["land"] = "resources/data/land"
+    if dataset_available("contours"):
+        inputs["contours"] = "resources/data/contours"
+    return inputs

@@ -1,0 +1,60 @@
+# Retrieval of raw inputs, kept apart from processing. Each dataset lands in its own folder under
+# resources/data/ with a provenance.json (source, licence, sha256, retrieved at). With
+# data.source = mirror the files are verified against the mirror's MANIFEST.csv before they are
+# copied; with download they are fetched (Overpass via osmnx, USGS 3DEP tiles, given files).
+
+
+rule retrieve_elevation:
+    output:
+        directory("resources/data/elevation"),
+    log:
+        "logs/retrieve_elevation.log",
+    params:
+        source=DATA_SOURCE,
+        mirror=MIRROR,
+        bbox=config["region"]["bbox"],
+        # A function, so that Snakemake leaves the {tile} placeholder alone.
+        url=lambda wildcards: config["data"]["download"]["elevation_url"],
+        http=config["data"]["http"],
+    message:
+        "Retrieving elevation tiles ({params.source})"
+    script:
+        "../scripts/retrieve_elevation.py"
+
+
+rule retrieve_roads:
+    output:
+        directory("resources/data/roads"),
+    log:
+        "logs/retrieve_roads.log",
+    params:
+        source=DATA_SOURCE,
+        mirror=MIRROR,
+        bbox=config["region"]["bbox"],
+        highway_classes=config["data"]["highway_classes"],
+        overpass_url=config["data"]["download"]["overpass_url"],
+        overpass_timeout_s=config["data"]["download"]["overpass_timeout_s"],
+        use_cache=config["data"]["download"]["use_cache"],
+        cache_folder=config["data"]["download"]["cache_folder"],
+    message:
+        "Retrieving roads ({params.source})"
+    script:
+        "../scripts/retrieve_roads.py"
+
+
+rule retrieve_layer:
+    output:
+        directory("resources/data/{layer}"),
+    log:
+        "logs/retrieve_{layer}.log",
+    wildcard_constraints:
+        layer="land|contours",
+    params:
+        source=DATA_SOURCE,
+        mirror=MIRROR,
+        location=lambda wildcards: project_path(config["data"]["download"][wildcards.layer]),
+        http=config["data"]["http"],
+    message:
+        "Retrieving the {wildcards.layer} layer ({params.source})"
+    script:
+        "../scripts/retrieve_layer.py"

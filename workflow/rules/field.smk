@@ -1,0 +1,20 @@
+# The field (MODEL.md section 2): elevation, road importance and land on the equal-area grid.
+
+
+rule build_field:
+    input:
+        unpack(field_inputs),
+    output:
+        field="results/field/field.tif",
+        quicklook="results/field/field.png",
+        summary="results/field/summary.json",
+    log:
+        "logs/build_field.log",
+    params:
+        name=config["run"]["name"],
+        bbox=config["region"]["bbox"],
+        field=config["field"],
+    message:
+        "Building the field on a {params.field[cell_size_m]} m grid"
+    script:
+        "../scripts/build_field.py"

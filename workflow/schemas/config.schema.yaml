@@ -1,0 +1,71 @@
+$schema: "https://json-schema.org/draft/2020-12/schema"
+description: DroneGo workflow configuration (see config/config.yaml for the meaning of each key)
+type: object
+additionalProperties: false
+required: [run, region, destinations, data, field]
+properties:
+  run:
+    type: object
+    additionalProperties: false
+    required: [name]
+    properties:
+      name: {type: string, minLength: 1}
+  region:
+    type: object
+    additionalProperties: false
+    required: [bbox]
+    properties:
+      bbox:
+        description: "[west, south, east, north] in degrees"
+        type: array
+        minItems: 4
+        maxItems: 4
+        items: {type: number, minimum: -180, maximum: 180}
+  destinations: {type: string, minLength: 1}
+  data:
+    type: object
+    additionalProperties: false
+    required: [source, mirror, http, download, highway_classes]
+    properties:
+      source: {type: string, enum: [auto, mirror, download]}
+      mirror: {type: string, minLength: 1}
+      http:
+        type: object
+        additionalProperties: false
+        required: [timeout_s, retries, backoff_s]
+        properties:
+          timeout_s: {type: number, exclusiveMinimum: 0}
+          retries: {type: integer, minimum: 0, maximum: 20}
+          backoff_s: {type: number, minimum: 0}
+      download:
+        type: object
+        additionalProperties: false
+        required: [elevation_url, land, contours, overpass_url, overpass_timeout_s, use_cache, cache_folder]
+        properties:
+          elevation_url: {type: string, pattern: "\\{tile\\}"}
+          land: {type: [string, "null"], minLength: 1}
+          contours: {type: [string, "null"], minLength: 1}
+          overpass_url: {type: string, pattern: "^https?://"}
+          overpass_timeout_s: {type: number, exclusiveMinimum: 0}
+          use_cache: {type: boolean}
+          cache_folder: {type: string, minLength: 1}
+      highway_classes:
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items: {type: string, pattern: "^[a-z_]+$"}
+  field:
+    type: object
+    additionalProperties: false
+    required: [crs, cell_size_m, margin_m, road_buffer_m, importance, contour_attribute, fill_max_distance_m]
+    properties:
+      crs: {type: string, minLength: 1}
+      cell_size_m: {type: number, minimum: 1, maximum: 10000}
+      margin_m: {type: number, minimum: 0}
+      road_buffer_m: {type: number, minimum: 0}
+      importance:
+        type: object
+        minProperties: 1
+        additionalProperties: {type: number, minimum: 0}
+      contour_attribute: {type: string, minLength: 1}
+      fill_max_distance_m: {type: number, minimum: 0}
