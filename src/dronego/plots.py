@@ -36,6 +36,7 @@ def plot_field(
     width_in = 14.0 if aspect >= 1 else 9.0
     fig, ax = plt.subplots(figsize=(width_in, width_in / aspect * 0.85 + 1.0), dpi=dpi)
     ax.set_facecolor("#cfe3f0")
+    top = max(50.0, float(field.elevation[on_land].max()))
     shade = LightSource(azdeg=315, altdeg=45).shade(
         field.elevation.astype(float),
         cmap=plt.get_cmap("gist_earth"),
@@ -43,8 +44,8 @@ def plot_field(
         vert_exag=3,
         dx=grid.cell_size,
         dy=grid.cell_size,
-        vmin=-200,
-        vmax=max(1000.0, float(field.elevation[on_land].max())),
+        vmin=-0.2 * top,
+        vmax=1.05 * top,
     )
     shade[~on_land] = (0.81, 0.89, 0.94, 1.0)
     ax.imshow(shade, extent=extent, interpolation="nearest")

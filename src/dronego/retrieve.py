@@ -202,11 +202,13 @@ def download_file(
                         raise requests.exceptions.ContentDecodingError(
                             f"truncated: {size} of {expected} bytes"
                         )
-        except (requests.ConnectionError, requests.Timeout) as exc:
+        except (
+            requests.ConnectionError,
+            requests.Timeout,
+            requests.exceptions.ChunkedEncodingError,
+            requests.exceptions.ContentDecodingError,
+        ) as exc:
             last = f"{type(exc).__name__}: {exc}"
-            continue
-        except requests.exceptions.ContentDecodingError as exc:
-            last = str(exc)
             continue
         size = Path(dest).stat().st_size
         log.info("downloaded %s -> %s (%d bytes)", url, dest, size)

@@ -1,0 +1,12 @@
+# Test scenario: the same pipeline on a small clipped region (about 21 x 22 km around San Juan),
+# so that the end-to-end test is fast. Keys given here override config/config.yaml:
+#   snakemake --configfile config/test.yaml
+# The region straddles longitude 66 W, so its field takes elevation both from an SRTM tile
+# (east of 66 W) and from the contour interpolation (the missing tile N18W067, west of it).
+run:
+  name: San Juan test region
+
+region:
+  bbox: [-66.18, 18.30, -65.98, 18.50]
+
+destinations: config/test/destinations.csv

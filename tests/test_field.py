@@ -1,0 +1,358 @@
+"""The field: grid, land, importance, elevation sources (synthetic data and the real mirror)."""
+
+from __future__ import annotations
+
+import math
+
+import geopandas as gpd
+import numpy as np
+import pytest
+import rasterio
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from shapely.geometry import LineString, box
+
+from dronego.elevation import (
+    SOURCE_CONTOURS,
+    SOURCE_DEM,
+    SOURCE_NEIGHBOURS,
+    SOURCE_NONE,
+    interpolate_points,
+    raster_path,
+)
+from dronego.errors import InputDataError
+from dronego.field import (
+    BANDS,
+    build_field,
+    field_summary,
+    largest_landmass,
+    rasterize_land,
+    read_field,
+    road_importance,
+    road_weight,
+    write_field,
+)
+from dronego.grid import Grid, grid_for_bounds
+
+from conftest import write_tile
+
+ALBERS = (
+    "+proj=aea +lat_0=15 +lon_0=-66.5 +lat_1=8 +lat_2=18 +x_0=0 +y_0=0 +datum=NAD83 "
+    "+units=m +no_defs"
+)
+WEIGHTS = {"motorway": 2.0, "trunk": math.sqrt(3), "primary": math.sqrt(2), "secondary": 1.0}
+
+
+# ---------------------------------------------------------------------------- grid
+
+
+def test_grid_snaps_to_cell_multiples_with_margin():
+    grid = grid_for_bounds((123, 456, 789, 1011), cell_size=100, margin=50, crs=ALBERS)
+    assert grid.bounds == (0, 400, 900, 1100)
+    assert grid.shape == (7, 9)
+
+
+@settings(max_examples=200, deadline=None)
+@given(
+    x=st.floats(-1e6, 1e6),
+    y=st.floats(-1e6, 1e6),
+    w=st.floats(0, 5e4),
+    h=st.floats(0, 5e4),
+    cell=st.sampled_from([10.0, 30.0, 100.0, 250.0]),
+    margin=st.floats(0, 5000),
+)
+def test_grid_is_the_smallest_snapped_cover(x, y, w, h, cell, margin):
+    grid = grid_for_bounds((x, y, x + w, y + h), cell, margin, ALBERS)
+    xmin, ymin, xmax, ymax = grid.bounds
+    eps = 1e-6 * max(1.0, abs(x), abs(y))
+    assert xmin <= x - margin + eps and xmax >= x + w + margin - eps
+    assert ymin <= y - margin + eps and ymax >= y + h + margin - eps
+    for edge in (xmin, ymin, xmax, ymax):
+        assert abs(edge / cell - round(edge / cell)) < 1e-6
+    assert xmin > x - margin - cell - eps and xmax < x + w + margin + cell + eps
+    assert ymin > y - margin - cell - eps and ymax < y + h + margin + cell + eps
+
+
+def test_rowcol_and_centres_agree():
+    grid = grid_for_bounds((0, 0, 1000, 500), 100, 0, ALBERS)
+    xs, ys = grid.centres()
+    rows, cols = grid.rowcol(xs, ys)
+    assert (rows == np.arange(5)[:, None]).all() and (cols == np.arange(10)[None, :]).all()
+    assert not grid.contains(np.array([-1, 5]), np.array([0, 0])).any()
+
+
+# ---------------------------------------------------------------------------- land and roads
+
+
+def test_road_weight_links_take_parent_and_unknown_is_zero():
+    assert road_weight("trunk_link", WEIGHTS) == pytest.approx(math.sqrt(3))
+    assert road_weight("motorway", WEIGHTS) == 2.0
+    assert road_weight("residential", WEIGHTS) == 0.0
+
+
+def small_geographic_grid(cell=100.0, size_m=3000.0):
+    """A grid near San Juan (in the Albers CRS)."""
+    x0, y0 = 40000.0, 370000.0
+    return grid_for_bounds((x0, y0, x0 + size_m, y0 + size_m), cell, 0, ALBERS)
+
+
+def lines_in_grid_crs(grid, coords_list, classes):
+    """Road lines given in grid coordinates (m), returned in EPSG:4326 like real inputs."""
+    frame = gpd.GeoDataFrame(
+        {"highway": classes}, geometry=[LineString(c) for c in coords_list], crs=grid.crs
+    )
+    return frame.to_crs("EPSG:4326")
+
+
+def test_road_importance_centre_rule_and_highest_class_wins():
+    grid = small_geographic_grid()
+    xmin, ymin, xmax, ymax = grid.bounds
+    ymid = ymin + 1550.0  # a cell-centre row: centres lie at ymin + 50 + k * 100
+    roads = lines_in_grid_crs(
+        grid,
+        [
+            [(xmin, ymid), (xmax, ymid)],  # secondary, horizontal, through centres
+            [(xmin + 1550, ymin), (xmin + 1550, ymax)],  # motorway, vertical, crosses it
+            [(xmin, ymin + 2520), (xmax, ymin + 2520)],  # trunk_link, 30 m off centre row 2550
+        ],
+        ["secondary", "motorway", "trunk_link"],
+    )
+    imp = road_importance(roads, grid, WEIGHTS, buffer_m=50)
+    row_mid = grid.height - 1 - 15  # row of ymid
+    col_mid = 15
+    assert imp[row_mid, 0] == pytest.approx(1.0)
+    assert imp[row_mid, col_mid] == pytest.approx(2.0)  # overlap keeps the highest
+    assert imp[0, col_mid] == pytest.approx(2.0)
+    # Buffer of 50 m around y = 2520 contains centres at 2550 and 2480? (2480 is 40 m off: yes,
+    # 2450 is 70 m off: no) -> rows of centres 2550 and 2450: only 2550 lies within 50 m.
+    row_2550 = grid.height - 1 - 25
+    row_2450 = grid.height - 1 - 24
+    assert imp[row_2550, 3] == pytest.approx(math.sqrt(3))
+    assert imp[row_2450, 3] == 0.0
+    # Off-road cells weigh nothing.
+    assert imp[5, 3] == 0.0
+
+
+def test_rasterize_land_uses_cell_centres():
+    grid = small_geographic_grid()
+    xmin, ymin, _, _ = grid.bounds
+    # Polygon edge at x = xmin + 1040: centres at ..., 950, 1050 -> columns 0..9 are land.
+    poly = gpd.GeoSeries([box(xmin - 10, ymin - 10, xmin + 1040, ymin + 3010)], crs=grid.crs)
+    land = rasterize_land(poly.to_crs("EPSG:4326").iloc[0], grid)
+    assert land[:, :10].all() and not land[:, 11:].any()
+    assert land[:, 10].sum() == 0  # centre 1050 lies 10 m outside
+
+
+def test_largest_landmass_keeps_one_8_connected_patch():
+    mask = np.zeros((6, 6), bool)
+    mask[0, 0] = True
+    mask[2:5, 2:5] = True
+    mask[5, 5] = True  # diagonal neighbour of the big patch: connected
+    out = largest_landmass(mask)
+    assert out.sum() == 10 and out[0, 0] == 0 and out[5, 5] == 1
+    with pytest.raises(InputDataError, match="no cell above 0 m"):
+        largest_landmass(np.zeros((3, 3), bool))
+
+
+# ---------------------------------------------------------------------------- elevation
+
+
+@settings(max_examples=50, deadline=None)
+@given(a=st.floats(-5, 5), b=st.floats(-5, 5), c=st.floats(-100, 100))
+def test_linear_interpolation_reproduces_a_plane(a, b, c):
+    rng = np.random.default_rng(1)
+    points = rng.uniform(0, 100, size=(200, 2))
+    points = np.vstack([points, [[0, 0], [0, 100], [100, 0], [100, 100]]])
+    values = a * points[:, 0] + b * points[:, 1] + c
+    targets = rng.uniform(0, 100, size=(50, 2))
+    got = interpolate_points(points, values, targets)
+    assert np.allclose(got, a * targets[:, 0] + b * targets[:, 1] + c, atol=1e-6)
+
+
+def test_raster_path_reads_zipped_hgt(mirror):
+    path = raster_path(mirror / "elevation/srtm1/N18W066.hgt.zip")
+    assert path.startswith("/vsizip/") and path.endswith("N18W066.hgt")
+    with rasterio.open(path) as src:
+        assert src.shape == (3601, 3601)
+
+
+def synthetic_inputs(tmp_path):
+    """A 0.1 x 0.1 degree island near San Juan: DEM on its east half only, contours, roads."""
+    west, south, east, north = -66.20, 18.30, -66.10, 18.40
+    tile = write_tile(tmp_path / "east.tif", west=-66.15, north=18.45, size=240, res=1 / 1200)
+    land = gpd.GeoDataFrame(
+        geometry=[box(west + 0.01, south + 0.01, east - 0.01, north - 0.01)], crs="EPSG:4326"
+    )
+    contours = gpd.GeoDataFrame(
+        {"Contour": [50.0, 100.0]},
+        geometry=[
+            box(west + 0.03, south + 0.03, east - 0.03, north - 0.03).exterior,
+            box(west + 0.045, south + 0.045, east - 0.045, north - 0.045).exterior,
+        ],
+        crs="EPSG:4326",
+    )
+    roads = gpd.GeoDataFrame(
+        {"highway": ["primary", "motorway"]},
+        geometry=[
+            LineString([(west, 18.35), (east, 18.35)]),
+            LineString([(-66.15, north), (-66.15, north + 0.2)]),
+        ],  # second one at sea
+        crs="EPSG:4326",
+    )
+    return dict(
+        bbox=[west, south, east, north], tiles=[tile], land=land, contours=contours, roads=roads
+    )
+
+
+def test_build_field_sources_sea_and_roads(tmp_path):
+    data = synthetic_inputs(tmp_path)
+    field, diagnostics = build_field(
+        bbox=data["bbox"],
+        crs=ALBERS,
+        cell_size_m=100,
+        margin_m=500,
+        tiles=data["tiles"],
+        roads=data["roads"],
+        weights=WEIGHTS,
+        road_buffer_m=50,
+        land=data["land"],
+        contours=data["contours"],
+    )
+    on_land = field.land == 1
+    assert set(np.unique(field.elevation_source[on_land])) == {SOURCE_DEM, SOURCE_CONTOURS}
+    assert (field.elevation_source[~on_land] == SOURCE_NONE).all()
+    assert (field.elevation[~on_land] == 0).all()
+    xs, _ = field.grid.centres()
+    x_split, _ = field.grid.lonlat_to_xy(-66.15, 18.35)
+    east_land = on_land & (xs > x_split + 200)
+    west_land = on_land & (xs < x_split - 200)
+    assert (field.elevation_source[east_land] == SOURCE_DEM).all()
+    assert (field.elevation_source[west_land] == SOURCE_CONTOURS).all()
+    # Contour interpolation stays between the coast (0 m) and the top contour (100 m).
+    contour_values = field.elevation[field.elevation_source == SOURCE_CONTOURS]
+    assert contour_values.min() >= 0 and contour_values.max() <= 100
+    assert (field.importance[~on_land] == 0).all()
+    assert np.isclose(field.importance[on_land].max(), math.sqrt(2))
+    assert diagnostics["contours_vs_dem"]["cells"] > 0
+    summary = field_summary(field, WEIGHTS, diagnostics)
+    assert summary["road_cells_per_weight"][0]["classes"] == ["primary"]
+    shares = summary["elevation_source_share"]
+    assert shares["dem_tile"] + shares["contour_interpolation"] == pytest.approx(1.0)
+
+
+def test_build_field_without_contours_fills_from_neighbours(tmp_path):
+    data = synthetic_inputs(tmp_path)
+    field, _ = build_field(
+        bbox=data["bbox"],
+        crs=ALBERS,
+        cell_size_m=100,
+        margin_m=500,
+        tiles=data["tiles"],
+        roads=data["roads"],
+        weights=WEIGHTS,
+        road_buffer_m=50,
+        land=data["land"],
+    )
+    on_land = field.land == 1
+    assert set(np.unique(field.elevation_source[on_land])) == {SOURCE_DEM, SOURCE_NEIGHBOURS}
+    assert not np.isnan(field.elevation).any()
+
+
+def test_build_field_derives_land_from_elevation(tmp_path):
+    # DEM: a plane > 0 m except a 0 m sea strip; land = the largest patch above 0 m.
+    tile = tmp_path / "t.tif"
+    cols = np.mgrid[0:120, 0:120][1]
+    data = (5 + cols).astype(np.int16)
+    data[:, 50:55] = 0  # a channel splits a small west patch from the main east patch
+    profile = {
+        "driver": "GTiff",
+        "width": 120,
+        "height": 120,
+        "count": 1,
+        "dtype": "int16",
+        "crs": "EPSG:4326",
+        "transform": rasterio.transform.from_origin(-66.2, 18.4, 1 / 1200, 1 / 1200),
+        "nodata": -32768,
+    }
+    with rasterio.open(tile, "w", **profile) as dst:
+        dst.write(data, 1)
+    roads = gpd.GeoDataFrame(
+        {"highway": ["secondary"]},
+        geometry=[LineString([(-66.19, 18.35), (-66.11, 18.35)])],
+        crs="EPSG:4326",
+    )
+    field, _ = build_field(
+        bbox=[-66.2, 18.3, -66.1, 18.4],
+        crs=ALBERS,
+        cell_size_m=100,
+        margin_m=0,
+        tiles=[tile],
+        roads=roads,
+        weights=WEIGHTS,
+        road_buffer_m=50,
+    )
+    xs, _ = field.grid.centres()
+    x_channel, _ = field.grid.lonlat_to_xy(-66.2 + 52 / 1200, 18.35)
+    assert field.land[xs > x_channel + 300].mean() > 0.95
+    assert field.land[xs < x_channel - 300].sum() == 0
+
+
+def test_field_geotiff_round_trip_with_band_names(tmp_path):
+    data = synthetic_inputs(tmp_path)
+    field, _ = build_field(
+        bbox=data["bbox"],
+        crs=ALBERS,
+        cell_size_m=200,
+        margin_m=0,
+        tiles=data["tiles"],
+        roads=data["roads"],
+        weights=WEIGHTS,
+        road_buffer_m=50,
+        land=data["land"],
+    )
+    write_field(field, tmp_path / "field.tif")
+    with rasterio.open(tmp_path / "field.tif") as src:
+        assert src.descriptions == BANDS
+        assert src.crs.to_dict()["proj"] == "aea"
+        assert src.res == (200.0, 200.0)
+    back = read_field(tmp_path / "field.tif")
+    for name in BANDS:
+        assert np.array_equal(back.band(name), field.band(name))
+    assert isinstance(back.grid, Grid) and back.grid.shape == field.grid.shape
+
+
+# ---------------------------------------------------------------------------- real data
+
+
+@pytest.fixture(scope="module")
+def puerto_rico(mirror):
+    """The field of the whole main island from the mirror (100 m cells)."""
+    return build_field(
+        bbox=[-67.40, 17.85, -65.50, 18.60],
+        crs=ALBERS,
+        cell_size_m=100,
+        margin_m=2000,
+        tiles=sorted((mirror / "elevation/srtm1").glob("*.hgt.zip")),
+        roads=gpd.read_file(mirror / "roads/osm/pr_osm_highways_2024.gpkg"),
+        weights=WEIGHTS,
+        road_buffer_m=50,
+        land=gpd.read_file(mirror / "land/pr_osm_island.gpkg"),
+        contours=gpd.read_file(mirror / "elevation/contours/contprl010a_contours.gpkg"),
+    )
+
+
+def test_puerto_rico_field_matches_the_model(puerto_rico):
+    field, diagnostics = puerto_rico
+    summary = field_summary(field, WEIGHTS, diagnostics)
+    assert summary["shape"] == {"rows": 693, "columns": 1820}  # MODEL.md: about 693 x 1820
+    assert 850_000 < summary["land_cells"] < 890_000  # about 870 000
+    shares = summary["elevation_source_share"]
+    assert 0.6 < shares["contour_interpolation"] < 0.68  # about 64 % from the contours
+    check = diagnostics["contours_vs_dem"]
+    assert check["correlation"] > 0.98 and check["rmse_m"] < 30 and abs(check["bias_m"]) < 5
+    assert {r["classes"][0] for r in summary["road_cells_per_weight"]} == {
+        "motorway",
+        "trunk",
+        "secondary",
+    }
+    assert summary["elevation_m"]["max"] > 1000

@@ -1,0 +1,172 @@
+"""End-to-end: the Snakemake workflow on config/test.yaml, in temporary working directories."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+import rasterio
+import yaml
+from matplotlib.image import imread
+
+from conftest import ROOT, write_tile
+from test_osm import FIXTURE, STATUS
+
+pytestmark = pytest.mark.e2e
+SNAKEMAKE = Path(sys.executable).parent / "snakemake"
+RULES = [
+    "retrieve_elevation",
+    "retrieve_roads",
+    "retrieve_land",
+    "retrieve_contours",
+    "build_field",
+]
+
+
+def run_workflow(workdir: Path, *configfiles: Path, extra: tuple[str, ...] = ()):
+    """Run the workflow with config/test.yaml (plus ``configfiles``) in ``workdir``."""
+    command = [
+        str(SNAKEMAKE),
+        "--snakefile",
+        str(ROOT / "Snakefile"),
+        "--directory",
+        str(workdir),
+        "--cores",
+        "2",
+        "--configfile",
+        str(ROOT / "config" / "test.yaml"),
+        *map(str, configfiles),
+        *extra,
+    ]
+    return subprocess.run(command, capture_output=True, text=True, timeout=1200, check=False)
+
+
+def write_yaml(path: Path, data: dict) -> Path:
+    path.write_text(yaml.safe_dump(data))
+    return path
+
+
+@pytest.fixture(scope="module")
+def test_run(tmp_path_factory, mirror):
+    workdir = tmp_path_factory.mktemp("e2e")
+    result = run_workflow(workdir)
+    assert result.returncode == 0, result.stderr[-4000:]
+    return workdir
+
+
+def test_every_rule_ran_and_logged(test_run):
+    for rule in RULES:
+        log = test_run / "logs" / f"{rule}.log"
+        assert log.is_file() and log.stat().st_size > 0, f"no log for {rule}"
+
+
+def test_field_outputs(test_run):
+    with rasterio.open(test_run / "results/field/field.tif") as src:
+        assert src.descriptions == ("elevation", "importance", "land", "elevation_source")
+        assert src.res == (100.0, 100.0)
+        land = src.read(3)
+        source = src.read(4)
+    summary = json.loads((test_run / "results/field/summary.json").read_text())
+    assert summary["shape"] == {"rows": land.shape[0], "columns": land.shape[1]}
+    assert summary["land_cells"] == int(land.sum()) > 10_000
+    # The test region straddles 66 W: both SRTM and contour-filled cells.
+    assert set(np.unique(source[land == 1])) == {1, 2}
+    assert summary["road_cells"] > 500
+    assert [d["id"] for d in summary["destinations"]] == ["HPS", "PRCH", "T1"]
+    roles = {p["role"]: p for p in summary["provenance"]}
+    assert set(roles) == {"elevation_tile", "roads", "land", "contours"}
+    assert all(f["sha256"] and f["licence"] for p in roles.values() for f in p["files"])
+    picture = imread(test_run / "results/field/field.png")
+    assert picture.shape[0] > 500 and picture.shape[1] > 500
+    assert picture[..., :3].std() > 0.05  # not blank
+
+
+def test_bad_config_value_names_the_key(tmp_path):
+    bad = write_yaml(tmp_path / "bad.yaml", {"field": {"cell_size_m": 0}})
+    result = run_workflow(tmp_path, bad)
+    assert result.returncode != 0
+    assert "config key field.cell_size_m: 0 is less than the minimum of 1" in result.stderr
+
+
+def test_destination_at_sea_fails_and_leaves_no_output(tmp_path, mirror):
+    dests = tmp_path / "dest.csv"
+    dests.write_text(
+        "id,name,lat,lon,MED1,MED2,MED3\nHPS,h,18.44,-66.07,1,1,0\nBOAT,at sea,18.49,-66.10,1,0,0\n"
+    )
+    result = run_workflow(tmp_path, write_yaml(tmp_path / "c.yaml", {"destinations": str(dests)}))
+    assert result.returncode != 0
+    assert "destination BOAT (18.49, -66.1) lies on a sea cell" in result.stderr
+    assert not (tmp_path / "results" / "field").exists() or not any(
+        (tmp_path / "results" / "field").iterdir()
+    )
+
+
+def test_corrupt_mirror_fails_before_copying(tmp_path, mirror):
+    fake = tmp_path / "mirror"
+    for path in mirror.rglob("*"):
+        if path.is_file():
+            target = fake / path.relative_to(mirror)
+            target.parent.mkdir(parents=True, exist_ok=True)
+            target.symlink_to(path)
+    tile = fake / "elevation/srtm1/N18W066.hgt.zip"
+    tile.unlink()
+    data = bytearray((mirror / "elevation/srtm1/N18W066.hgt.zip").read_bytes())
+    data[1000] ^= 0xFF
+    tile.write_bytes(bytes(data))
+    work = tmp_path / "work"
+    config = write_yaml(tmp_path / "c.yaml", {"data": {"source": "mirror", "mirror": str(fake)}})
+    result = run_workflow(work, config)
+    assert result.returncode != 0
+    assert "N18W066.hgt.zip" in result.stderr and "sha256 mismatch" in result.stderr
+    assert not (work / "resources/data/elevation").exists()
+
+
+def test_download_mode_against_local_servers(tmp_path, httpserver, mirror):
+    """data.source = download: tiles, Overpass and a land file, all served on 127.0.0.1."""
+    httpserver.no_handler_status_code = 404
+    for name, west in (("n19w067", -67.0), ("n19w066", -66.0)):
+        tile = write_tile(tmp_path / f"{name}.tif", west=west, north=19.0, size=120, res=1 / 120)
+        httpserver.expect_request(f"/tiles/{name}/USGS_1_{name}.tif").respond_with_data(
+            tile.read_bytes()
+        )
+    httpserver.expect_request("/api/status").respond_with_data(STATUS)
+    httpserver.expect_request("/api/interpreter", method="POST").respond_with_json(
+        json.loads(FIXTURE.read_text())
+    )
+    httpserver.expect_request("/land/island.gpkg").respond_with_data(
+        (mirror / "land/pr_osm_island.gpkg").read_bytes()
+    )
+    config = write_yaml(
+        tmp_path / "download.yaml",
+        {
+            "data": {
+                "source": "download",
+                "http": {"timeout_s": 10, "retries": 1, "backoff_s": 0},
+                "download": {
+                    "elevation_url": httpserver.url_for("/tiles") + "/{tile}/USGS_1_{tile}.tif",
+                    "land": httpserver.url_for("/land/island.gpkg"),
+                    "contours": None,
+                    "overpass_url": httpserver.url_for("/api"),
+                    "use_cache": False,
+                },
+            }
+        },
+    )
+    work = tmp_path / "work"
+    result = run_workflow(work, config)
+    assert result.returncode == 0, result.stderr[-4000:]
+    summary = json.loads((work / "results/field/summary.json").read_text())
+    assert summary["elevation_source_share"]["dem_tile"] == 1.0
+    assert {c for r in summary["road_cells_per_weight"] for c in r["classes"]} == {
+        "motorway",
+        "secondary",
+    }
+    modes = {p["role"]: p["mode"] for p in summary["provenance"]}
+    assert modes == {"elevation_tile": "download", "roads": "download", "land": "download"}
+    elevation = next(p for p in summary["provenance"] if p["role"] == "elevation_tile")
+    assert len(elevation["files"]) == 2
+    assert not (work / "resources/data/contours").exists()
