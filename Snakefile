@@ -11,9 +11,15 @@ configfile: os.path.join(workflow.basedir, "config", "config.yaml")
 include: "workflow/rules/common.smk"
 include: "workflow/rules/data.smk"
 include: "workflow/rules/field.smk"
+include: "workflow/rules/fleet.smk"
+include: "workflow/rules/bases.smk"
 
 
 rule all:
     default_target: True
     input:
         rules.build_field.output,
+        rules.pack_cargo_bays.output,
+        rules.cluster_bases.output,
+        rules.select_fleet.output,
+        rules.pack_containers.output,

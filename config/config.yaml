@@ -7,6 +7,10 @@ run:
   # Label of this scenario in figures and reports.
   name: Puerto Rico
 
+# The one random seed: k-means initialisation, road-point sampling and (later) every walker's
+# random stream derive from it.
+seed: 2019
+
 region:
   # Area of interest in lon/lat degrees (EPSG:4326): [west, south, east, north].
   # The field covers the land inside it plus field.margin_m; download mode fetches the
@@ -63,3 +67,34 @@ field:
   # Without a land outline, DEM voids up to this distance (m) from valid cells are filled
   # before land is derived from elevation.
   fill_max_distance_m: 1000
+
+fleet:
+  # Problem data of MODEL.md section 1 (sizes in inches, weights in lb, speed km/h, minutes).
+  drones: config/fleet/drones.csv
+  bays: config/fleet/bays.csv
+  packages: config/fleet/packages.csv
+  container: config/fleet/container.csv
+  # MDC = mdc_factor * max payload: the load at which a drone could no longer fly (paper: 1.3).
+  mdc_factor: 1.3
+  # Reach of a destination: "round_trip" (2 r <= D(l): out loaded and back empty) or "paper"
+  # (r <= D(l), what the paper's base placement implicitly uses).
+  range_model: round_trip
+  # Fleet counts per base are multiplied by this for spares (paper: doubled).
+  spares_factor: 2
+  # Tethered drones (H) per base for communications.
+  tethered_per_base: 2
+
+bases:
+  # Largest number of bases (containers) tried; k = 1..k_max, the smallest that reaches every
+  # destination wins. Must not exceed the number of destinations nor the containers available.
+  k_max: 3
+  # Road cells sampled as k-means points (all of them when there are fewer).
+  road_points: 2000
+  # Destinations together weigh this many times all road points (1.0 = the paper's 1:1).
+  destination_weight: 1.0
+  # While a destination is out of reach of its centroid, multiply the destinations' weight ...
+  weight_growth: 2.0
+  # ... at most this many times.
+  max_reweights: 8
+  # k-means restarts (scikit-learn n_init).
+  kmeans_n_init: 10

@@ -64,3 +64,26 @@ def data_source(config: Mapping[str, Any], root: str | os.PathLike[str]) -> str:
             f"config key data.mirror: {mirror} holds no MANIFEST.csv (data.source is 'mirror')"
         )
     return source
+
+
+def check_consistency(config: Mapping[str, Any], root: str | os.PathLike[str]) -> None:
+    """Cross-file rules: ``bases.k_max`` may exceed neither the number of destinations nor the
+    number of containers available (``max_count`` of the container table)."""
+    from dronego.destinations import read_destinations
+    from dronego.fleet import read_container
+
+    k_max = config["bases"]["k_max"]
+    dest_path = Path(root) / config["destinations"]
+    n_dest = len(read_destinations(dest_path))
+    if k_max > n_dest:
+        raise ConfigError(
+            f"config key bases.k_max: {k_max} bases for {n_dest} destination(s) in {dest_path}; "
+            "k_max must not exceed the number of destinations"
+        )
+    container_path = Path(root) / config["fleet"]["container"]
+    available = int(read_container(container_path)["max_count"])
+    if k_max > available:
+        raise ConfigError(
+            f"config key bases.k_max: {k_max} bases but {container_path} allows "
+            f"{available} container(s) (max_count)"
+        )

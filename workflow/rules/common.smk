@@ -1,11 +1,12 @@
 # Helpers shared by the workflow modules: config validation and path resolution.
-from dronego.config import data_source, validate_config
+from dronego.config import check_consistency, data_source, validate_config
 from dronego.retrieve import manifest_entries
 
 ROOT = workflow.basedir
 
 validate_config(config, os.path.join(ROOT, "workflow", "schemas", "config.schema.yaml"))
 
+check_consistency(config, ROOT)
 DATA_SOURCE = data_source(config, ROOT)
 
 
@@ -38,3 +39,8 @@ def field_inputs(wildcards):
     if dataset_available("contours"):
         inputs["contours"] = "resources/data/contours"
     return inputs
+
+
+def fleet_tables():
+    """The four fleet tables of the config, as named inputs."""
+    return {name: project_path(config["fleet"][name]) for name in ("drones", "bays", "packages", "container")}

@@ -2,8 +2,9 @@ $schema: "https://json-schema.org/draft/2020-12/schema"
 description: DroneGo workflow configuration (see config/config.yaml for the meaning of each key)
 type: object
 additionalProperties: false
-required: [run, region, destinations, data, field]
+required: [run, seed, region, destinations, data, field, fleet, bases]
 properties:
+  seed: {type: integer, minimum: 0, maximum: 4294967295}
   run:
     type: object
     additionalProperties: false
@@ -69,3 +70,27 @@ properties:
         additionalProperties: {type: number, minimum: 0}
       contour_attribute: {type: string, minLength: 1}
       fill_max_distance_m: {type: number, minimum: 0}
+  fleet:
+    type: object
+    additionalProperties: false
+    required: [drones, bays, packages, container, mdc_factor, range_model, spares_factor, tethered_per_base]
+    properties:
+      drones: {type: string, minLength: 1}
+      bays: {type: string, minLength: 1}
+      packages: {type: string, minLength: 1}
+      container: {type: string, minLength: 1}
+      mdc_factor: {type: number, exclusiveMinimum: 1}
+      range_model: {type: string, enum: [round_trip, paper]}
+      spares_factor: {type: integer, minimum: 1}
+      tethered_per_base: {type: integer, minimum: 0}
+  bases:
+    type: object
+    additionalProperties: false
+    required: [k_max, road_points, destination_weight, weight_growth, max_reweights, kmeans_n_init]
+    properties:
+      k_max: {type: integer, minimum: 1}
+      road_points: {type: integer, minimum: 1}
+      destination_weight: {type: number, exclusiveMinimum: 0}
+      weight_growth: {type: number, exclusiveMinimum: 1}
+      max_reweights: {type: integer, minimum: 0, maximum: 60}
+      kmeans_n_init: {type: integer, minimum: 1}

@@ -1,0 +1,229 @@
+"""Figures of the fleet stages: 3-D packings (cargo bays, containers) and the bases map."""
+
+from __future__ import annotations
+
+import math
+import os
+from collections.abc import Mapping, Sequence
+from typing import Any
+
+import matplotlib
+
+matplotlib.use("Agg")
+
+import matplotlib.pyplot as plt
+import numpy as np
+import pandas as pd
+from matplotlib.patches import Circle
+from mpl_toolkits.mplot3d.art3d import Poly3DCollection
+
+from dronego.field import Field
+from dronego.files import atomic_path
+
+COLOURS = {
+    "MED1": "#e4572e",
+    "MED2": "#29335c",
+    "MED3": "#f3a712",
+    "A": "#669bbc",
+    "B": "#4c956c",
+    "C": "#8e7dbe",
+    "D": "#a8c686",
+    "E": "#bc6c25",
+    "F": "#2a9d8f",
+    "G": "#9d4edd",
+    "H": "#6c757d",
+}
+
+
+def _faces(x, y, z, dx, dy, dz):
+    corners = np.array(
+        [
+            [x, y, z],
+            [x + dx, y, z],
+            [x + dx, y + dy, z],
+            [x, y + dy, z],
+            [x, y, z + dz],
+            [x + dx, y, z + dz],
+            [x + dx, y + dy, z + dz],
+            [x, y + dy, z + dz],
+        ]
+    )
+    index = [[0, 1, 2, 3], [4, 5, 6, 7], [0, 1, 5, 4], [2, 3, 7, 6], [1, 2, 6, 5], [0, 3, 7, 4]]
+    return [corners[i] for i in index]
+
+
+def draw_boxes(ax, bin_size: Sequence[float], boxes: Sequence[Mapping[str, Any]], alpha=0.85):
+    """Draw cuboids (dicts with name, x, y, z, dx, dy, dz and optionally alpha) inside a
+    wire-frame bin."""
+    for b in boxes:
+        colour = COLOURS.get(str(b["name"]), "#999999")
+        ax.add_collection3d(
+            Poly3DCollection(
+                _faces(b["x"], b["y"], b["z"], b["dx"], b["dy"], b["dz"]),
+                facecolors=colour,
+                edgecolors="k",
+                linewidths=0.3,
+                alpha=b.get("alpha", alpha),
+            )
+        )
+    ax.add_collection3d(
+        Poly3DCollection(
+            _faces(0, 0, 0, *bin_size),
+            facecolors=(0, 0, 0, 0),
+            edgecolors="#333333",
+            linewidths=0.8,
+        )
+    )
+    ax.set_xlim(0, bin_size[0])
+    ax.set_ylim(0, bin_size[1])
+    ax.set_zlim(0, bin_size[2])
+    ax.set_box_aspect(tuple(float(v) for v in bin_size))
+    ax.set_xlabel("x (in)")
+    ax.set_ylabel("y (in)")
+    ax.set_zlabel("z (in)")
+
+
+def _save(fig, path):
+    fig.tight_layout()
+    with atomic_path(path) as tmp:
+        fig.savefig(tmp, format="png")
+    plt.close(fig)
+
+
+def plot_bay_packings(
+    chosen: Sequence[tuple[str, str, Mapping[str, Any]]], path: str | os.PathLike[str], dpi=110
+) -> None:
+    """One 3-D panel per (destination, drone, placement) with its bay and boxes."""
+    n = max(1, len(chosen))
+    cols = min(4, n)
+    rows = math.ceil(n / cols)
+    fig = plt.figure(figsize=(4 * cols, 4 * rows), dpi=dpi)
+    for i, (dest, drone, placement) in enumerate(chosen, start=1):
+        ax = fig.add_subplot(rows, cols, i, projection="3d")
+        draw_boxes(ax, placement["bay_in"], placement["boxes"])
+        names = ", ".join(sorted({b["name"] for b in placement["boxes"]}))
+        ax.set_title(f"{dest}: drone {drone}, bay {placement['bay']}\n{names}", fontsize=9)
+    _save(fig, path)
+
+
+def plot_containers(
+    packings: Sequence[tuple[str, Sequence[int], Sequence[Mapping[str, Any]]]],
+    path: str | os.PathLike[str],
+    dpi=110,
+) -> None:
+    """One 3-D panel per container: (title, container size, blocks as box dicts)."""
+    n = max(1, len(packings))
+    fig = plt.figure(figsize=(10, 3.8 * n + 0.6), dpi=dpi)
+    for i, (title, size, blocks) in enumerate(packings, start=1):
+        ax = fig.add_subplot(n, 1, i, projection="3d")
+        draw_boxes(ax, size, blocks, alpha=0.9)
+        ax.view_init(elev=24, azim=-62)
+        ax.set_yticks([0, size[1]])
+        ax.set_zticks([0, size[2]])
+        ax.set_title(title, fontsize=9)
+    shown = sorted({str(b["name"]) for _, _, blocks in packings for b in blocks})
+    handles = [plt.Rectangle((0, 0), 1, 1, color=COLOURS.get(n, "#999999")) for n in shown]
+    fig.legend(handles, shown, loc="lower center", ncol=len(shown), fontsize=8)
+    _save(fig, path)
+
+
+def plot_bases(
+    field: Field,
+    bases: pd.DataFrame,
+    destinations: pd.DataFrame,
+    assignment: pd.DataFrame,
+    road_points: pd.DataFrame,
+    path: str | os.PathLike[str],
+    title: str = "Bases",
+    dpi: int = 130,
+) -> None:
+    """Map of bases, their destinations, reach circles (round-trip solid, paper dashed) and
+    the sampled road points. Coordinates in km of the grid CRS."""
+    grid = field.grid
+    xmin, ymin, xmax, ymax = grid.bounds
+    aspect = grid.width / grid.height
+    width_in = 14.0 if aspect >= 1 else 9.0
+    fig, ax = plt.subplots(figsize=(width_in, width_in / aspect * 0.85 + 1.0), dpi=dpi)
+    ax.imshow(
+        np.where(field.land == 1, 1.0, np.nan),
+        extent=(xmin / 1e3, xmax / 1e3, ymin / 1e3, ymax / 1e3),
+        cmap="Greys",
+        vmin=0,
+        vmax=4,
+        interpolation="nearest",
+    )
+    ax.set_facecolor("#dbe9f4")
+    ax.scatter(
+        road_points["x"] / 1e3,
+        road_points["y"] / 1e3,
+        s=1.5,
+        c="#b08968",
+        label="road points",
+        rasterized=True,
+    )
+    palette = plt.get_cmap("tab10")
+    where = destinations.set_index("id")
+    for i, b in bases.iterrows():
+        colour = palette(i % 10)
+        mine = assignment[assignment["base"] == b["base"]]
+        for _, a in mine.iterrows():
+            d = where.loc[a["destination"]]
+            ax.plot(
+                [b["x"] / 1e3, d["x"] / 1e3], [b["y"] / 1e3, d["y"] / 1e3], color=colour, lw=0.8
+            )
+            for model, style in (("round_trip", "-"), ("paper", "--")):
+                radius = a["distance_km"] + a[f"margin_{model}_km"]
+                if np.isfinite(radius):
+                    ax.add_patch(
+                        Circle(
+                            (d["x"] / 1e3, d["y"] / 1e3),
+                            radius,
+                            fill=False,
+                            ls=style,
+                            lw=0.7,
+                            color=colour,
+                            alpha=0.7,
+                        )
+                    )
+        ax.scatter(
+            [b["x"] / 1e3], [b["y"] / 1e3], marker="s", s=90, color=colour, edgecolors="k", zorder=6
+        )
+        ax.annotate(
+            f"base {b['base']}",
+            (b["x"] / 1e3, b["y"] / 1e3),
+            xytext=(6, -12),
+            textcoords="offset points",
+            fontsize=9,
+            weight="bold",
+        )
+    ax.scatter(
+        destinations["x"] / 1e3,
+        destinations["y"] / 1e3,
+        marker="*",
+        s=150,
+        c="#1d4ed8",
+        edgecolors="white",
+        zorder=7,
+        label="destinations",
+    )
+    for _, d in destinations.iterrows():
+        ax.annotate(
+            d["id"],
+            (d["x"] / 1e3, d["y"] / 1e3),
+            xytext=(5, 5),
+            textcoords="offset points",
+            fontsize=8,
+            color="#0b1f66",
+        )
+    ax.set_xlim(xmin / 1e3, xmax / 1e3)
+    ax.set_ylim(ymin / 1e3, ymax / 1e3)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x (km, grid CRS)")
+    ax.set_ylabel("y (km, grid CRS)")
+    ax.set_title(
+        f"{title}: reach of each destination's best plan around it "
+        "(solid: round trip, dashed: paper model)",
+        fontsize=10,
+    )
+    ax.legend(loc="lower right", fontsize=8)
+    _save(fig, path)

@@ -1,0 +1,13 @@
+"""D(l), MFD and reach radii for every (destination, drone) pair (MODEL.md section 3)."""
+
+from dronego.destinations import read_destinations
+from dronego.files import atomic_path
+from dronego.fleet import compute_ranges, read_fleet
+from dronego.logs import setup_logging
+
+setup_logging(snakemake.log[0])
+inputs = snakemake.input
+fleet = read_fleet(inputs.drones, inputs.bays, inputs.packages, inputs.container)
+ranges = compute_ranges(read_destinations(inputs.destinations), fleet, snakemake.params.mdc_factor)
+with atomic_path(snakemake.output.ranges) as tmp:
+    ranges.round(4).to_csv(tmp, index=False)
