@@ -3,14 +3,21 @@
 from __future__ import annotations
 
 import hashlib
+import math
 from pathlib import Path
 
+import geopandas as gpd
 import numpy as np
 import pytest
 import rasterio
 from rasterio.transform import from_origin
 
 ROOT = Path(__file__).resolve().parents[1]
+ALBERS = (
+    "+proj=aea +lat_0=15 +lon_0=-66.5 +lat_1=8 +lat_2=18 +x_0=0 +y_0=0 +datum=NAD83 "
+    "+units=m +no_defs"
+)
+WEIGHTS = {"motorway": 2.0, "trunk": math.sqrt(3), "primary": math.sqrt(2), "secondary": 1.0}
 MIRROR = (ROOT / ".." / "shared" / "data" / "puerto-rico").resolve()
 
 
@@ -68,3 +75,44 @@ def make_mirror(folder: Path, files: dict[str, tuple[str, bytes]]) -> Path:
         lines.append(f"{rel},{role},{len(content)},{digest},test {role},unit test,public domain,")
     (folder / "MANIFEST.csv").write_text("\n".join(lines) + "\n")
     return folder
+
+
+@pytest.fixture(scope="session")
+def pr_field(mirror):
+    """The field of the whole main island from the mirror (100 m cells) and its diagnostics."""
+    from dronego.field import build_field
+
+    return build_field(
+        bbox=[-67.40, 17.85, -65.50, 18.60],
+        crs=ALBERS,
+        cell_size_m=100,
+        margin_m=2000,
+        tiles=sorted((mirror / "elevation/srtm1").glob("*.hgt.zip")),
+        roads=gpd.read_file(mirror / "roads/osm/pr_osm_highways_2024.gpkg"),
+        weights=WEIGHTS,
+        road_buffer_m=50,
+        land=gpd.read_file(mirror / "land/pr_osm_island.gpkg"),
+        contours=gpd.read_file(mirror / "elevation/contours/contprl010a_contours.gpkg"),
+    )
+
+
+@pytest.fixture(scope="session")
+def fleet(root):
+    """The fleet tables of the default config."""
+    from dronego.fleet import read_fleet
+
+    folder = root / "config" / "fleet"
+    return read_fleet(
+        folder / "drones.csv",
+        folder / "bays.csv",
+        folder / "packages.csv",
+        folder / "container.csv",
+    )
+
+
+@pytest.fixture(scope="session")
+def destinations(root):
+    """The five destinations of the default config."""
+    from dronego.destinations import read_destinations
+
+    return read_destinations(root / "config" / "destinations.csv")

@@ -9,10 +9,8 @@ from dronego.destinations import locate_destinations, read_destinations
 from dronego.errors import InputDataError
 from dronego.grid import grid_for_bounds
 
-ALBERS = (
-    "+proj=aea +lat_0=15 +lon_0=-66.5 +lat_1=8 +lat_2=18 +x_0=0 +y_0=0 +datum=NAD83 "
-    "+units=m +no_defs"
-)
+from conftest import ALBERS
+
 HEADER = "id,name,lat,lon,MED1,MED2,MED3\n"
 
 

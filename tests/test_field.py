@@ -34,14 +34,7 @@ from dronego.field import (
 )
 from dronego.grid import Grid, grid_for_bounds
 
-from conftest import write_tile
-
-ALBERS = (
-    "+proj=aea +lat_0=15 +lon_0=-66.5 +lat_1=8 +lat_2=18 +x_0=0 +y_0=0 +datum=NAD83 "
-    "+units=m +no_defs"
-)
-WEIGHTS = {"motorway": 2.0, "trunk": math.sqrt(3), "primary": math.sqrt(2), "secondary": 1.0}
-
+from conftest import ALBERS, WEIGHTS, write_tile
 
 # ---------------------------------------------------------------------------- grid
 
@@ -324,25 +317,8 @@ def test_field_geotiff_round_trip_with_band_names(tmp_path):
 # ---------------------------------------------------------------------------- real data
 
 
-@pytest.fixture(scope="module")
-def puerto_rico(mirror):
-    """The field of the whole main island from the mirror (100 m cells)."""
-    return build_field(
-        bbox=[-67.40, 17.85, -65.50, 18.60],
-        crs=ALBERS,
-        cell_size_m=100,
-        margin_m=2000,
-        tiles=sorted((mirror / "elevation/srtm1").glob("*.hgt.zip")),
-        roads=gpd.read_file(mirror / "roads/osm/pr_osm_highways_2024.gpkg"),
-        weights=WEIGHTS,
-        road_buffer_m=50,
-        land=gpd.read_file(mirror / "land/pr_osm_island.gpkg"),
-        contours=gpd.read_file(mirror / "elevation/contours/contprl010a_contours.gpkg"),
-    )
-
-
-def test_puerto_rico_field_matches_the_model(puerto_rico):
-    field, diagnostics = puerto_rico
+def test_puerto_rico_field_matches_the_model(pr_field):
+    field, diagnostics = pr_field
     summary = field_summary(field, WEIGHTS, diagnostics)
     assert summary["shape"] == {"rows": 693, "columns": 1820}  # MODEL.md: about 693 x 1820
     assert 850_000 < summary["land_cells"] < 890_000  # about 870 000

@@ -7,7 +7,10 @@ import subprocess
 import sys
 from pathlib import Path
 
+import geopandas as gpd
 import numpy as np
+import pandas as pd
+import pyogrio
 import pytest
 import rasterio
 import yaml
@@ -15,6 +18,7 @@ from matplotlib.image import imread
 
 from conftest import ROOT, write_tile
 from test_osm import FIXTURE, STATUS
+from validators import check_placements
 
 pytestmark = pytest.mark.e2e
 SNAKEMAKE = Path(sys.executable).parent / "snakemake"
@@ -97,7 +101,10 @@ def test_destination_at_sea_fails_and_leaves_no_output(tmp_path, mirror):
     dests.write_text(
         "id,name,lat,lon,MED1,MED2,MED3\nHPS,h,18.44,-66.07,1,1,0\nBOAT,at sea,18.49,-66.10,1,0,0\n"
     )
-    result = run_workflow(tmp_path, write_yaml(tmp_path / "c.yaml", {"destinations": str(dests)}))
+    result = run_workflow(
+        tmp_path,
+        write_yaml(tmp_path / "c.yaml", {"destinations": str(dests), "bases": {"k_max": 2}}),
+    )
     assert result.returncode != 0
     assert "destination BOAT (18.49, -66.1) lies on a sea cell" in result.stderr
     assert not (tmp_path / "results" / "field").exists() or not any(
@@ -170,3 +177,105 @@ def test_download_mode_against_local_servers(tmp_path, httpserver, mirror):
     elevation = next(p for p in summary["provenance"] if p["role"] == "elevation_tile")
     assert len(elevation["files"]) == 2
     assert not (work / "resources/data/contours").exists()
+
+
+def test_fleet_outputs(test_run):
+    plans = pd.read_csv(test_run / "results/fleet/drone_plans.csv")
+    assert set(plans["destination"]) == {"HPS", "PRCH", "T1"}
+    assert {
+        "destination",
+        "drone",
+        "bay",
+        "MED1",
+        "MED2",
+        "MED3",
+        "weight_lb",
+        "D_km",
+        "feasible",
+        "reason",
+    } <= set(plans.columns)
+    placements = json.loads((test_run / "results/fleet/bay_placements.json").read_text())
+    for by_drone in placements.values():
+        for placement in by_drone.values():
+            check_placements(
+                placement["bay_in"],
+                [
+                    (b["name"], b["x"], b["y"], b["z"], b["dx"], b["dy"], b["dz"])
+                    for b in placement["boxes"]
+                ],
+            )
+    fleet = pd.read_csv(test_run / "results/fleet/fleet.csv")
+    assert "reconnaissance" in " ".join(fleet["role"]) and "delivery" in " ".join(fleet["role"])
+    assert (fleet.loc[fleet["role"] == "tethered", "count"] == 2).all()
+    for name in ("bay_packings.png", "delivery_packings.png"):
+        assert imread(test_run / "results/fleet" / name)[..., :3].std() > 0.02
+
+
+def test_bases_outputs(test_run):
+    layers = dict(pyogrio.list_layers(test_run / "results/bases/bases.gpkg"))
+    assert layers == {"bases": "Point", "destinations": "Point"}
+    bases = gpd.read_file(test_run / "results/bases/bases.gpkg", layer="bases")
+    assert bases.crs.to_epsg() == 4326 and len(bases) == bases["k"].iloc[0]
+    table = pd.read_csv(test_run / "results/bases/bases.csv")
+    assert {
+        "base",
+        "lat",
+        "lon",
+        "x",
+        "y",
+        "k",
+        "destinations",
+        "margins_round_trip_km",
+        "margins_paper_km",
+    } <= set(table.columns)
+    assignment = pd.read_csv(test_run / "results/bases/base_destinations.csv")
+    assert (assignment["status"] == "reachable").all()
+    by_k = pd.read_csv(test_run / "results/bases/bases_by_k.csv")
+    assert by_k["chosen"].sum() == 1
+
+
+def test_container_outputs(test_run):
+    summary = pd.read_csv(test_run / "results/containers/containers.csv")
+    items = pd.read_csv(test_run / "results/containers/items.csv")
+    assert (summary["fill_ratio"] >= 0.85).all()
+    assert (summary["supporting_days"] <= summary["supporting_days_volume_bound"]).all()
+    for base, group in items.groupby("base"):
+        check_placements(
+            (231, 92, 94), group[["name", "x", "y", "z", "dx", "dy", "dz"]].itertuples(index=False)
+        )
+        row = summary.set_index("base").loc[base]
+        for name in ("MED1", "MED2", "MED3"):
+            assert (group["name"] == name).sum() == row[name]
+    assert set(items["rotation"]) <= {"LWH", "LHW", "WLH", "WHL", "HLW", "HWL"}
+
+
+def test_k_max_above_destinations_stops_the_run(tmp_path):
+    config = write_yaml(tmp_path / "c.yaml", {"bases": {"k_max": 4}})
+    result = run_workflow(tmp_path, config)
+    assert result.returncode != 0
+    assert "config key bases.k_max: 4 bases for 3 destination(s)" in result.stderr
+    assert not (tmp_path / "results").exists()
+
+
+def test_unservable_destination_is_reported_and_the_run_finishes(tmp_path, mirror):
+    dests = tmp_path / "dest.csv"
+    dests.write_text(
+        (ROOT / "config/test/destinations.csv")
+        .read_text()
+        .replace(
+            'T1,"Test point (Guaynabo), not a real destination",18.36,-66.11,1,0,1',
+            'T1,"Test point (Guaynabo), not a real destination",18.36,-66.11,1,0,9',
+        )
+    )
+    config = write_yaml(
+        tmp_path / "c.yaml", {"destinations": str(dests), "bases": {"max_reweights": 1}}
+    )
+    result = run_workflow(tmp_path, config)
+    assert result.returncode == 0, result.stderr[-3000:]
+    plans = pd.read_csv(tmp_path / "results/fleet/drone_plans.csv")
+    assert not plans.loc[plans["destination"] == "T1", "feasible"].any()
+    assignment = pd.read_csv(tmp_path / "results/bases/base_destinations.csv").set_index(
+        "destination"
+    )
+    assert assignment.loc["T1", "status"] == "no drone can carry its daily demand"
+    assert (tmp_path / "results/containers/containers.csv").is_file()

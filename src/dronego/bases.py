@@ -200,6 +200,13 @@ def place_bases(
                 row[f"reachable_{model}"] = bool(margin >= 0) if len(options) else False
                 reached_by = options["drone"][radii >= r].tolist()
                 row[f"drones_{model}"] = ";".join(reached_by)
+            margin = row[f"margin_{range_model}_km"]
+            if not len(options):
+                row["status"] = "no drone can carry its daily demand"
+            elif margin < 0:
+                row["status"] = f"out of reach by {-margin:.2f} km ({range_model})"
+            else:
+                row["status"] = "reachable"
             assign_rows.append(row)
             if not row[f"reachable_{range_model}"]:
                 unreachable.append(d["id"])

@@ -382,4 +382,5 @@ def medicine_transfers(
                         "feasible": bool(fits and reach >= pair["distance_km"]),
                     }
                 )
-    return pd.DataFrame(rows)
+    columns = ["from_base", "to_base", "distance_km", "drone", "package", "range_km", "feasible"]
+    return pd.DataFrame(rows, columns=columns)
