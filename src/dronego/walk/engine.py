@@ -1,0 +1,242 @@
+"""Python interface of the walk engine: settings, validation and result tables."""
+
+from __future__ import annotations
+
+import math
+import os
+from collections.abc import Mapping
+from dataclasses import dataclass
+from typing import Any
+
+import numba
+import numpy as np
+import pandas as pd
+
+from dronego.errors import ConfigError, InputDataError
+from dronego.field import Field
+from dronego.walk import kernel
+
+NEIGHBOUR_RULES = (4, 8, 12)
+GAMMA_DISTANCES = ("travelled", "radial")
+
+
+def lognormal_moments(mean: float, variance: float) -> tuple[float, float]:
+    """mu and sigma of the normal whose exponential has the given mean and variance."""
+    sigma2 = math.log1p(variance / mean**2)
+    return math.log(mean) - sigma2 / 2, math.sqrt(sigma2)
+
+
+@dataclass(frozen=True)
+class WalkSettings:
+    """One experiment's walk settings.
+
+    ``model``: ``preliminary`` (fixed alpha, beta) or ``modified`` (lognormal per
+    walker; ``alpha``/``beta`` are then (mean, variance) of the variable).
+    ``K``: neighbour rule 4, 8 or 12; ``decay``: lambda, the factor applied to a
+    walker's importance of a cell it moves into; ``mfd_m``: max flight distance (m);
+    ``gamma_distance``: ``travelled`` (s) or ``radial`` (straight distance to home);
+    ``max_proposals``: proposals before a walker is ``stalled``.
+    """
+
+    model: str
+    alpha: float | tuple[float, float]
+    beta: float | tuple[float, float]
+    K: int
+    decay: float
+    mfd_m: float
+    gamma_distance: str = "travelled"
+    max_proposals: int = 100_000
+
+    @classmethod
+    def from_config(
+        cls, experiment: Mapping[str, Any], walks: Mapping[str, Any], mfd_m: float, name: str = ""
+    ) -> WalkSettings:
+        """Settings of ``walks.experiments.<name>`` with the shared ``walks`` keys."""
+
+        def moment(key):
+            value = experiment[key]
+            if experiment["model"] == "modified":
+                if not isinstance(value, Mapping):
+                    raise ConfigError(
+                        f"config key walks.experiments.{name}.{key}: the modified "
+                        "model needs {mean, variance}"
+                    )
+                return (float(value["mean"]), float(value["variance"]))
+            if isinstance(value, Mapping):
+                raise ConfigError(
+                    f"config key walks.experiments.{name}.{key}: the preliminary "
+                    "model needs a number"
+                )
+            return float(value)
+
+        settings = cls(
+            model=experiment["model"],
+            alpha=moment("alpha"),
+            beta=moment("beta"),
+            K=int(experiment["K"]),
+            decay=float(experiment["decay"]),
+            mfd_m=mfd_m,
+            gamma_distance=walks["gamma_distance"],
+            max_proposals=int(walks["max_proposals"]),
+        )
+        settings.validate(prefix=f"walks.experiments.{name}")
+        return settings
+
+    def validate(self, prefix: str = "walks") -> None:
+        """Raise :class:`ConfigError` naming the key of a bad setting."""
+        if self.K not in NEIGHBOUR_RULES:
+            raise ConfigError(f"config key {prefix}.K: {self.K} is not one of {NEIGHBOUR_RULES}")
+        if not self.mfd_m > 0:
+            raise ConfigError(
+                f"config key walks.mfd_km: the max flight distance must be > 0, "
+                f"got {self.mfd_m / 1000:g} km"
+            )
+        if not 0 < self.decay <= 1:
+            raise ConfigError(f"config key {prefix}.decay: {self.decay} is not in (0, 1]")
+        if self.gamma_distance not in GAMMA_DISTANCES:
+            raise ConfigError(
+                f"config key walks.gamma_distance: {self.gamma_distance!r} is not "
+                f"one of {GAMMA_DISTANCES}"
+            )
+        if self.max_proposals < 1:
+            raise ConfigError("config key walks.max_proposals: must be at least 1")
+        if self.model == "modified":
+            for key, (mean, variance) in (("alpha", self.alpha), ("beta", self.beta)):
+                if not mean > 0:
+                    raise ConfigError(f"config key {prefix}.{key}.mean: {mean} is not > 0")
+                if not variance >= 0:
+                    raise ConfigError(f"config key {prefix}.{key}.variance: {variance} is negative")
+        elif self.model != "preliminary":
+            raise ConfigError(
+                f"config key {prefix}.model: {self.model!r} is not 'preliminary' or 'modified'"
+            )
+
+    def parameter_laws(self) -> tuple[bool, float, float, float, float]:
+        """(lognormal, alpha loc, alpha scale, beta loc, beta scale) for the kernel."""
+        if self.model == "modified":
+            a_mu, a_sigma = lognormal_moments(*self.alpha)
+            b_mu, b_sigma = lognormal_moments(*self.beta)
+            return True, a_mu, a_sigma, b_mu, b_sigma
+        return False, float(self.alpha), 0.0, float(self.beta), 0.0
+
+
+@dataclass
+class WalkResult:
+    """Per-walker table and routes (flat cell indices, CSR: ``offsets`` into ``cells``)."""
+
+    table: pd.DataFrame
+    offsets: np.ndarray
+    cells: np.ndarray
+
+    def route(self, i: int) -> np.ndarray:
+        """Flat cell indices (row * width + col) of walker row ``i``, origin first."""
+        return self.cells[self.offsets[i] : self.offsets[i + 1]]
+
+
+def check_origin(field: Field, row: int, col: int, name: str = "base") -> int:
+    """Flat index of a walk origin; a cell outside the grid or at sea is an error naming it."""
+    if not (0 <= row < field.grid.height and 0 <= col < field.grid.width):
+        raise InputDataError(f"{name} at row {row}, column {col} lies outside the field grid")
+    if field.land[row, col] != 1:
+        raise InputDataError(f"{name} at row {row}, column {col} lies on a sea cell")
+    return int(row) * field.grid.width + int(col)
+
+
+def importance_classes(field: Field) -> tuple[np.ndarray, np.ndarray]:
+    """The distinct importance values of the land cells (float64) and each cell's index into
+    them (uint8; 0 on sea). The kernel stores importance as such classes."""
+    importance = field.importance.astype(np.float64)
+    values = np.unique(importance[field.land == 1]) if (field.land == 1).any() else np.zeros(1)
+    if len(values) > 254:
+        raise InputDataError(
+            f"the field has {len(values)} distinct importance values; the walk engine supports "
+            "at most 254 (importance is a weight per road class)"
+        )
+    index = np.searchsorted(values, importance).clip(0, len(values) - 1).astype(np.uint8)
+    return values, np.ascontiguousarray(np.where(field.land == 1, index, 0).astype(np.uint8))
+
+
+def simulate(
+    field: Field,
+    origin: tuple[int, int],
+    settings: WalkSettings,
+    walkers: np.ndarray,
+    seed: int,
+    threads: int | None = None,
+    origin_name: str = "base",
+) -> WalkResult:
+    """Run the walkers with global indices ``walkers`` from ``origin`` (row, col).
+
+    Results depend only on (seed, walker index), not on how walkers are grouped or on
+    ``threads`` (default: numba's default thread count).
+    """
+    settings.validate()
+    check_origin(field, *origin, name=origin_name)
+    walkers = np.ascontiguousarray(walkers, dtype=np.int64)
+    lognormal, a_loc, a_scale, b_loc, b_scale = settings.parameter_laws()
+    alphas, betas = kernel.draw_parameters(walkers, seed, lognormal, a_loc, a_scale, b_loc, b_scale)
+    max_length = math.ceil(settings.mfd_m / field.grid.cell_size) + 2
+    previous = numba.get_num_threads()
+    if threads is not None:
+        numba.set_num_threads(threads)
+    try:
+        n_chunks = max(1, min(len(walkers), numba.get_num_threads()))
+        class_values, road_class = importance_classes(field)
+        out = kernel.run_walkers(
+            np.ascontiguousarray(field.land, dtype=np.uint8),
+            road_class,
+            class_values,
+            np.ascontiguousarray(field.elevation, dtype=np.float32),
+            float(field.grid.cell_size),
+            int(origin[0]),
+            int(origin[1]),
+            settings.K,
+            walkers,
+            int(seed),
+            alphas,
+            betas,
+            float(settings.mfd_m),
+            float(settings.decay),
+            settings.gamma_distance == "radial",
+            int(settings.max_proposals),
+            max_length,
+            n_chunks,
+        )
+    finally:
+        numba.set_num_threads(previous)
+    outcome, moves, proposals, distance, coverage, length, routes = out
+    offsets = np.zeros(len(walkers) + 1, dtype=np.int64)
+    np.cumsum(length, out=offsets[1:])
+    mask = np.arange(max_length)[None, :] < length[:, None]
+    cells = routes[mask]
+    table = pd.DataFrame(
+        {
+            "walker": walkers,
+            "alpha": alphas,
+            "beta": betas,
+            "outcome": pd.Categorical.from_codes(outcome, categories=list(kernel.OUTCOMES)),
+            "moves": moves,
+            "proposals": proposals,
+            "distance_m": distance,
+            "coverage": coverage,
+        }
+    )
+    return WalkResult(table, offsets, cells)
+
+
+def write_walks(result: WalkResult, path: str | os.PathLike[str], **columns: Any) -> None:
+    """Write a shard as Parquet: the per-walker table plus ``route`` (list of flat cell
+    indices), with constant ``columns`` (e.g. base, experiment) added, atomically."""
+    import pyarrow as pa
+    import pyarrow.parquet as pq
+
+    from dronego.files import atomic_path
+
+    table = result.table.assign(**columns)
+    arrow = pa.Table.from_pandas(table, preserve_index=False)
+    routes = pa.ListArray.from_arrays(
+        pa.array(result.offsets.astype(np.int32)), pa.array(result.cells.astype(np.int32))
+    )
+    arrow = arrow.append_column("route", routes)
+    with atomic_path(path) as tmp:
+        pq.write_table(arrow, tmp, compression="zstd")

@@ -1,0 +1,425 @@
+"""Numba kernel of the biased random walk (MODEL.md section 6), in the direct-sampling form.
+
+At a state (cell c, travelled distance s), let f_j be the clipped acceptance of each
+feasible candidate j and F their sum over n candidates. A uniform proposal followed
+by acceptance with probability f_j accepts with probability F / n per proposal, so
+the number of rejections before the accepted move follows a geometric law with
+success probability F / n, and the accepted move is j with probability f_j / F.
+Rejections leave the state unchanged, so sampling both directly gives the same
+distribution of routes as proposing one by one.
+
+Each walker draws from its own xoshiro256** stream seeded by splitmix64 from
+(seed, walker index), so a walker's route depends on nothing else: not the shard,
+the thread or the order in which walkers run.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit, prange
+
+HOME, EXHAUSTED, TRAPPED, STALLED = 0, 1, 2, 3
+OUTCOMES = ("home", "exhausted", "trapped", "stalled")
+
+#: Neighbour offsets (row, col): K4 = edges, K8 = + diagonals, K12 = + two cells along the axes.
+OFFSETS = np.array(
+    [
+        (-1, 0),
+        (1, 0),
+        (0, -1),
+        (0, 1),
+        (-1, -1),
+        (-1, 1),
+        (1, -1),
+        (1, 1),
+        (-2, 0),
+        (2, 0),
+        (0, -2),
+        (0, 2),
+    ],
+    dtype=np.int64,
+)
+
+_GOLDEN = np.uint64(0x9E3779B97F4A7C15)
+_M1 = np.uint64(0xBF58476D1CE4E5B9)
+_M2 = np.uint64(0x94D049BB133111EB)
+_TWO53 = 1.0 / 9007199254740992.0
+
+
+@njit(cache=True, inline="always")
+def _splitmix64(x):
+    z = x + _GOLDEN
+    z = (z ^ (z >> np.uint64(30))) * _M1
+    z = (z ^ (z >> np.uint64(27))) * _M2
+    return z ^ (z >> np.uint64(31)), x + _GOLDEN
+
+
+@njit(cache=True, inline="always")
+def _rotl(x, k):
+    return (x << np.uint64(k)) | (x >> np.uint64(64 - k))
+
+
+@njit(cache=True)
+def seed_state(seed, walker, state):
+    """Fill ``state`` (4 x uint64) with the xoshiro256** state of (seed, walker)."""
+    x = np.uint64(seed) * np.uint64(0x2545F4914F6CDD1D) ^ np.uint64(walker)
+    for i in range(4):
+        value, x = _splitmix64(x)
+        state[i] = value
+    if state[0] == 0 and state[1] == 0 and state[2] == 0 and state[3] == 0:
+        state[0] = np.uint64(1)
+
+
+@njit(cache=True, inline="always")
+def next_uniform(state):
+    """Next double in [0, 1) of a xoshiro256** stream."""
+    result = _rotl(state[1] * np.uint64(5), 7) * np.uint64(9)
+    t = state[1] << np.uint64(17)
+    state[2] ^= state[0]
+    state[3] ^= state[1]
+    state[1] ^= state[2]
+    state[0] ^= state[3]
+    state[2] ^= t
+    state[3] = _rotl(state[3], 45)
+    return float(result >> np.uint64(11)) * _TWO53
+
+
+@njit(cache=True, inline="always")
+def next_normal(state):
+    """Standard normal draw (Box-Muller, one of the pair)."""
+    u1 = 1.0 - next_uniform(state)  # (0, 1]
+    u2 = next_uniform(state)
+    return np.sqrt(-2.0 * np.log(u1)) * np.cos(2.0 * np.pi * u2)
+
+
+@njit(cache=True)
+def walker_parameters(seed, walker, lognormal, a_loc, a_scale, b_loc, b_scale):
+    """(alpha, beta) of one walker: fixed (``a_loc``, ``b_loc``) or lognormal with the
+    underlying normal's mu = loc and sigma = scale, from the walker's stream."""
+    state = np.empty(4, dtype=np.uint64)
+    seed_state(seed, walker, state)
+    z_alpha = next_normal(state)
+    z_beta = next_normal(state)
+    if lognormal:
+        return np.exp(a_loc + a_scale * z_alpha), np.exp(b_loc + b_scale * z_beta)
+    return a_loc, b_loc
+
+
+#: Cells of zero land padded around the grid, so that no neighbour lookup needs a bounds test.
+PAD = 2
+#: Bits of a walker's per-cell mark: visit count (saturating) and "counted in coverage".
+COUNT = np.uint8(127)
+SEEN = np.uint8(128)
+
+
+@njit(cache=True, fastmath=True)
+def _walk(
+    w,
+    walker,
+    seed,
+    cell_class,
+    class_values,
+    road_table,
+    home_table,
+    radius,
+    elevation,
+    origin,
+    step_offsets,
+    mid_offsets,
+    home_offsets,
+    d_row,
+    d_col,
+    horizontal,
+    n_offsets,
+    cell,
+    alpha,
+    beta,
+    mfd,
+    radial,
+    max_proposals,
+    route,
+    marks,
+    out_outcome,
+    out_moves,
+    out_proposals,
+    out_distance,
+    out_coverage,
+    out_length,
+):
+    """One walker on the padded, flattened field (see :func:`run_walkers`).
+
+    ``cell_class`` is 0 for infeasible cells and 1 + the index of the cell's importance in
+    ``class_values`` otherwise. ``marks`` holds, per cell, this walker's visit count (low
+    7 bits, saturating at 127) and whether the cell counts in its coverage (bit 7); it is
+    all zero on entry and is left so.
+    """
+    state = np.empty(4, dtype=np.uint64)
+    seed_state(seed, walker, state)
+    next_normal(state)  # the two draws that set alpha and beta (walker_parameters)
+    next_normal(state)
+    f = np.empty(12)
+    p_road = np.empty(12)
+    p_home = np.empty(12)
+    side = 2 * radius + 1
+    q = origin
+    dr_home = 0  # row and column offsets from home
+    dc_home = 0
+    h = radius * side + radius  # index of the current cell in home_table
+    s = 0.0
+    moves = 0
+    proposals = 0
+    route[0] = q
+    length = 1
+    marks[q] = SEEN
+    coverage = class_values[cell_class[q] - 1]
+    outcome = STALLED
+    while True:
+        n = 0
+        road_sum = 0.0
+        home_sum = 0.0
+        # Every offset is evaluated, infeasible ones with weight 0 (branch-free). Softmax terms
+        # come from tables: road_table[class, visits] = exp(importance * decay^visits), 0 for
+        # infeasible cells, and home_table = exp(-distance to home in cells). Softmax is
+        # invariant to a common factor and both tables stay far from overflow and underflow
+        # (walkers never get more than ``radius`` cells from home), so no shift is needed.
+        for k in range(n_offsets):
+            qq = q + step_offsets[k]
+            kind = cell_class[qq]
+            ok = 1.0 if kind != 0 else 0.0
+            p_road[k] = road_table[kind, marks[qq] & COUNT]
+            p_home[k] = home_table[h + home_offsets[k]] * ok
+            road_sum += p_road[k]
+            home_sum += p_home[k]
+            n += kind != 0
+        if n == 0:
+            outcome = TRAPPED
+            break
+        if radial:
+            ratio = np.sqrt(float(dr_home * dr_home + dc_home * dc_home)) * cell / mfd
+        else:
+            ratio = s / mfd
+        x = ratio - beta
+        gamma = alpha * x * x * x
+        total = 0.0
+        inv_road = 1.0 / road_sum
+        g_home = gamma / home_sum
+        for j in range(n_offsets):
+            value = p_road[j] * inv_road + g_home * p_home[j]
+            value = min(1.0, max(0.0, value))
+            if p_road[j] == 0.0:
+                value = 0.0
+            f[j] = value
+            total += value
+        if total <= 0.0:
+            proposals = max_proposals
+            outcome = STALLED
+            break
+        p = total / n
+        failures = 0
+        if p < 1.0:
+            u = 1.0 - next_uniform(state)  # (0, 1]
+            failures = int(np.log(u) / np.log1p(-p))
+        if proposals + failures + 1 > max_proposals:
+            proposals = max_proposals
+            outcome = STALLED
+            break
+        proposals += failures + 1
+        target = next_uniform(state) * total
+        chosen = -1
+        acc = 0.0
+        for j in range(n_offsets):
+            acc += f[j]
+            if target < acc:
+                chosen = j
+                break
+        if chosen < 0:  # rounding: the last candidate with f > 0
+            for j in range(n_offsets):
+                if f[j] > 0.0:
+                    chosen = j
+        k = chosen
+        nq = q + step_offsets[k]
+        z0 = elevation[q]
+        if k >= 8:  # two cells along an axis: over the middle cell at constant height
+            mq = q + mid_offsets[k]
+            zm = elevation[mq]
+            z1 = elevation[nq]
+            step = np.sqrt(cell * cell + (zm - z0) * (zm - z0)) + np.sqrt(
+                cell * cell + (z1 - zm) * (z1 - zm)
+            )
+            if marks[mq] & SEEN == 0:
+                marks[mq] |= SEEN
+                if cell_class[mq] != 0:
+                    coverage += class_values[cell_class[mq] - 1]
+        else:
+            dz = elevation[nq] - z0
+            step = np.sqrt(horizontal[k] * horizontal[k] + dz * dz)
+        q = nq
+        h += home_offsets[k]
+        dr_home += d_row[k]
+        dc_home += d_col[k]
+        s += step
+        moves += 1
+        mark = marks[q]
+        if mark & SEEN == 0:
+            coverage += class_values[cell_class[q] - 1]
+        if mark & COUNT < COUNT:
+            mark += 1
+        marks[q] = mark | SEEN
+        route[length] = q
+        length += 1
+        if q == origin:
+            outcome = HOME
+            break
+        if s >= mfd or length >= route.shape[0]:  # the second never happens before the first
+            outcome = EXHAUSTED
+            break
+    marks[route[0]] = 0
+    for i in range(1, length):
+        marks[route[i]] = 0
+        jump = route[i] - route[i - 1]
+        for k in range(8, n_offsets):  # the cell overflown by a two-cell move
+            if jump == step_offsets[k]:
+                marks[route[i - 1] + mid_offsets[k]] = 0
+    out_outcome[w] = outcome
+    out_moves[w] = moves
+    out_proposals[w] = proposals
+    out_distance[w] = s
+    out_coverage[w] = coverage
+    out_length[w] = length
+
+
+@njit(cache=True, parallel=True)
+def run_walkers(
+    land,
+    road_class,
+    class_values,
+    elevation,
+    cell,
+    origin_row,
+    origin_col,
+    n_offsets,
+    walkers,
+    seed,
+    alphas,
+    betas,
+    mfd,
+    decay,
+    radial,
+    max_proposals,
+    max_length,
+    n_chunks,
+):
+    """Simulate ``walkers`` (global indices) from cell (``origin_row``, ``origin_col``).
+
+    ``land``, ``road_class`` (index of each cell's importance in ``class_values``, at most
+    254 distinct values) and ``elevation`` are 2-D arrays of the field. Returns outcome
+    (int8 codes of :data:`OUTCOMES`), accepted moves, proposals, distance (m),
+    coverage, route lengths and the routes: an (n, max_length) int32 array of flat
+    cell indices (row * width + col), of which the first ``length`` entries count.
+    """
+    height, width = land.shape
+    wp = width + 2 * PAD
+    cells = (height + 2 * PAD) * wp
+    class_p = np.zeros(cells, dtype=np.uint8)
+    elev_p = np.zeros(cells, dtype=np.float32)
+    for r in prange(height):
+        for c in range(width):
+            qq = (r + PAD) * wp + c + PAD
+            if land[r, c] == 1:
+                class_p[qq] = road_class[r, c] + 1
+            elev_p[qq] = elevation[r, c]
+    road_table = np.zeros((class_values.shape[0] + 1, 128))
+    for i in range(class_values.shape[0]):
+        for v in range(128):
+            road_table[i + 1, v] = np.exp(class_values[i] * decay**v)
+    # A walker stops once s >= mfd, and its straight distance from home never exceeds s, so
+    # every candidate lies within mfd / cell + 2 cells of home.
+    radius = int(np.ceil(mfd / cell)) + 3
+    side = 2 * radius + 1
+    home_table = np.empty(side * side)
+    for i in prange(side):
+        for j in range(side):
+            dr = i - radius
+            dc = j - radius
+            home_table[i * side + j] = np.exp(-np.sqrt(float(dr * dr + dc * dc)))
+    step_offsets = np.empty(12, dtype=np.int64)
+    mid_offsets = np.empty(12, dtype=np.int64)
+    home_offsets = np.empty(12, dtype=np.int64)
+    d_row = np.empty(12, dtype=np.int64)
+    d_col = np.empty(12, dtype=np.int64)
+    horizontal = np.empty(12)
+    for k in range(12):
+        d_row[k] = OFFSETS[k, 0]
+        d_col[k] = OFFSETS[k, 1]
+        step_offsets[k] = d_row[k] * wp + d_col[k]
+        mid_offsets[k] = (d_row[k] // 2) * wp + d_col[k] // 2
+        home_offsets[k] = d_row[k] * side + d_col[k]
+        horizontal[k] = cell * np.sqrt(float(d_row[k] * d_row[k] + d_col[k] * d_col[k]))
+    origin = (origin_row + PAD) * wp + origin_col + PAD
+
+    n = walkers.shape[0]
+    out_outcome = np.empty(n, dtype=np.int8)
+    out_moves = np.empty(n, dtype=np.int32)
+    out_proposals = np.empty(n, dtype=np.int64)
+    out_distance = np.empty(n, dtype=np.float64)
+    out_coverage = np.empty(n, dtype=np.float64)
+    out_length = np.empty(n, dtype=np.int32)
+    routes = np.empty((n, max_length), dtype=np.int32)
+    chunk = (n + n_chunks - 1) // n_chunks
+    for b in prange(n_chunks):
+        marks = np.zeros(cells, dtype=np.uint8)
+        start = b * chunk
+        stop = min(n, start + chunk)
+        for w in range(start, stop):
+            _walk(
+                w,
+                walkers[w],
+                seed,
+                class_p,
+                class_values,
+                road_table,
+                home_table,
+                radius,
+                elev_p,
+                origin,
+                step_offsets,
+                mid_offsets,
+                home_offsets,
+                d_row,
+                d_col,
+                horizontal,
+                n_offsets,
+                cell,
+                alphas[w],
+                betas[w],
+                mfd,
+                radial,
+                max_proposals,
+                routes[w],
+                marks,
+                out_outcome,
+                out_moves,
+                out_proposals,
+                out_distance,
+                out_coverage,
+                out_length,
+            )
+    # Padded flat indices back to row * width + col.
+    for i in prange(n):
+        for j in range(out_length[i]):
+            qq = routes[i, j]
+            routes[i, j] = (qq // wp - PAD) * width + (qq % wp - PAD)
+    return out_outcome, out_moves, out_proposals, out_distance, out_coverage, out_length, routes
+
+
+@njit(cache=True, parallel=True)
+def draw_parameters(walkers, seed, lognormal, a_loc, a_scale, b_loc, b_scale):
+    """alpha and beta of every walker (see :func:`walker_parameters`)."""
+    n = walkers.shape[0]
+    alphas = np.empty(n)
+    betas = np.empty(n)
+    for i in prange(n):
+        alphas[i], betas[i] = walker_parameters(
+            seed, walkers[i], lognormal, a_loc, a_scale, b_loc, b_scale
+        )
+    return alphas, betas
