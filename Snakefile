@@ -13,6 +13,7 @@ include: "workflow/rules/data.smk"
 include: "workflow/rules/field.smk"
 include: "workflow/rules/fleet.smk"
 include: "workflow/rules/bases.smk"
+include: "workflow/rules/walks.smk"
 
 
 rule all:
@@ -23,3 +24,5 @@ rule all:
         rules.cluster_bases.output,
         rules.select_fleet.output,
         rules.pack_containers.output,
+        expand(rules.collect_walks.output, experiment=EXPERIMENTS),
+        expand(rules.export_best_routes.output, experiment=EXPERIMENTS),

@@ -98,3 +98,52 @@ bases:
   max_reweights: 8
   # k-means restarts (scikit-learn n_init).
   kmeans_n_init: 10
+
+walks:
+  # Max flight distance of the reconnaissance drone (km); null: that drone's MFD from the drone
+  # table (B: 79 km/h * 40 min / 60 = 52.67 km).
+  mfd_km: null
+  # gamma = alpha * (d / MFD - beta)^3 with d the distance "travelled" (s) or the "radial"
+  # straight distance from the walker to its base.
+  gamma_distance: travelled
+  # A walker that has made this many proposals without getting home or exhausted is "stalled".
+  max_proposals: 100000
+  # Feasible routes exported per base and experiment (highest coverage first).
+  best_routes: 10
+  # Named sets of walk settings. model: preliminary (alpha, beta fixed numbers) or modified
+  # (alpha, beta lognormal per walker, given by the mean and variance of the variable).
+  # K: neighbour rule 4, 8 or 12; decay: lambda, the factor on a walker's importance of a cell
+  # it moves into; walkers_per_base and walkers_per_shard set the batch and its split into jobs.
+  experiments:
+    preliminary:
+      model: preliminary
+      alpha: 0.2
+      beta: 0.3
+      K: 8
+      decay: 0.5
+      walkers_per_base: 10000
+      walkers_per_shard: 5000
+    modified:
+      model: modified
+      alpha: {mean: 0.5, variance: 0.7}
+      beta: {mean: 0.5, variance: 0.05}
+      K: 8
+      decay: 0.5
+      walkers_per_base: 10000
+      walkers_per_shard: 5000
+    k4:
+      model: modified
+      alpha: {mean: 0.5, variance: 0.7}
+      beta: {mean: 0.5, variance: 0.05}
+      K: 4
+      decay: 0.5
+      walkers_per_base: 10000
+      walkers_per_shard: 5000
+    k12:
+      model: modified
+      alpha: {mean: 0.5, variance: 0.7}
+      beta: {mean: 0.5, variance: 0.05}
+      K: 12
+      decay: 0.5
+      walkers_per_base: 10000
+      walkers_per_shard: 5000

@@ -30,9 +30,10 @@ def validate_config(config: Mapping[str, Any], schema_path: str | os.PathLike[st
     schema = yaml.safe_load(Path(schema_path).read_text())
     validator = jsonschema.Draft202012Validator(schema)
     problems = []
-    for error in sorted(
-        validator.iter_errors(config), key=lambda e: list(map(str, e.absolute_path))
-    ):
+    errors = sorted(validator.iter_errors(config), key=lambda e: list(map(str, e.absolute_path)))
+    for error in errors:
+        if error.context:  # oneOf / anyOf: report the alternative that got deepest
+            error = max(error.context, key=lambda e: len(e.absolute_path))
         where = list(error.absolute_path)
         message = error.message
         if error.validator == "additionalProperties":

@@ -17,17 +17,9 @@ from dronego.field import Field
 from dronego.files import atomic_path
 
 
-def plot_field(
-    field: Field,
-    destinations: pd.DataFrame,
-    path: str | os.PathLike[str],
-    title: str = "DroneGo field",
-    dpi: int = 150,
-) -> None:
-    """Quick-look map: hillshaded elevation, roads coloured by importance, destinations.
-
-    ``destinations`` needs columns id, x, y (metres, grid CRS).
-    """
+def field_axes(field: Field, dpi: int, road_alpha: float = 1.0):
+    """A figure with the field drawn: hillshaded elevation on land, sea in light blue, roads
+    coloured by importance. Axes are in km of the grid CRS. Returns (fig, ax, road image)."""
     grid = field.grid
     xmin, ymin, xmax, ymax = grid.bounds
     extent = (xmin / 1000, xmax / 1000, ymin / 1000, ymax / 1000)
@@ -51,7 +43,40 @@ def plot_field(
     ax.imshow(shade, extent=extent, interpolation="nearest")
     roads = np.ma.masked_where(field.importance <= 0, field.importance)
     cmap = ListedColormap(["#ffd23f", "#f78c1f", "#e8341c", "#8e0c3a"])
-    image = ax.imshow(roads, extent=extent, cmap=cmap, vmin=0.9, vmax=2.1, interpolation="nearest")
+    image = ax.imshow(
+        roads,
+        extent=extent,
+        cmap=cmap,
+        vmin=0.9,
+        vmax=2.1,
+        interpolation="nearest",
+        alpha=road_alpha,
+    )
+    ax.set_xlabel("x (km, grid CRS)")
+    ax.set_ylabel("y (km, grid CRS)")
+    return fig, ax, image
+
+
+def save_figure(fig, path: str | os.PathLike[str]) -> None:
+    """Save a figure as PNG atomically and close it."""
+    fig.tight_layout()
+    with atomic_path(path) as tmp:
+        fig.savefig(tmp, format="png")
+    plt.close(fig)
+
+
+def plot_field(
+    field: Field,
+    destinations: pd.DataFrame,
+    path: str | os.PathLike[str],
+    title: str = "DroneGo field",
+    dpi: int = 150,
+) -> None:
+    """Quick-look map: hillshaded elevation, roads coloured by importance, destinations.
+
+    ``destinations`` needs columns id, x, y (metres, grid CRS).
+    """
+    fig, ax, image = field_axes(field, dpi)
     fig.colorbar(image, ax=ax, shrink=0.7, pad=0.01, label="road importance")
     if len(destinations):
         ax.scatter(
@@ -76,10 +101,50 @@ def plot_field(
                 weight="bold",
             )
         ax.legend(loc="lower right", fontsize=8)
-    ax.set_xlabel("x (km, Albers)")
-    ax.set_ylabel("y (km, Albers)")
     ax.set_title(title)
-    fig.tight_layout()
-    with atomic_path(path) as tmp:
-        fig.savefig(tmp, format="png")
-    plt.close(fig)
+    save_figure(fig, path)
+
+
+def plot_routes(
+    field: Field,
+    routes,
+    bases: pd.DataFrame,
+    path: str | os.PathLike[str],
+    title: str = "Best routes",
+    dpi: int = 150,
+) -> None:
+    """Routes (GeoDataFrame of LineStrings with base and rank) over the field, one colour per
+    base, the best route of each base drawn thickest; ``bases`` has base, x, y (m)."""
+    fig, ax, _ = field_axes(field, dpi, road_alpha=0.45)
+    palette = plt.get_cmap("tab10")
+    projected = routes.to_crs(field.grid.crs) if len(routes) else routes
+    for _, r in projected.sort_values("rank", ascending=False).iterrows():
+        xy = np.asarray(r.geometry.coords) / 1000
+        colour = palette((int(r["base"]) - 1) % 10)
+        ax.plot(
+            xy[:, 0],
+            xy[:, 1],
+            color=colour,
+            lw=2.2 if r["rank"] == 1 else 0.8,
+            alpha=1.0 if r["rank"] == 1 else 0.6,
+        )
+    for _, b in bases.iterrows():
+        ax.scatter(
+            [b["x"] / 1000],
+            [b["y"] / 1000],
+            marker="s",
+            s=80,
+            color=palette((int(b["base"]) - 1) % 10),
+            edgecolors="k",
+            zorder=6,
+        )
+        ax.annotate(
+            f"base {b['base']}",
+            (b["x"] / 1000, b["y"] / 1000),
+            xytext=(6, -12),
+            textcoords="offset points",
+            fontsize=9,
+            weight="bold",
+        )
+    ax.set_title(f"{title} (thick: highest coverage per base)")
+    save_figure(fig, path)

@@ -2,7 +2,7 @@
 # to road cells that reach their destinations.
 
 
-rule cluster_bases:
+checkpoint cluster_bases:
     input:
         field=rules.build_field.output.field,
         plans=rules.pack_cargo_bays.output.plans,

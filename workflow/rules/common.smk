@@ -44,3 +44,29 @@ def field_inputs(wildcards):
 def fleet_tables():
     """The four fleet tables of the config, as named inputs."""
     return {name: project_path(config["fleet"][name]) for name in ("drones", "bays", "packages", "container")}
+
+
+EXPERIMENTS = list(config["walks"]["experiments"])
+
+
+def shard_count(experiment):
+    """Shards of one experiment per base: walkers_per_base split into walkers_per_shard."""
+    settings = config["walks"]["experiments"][experiment]
+    return -(-settings["walkers_per_base"] // settings["walkers_per_shard"])
+
+
+def base_ids():
+    """The bases chosen by cluster_bases (a checkpoint: known once it has run)."""
+    import pandas as pd
+
+    table = pd.read_csv(checkpoints.cluster_bases.get().output.bases)
+    return [int(b) for b in table["base"]]
+
+
+def experiment_shards(wildcards):
+    """Every walk shard of an experiment, all bases."""
+    return [
+        f"results/walks/{wildcards.experiment}/{base}/shard_{shard}.parquet"
+        for base in base_ids()
+        for shard in range(shard_count(wildcards.experiment))
+    ]

@@ -2,7 +2,7 @@ $schema: "https://json-schema.org/draft/2020-12/schema"
 description: DroneGo workflow configuration (see config/config.yaml for the meaning of each key)
 type: object
 additionalProperties: false
-required: [run, seed, region, destinations, data, field, fleet, bases]
+required: [run, seed, region, destinations, data, field, fleet, bases, walks]
 properties:
   seed: {type: integer, minimum: 0, maximum: 4294967295}
   run:
@@ -94,3 +94,41 @@ properties:
       weight_growth: {type: number, exclusiveMinimum: 1}
       max_reweights: {type: integer, minimum: 0, maximum: 60}
       kmeans_n_init: {type: integer, minimum: 1}
+  walks:
+    type: object
+    additionalProperties: false
+    required: [mfd_km, gamma_distance, max_proposals, best_routes, experiments]
+    properties:
+      mfd_km: {type: [number, "null"], exclusiveMinimum: 0}
+      gamma_distance: {type: string, enum: [travelled, radial]}
+      max_proposals: {type: integer, minimum: 1}
+      best_routes: {type: integer, minimum: 1}
+      experiments:
+        type: object
+        minProperties: 1
+        propertyNames: {pattern: "^[A-Za-z0-9_-]+$"}
+        additionalProperties:
+          type: object
+          additionalProperties: false
+          required: [model, alpha, beta, K, decay, walkers_per_base, walkers_per_shard]
+          properties:
+            model: {type: string, enum: [preliminary, modified]}
+            alpha: {$ref: "#/$defs/parameter"}
+            beta: {$ref: "#/$defs/parameter"}
+            K: {type: integer, enum: [4, 8, 12]}
+            decay: {type: number, exclusiveMinimum: 0, maximum: 1}
+            walkers_per_base: {type: integer, minimum: 1}
+            walkers_per_shard: {type: integer, minimum: 1}
+          if: {properties: {model: {const: preliminary}}}
+          then: {properties: {alpha: {type: number}, beta: {type: number}}}
+          else: {properties: {alpha: {type: object}, beta: {type: object}}}
+$defs:
+  parameter:
+    oneOf:
+      - {type: number, exclusiveMinimum: 0}
+      - type: object
+        additionalProperties: false
+        required: [mean, variance]
+        properties:
+          mean: {type: number, exclusiveMinimum: 0}
+          variance: {type: number, minimum: 0}

@@ -1,0 +1,123 @@
+"""Batches of walks: shards, the max flight distance, summaries and route exports."""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Mapping, Sequence
+from typing import Any
+
+import geopandas as gpd
+import numpy as np
+import pandas as pd
+import pyarrow.parquet as pq
+from pyproj import Transformer
+from shapely.geometry import LineString
+
+from dronego.errors import ConfigError
+from dronego.fleet import Fleet, max_flight_distance_km, reconnaissance_drone
+from dronego.grid import Grid
+
+
+def shard_walkers(shard: int, walkers_per_base: int, walkers_per_shard: int) -> np.ndarray:
+    """Global walker indices of one shard: [shard * per_shard, min((shard + 1) * per_shard, N))."""
+    start = shard * walkers_per_shard
+    if shard < 0 or start >= walkers_per_base:
+        raise ConfigError(
+            f"shard {shard} does not exist: {walkers_per_base} walkers in shards of "
+            f"{walkers_per_shard}"
+        )
+    return np.arange(start, min(start + walkers_per_shard, walkers_per_base), dtype=np.int64)
+
+
+def max_flight_distance_m(walks: Mapping[str, Any], fleet: Fleet) -> float:
+    """MFD (m) of the walks: ``walks.mfd_km`` or, when null, the reconnaissance drone's MFD."""
+    if walks.get("mfd_km") is not None:
+        return float(walks["mfd_km"]) * 1000.0
+    drone = fleet.drones.loc[reconnaissance_drone(fleet)]
+    return float(max_flight_distance_km(drone["speed_kmh"], drone["flight_time_min"])) * 1000.0
+
+
+def read_walks(paths: Sequence[str | os.PathLike[str]], routes: bool = False) -> pd.DataFrame:
+    """Concatenate shard tables (without the route column unless ``routes``)."""
+    frames = []
+    for path in paths:
+        columns = None if routes else [c for c in pq.read_schema(path).names if c != "route"]
+        frames.append(pq.read_table(path, columns=columns).to_pandas())
+    return pd.concat(frames, ignore_index=True)
+
+
+def summarise(walks: pd.DataFrame) -> pd.DataFrame:
+    """Per experiment and base: walkers, outcome shares, feasible (home) share with a 95 %
+    interval, mean distance (m), mean and best coverage (all walkers and feasible ones)."""
+    rows = []
+    for (experiment, base), group in walks.groupby(["experiment", "base"], observed=True):
+        n = len(group)
+        home = group["outcome"] == "home"
+        share = home.mean()
+        half = 1.96 * np.sqrt(share * (1 - share) / n)
+        feasible = group[home]
+        row = {
+            "experiment": experiment,
+            "base": base,
+            "walkers": n,
+            "feasible_share": share,
+            "feasible_share_lo": max(0.0, share - half),
+            "feasible_share_hi": min(1.0, share + half),
+        }
+        for outcome in ("home", "exhausted", "trapped", "stalled"):
+            row[f"share_{outcome}"] = float((group["outcome"] == outcome).mean())
+        row.update(
+            {
+                "mean_moves": group["moves"].mean(),
+                "mean_proposals": group["proposals"].mean(),
+                "mean_distance_m": group["distance_m"].mean(),
+                "mean_coverage": group["coverage"].mean(),
+                "mean_coverage_feasible": feasible["coverage"].mean() if len(feasible) else np.nan,
+                "best_coverage_feasible": feasible["coverage"].max() if len(feasible) else np.nan,
+            }
+        )
+        rows.append(row)
+    return pd.DataFrame(rows)
+
+
+def route_lines(grid: Grid, cells: np.ndarray) -> LineString:
+    """LineString in EPSG:4326 through the centres of flat cell indices (row * width + col)."""
+    rows, cols = np.divmod(np.asarray(cells, dtype=np.int64), grid.width)
+    t = grid.transform
+    xs = t.c + (cols + 0.5) * t.a
+    ys = t.f + (rows + 0.5) * t.e
+    lon, lat = Transformer.from_crs(grid.crs, "EPSG:4326", always_xy=True).transform(xs, ys)
+    return LineString(np.column_stack([lon, lat]))
+
+
+def best_routes(walks: pd.DataFrame, grid: Grid, n: int) -> gpd.GeoDataFrame:
+    """The ``n`` feasible (home) routes of highest coverage per experiment and base, as
+    EPSG:4326 LineStrings with their attributes. ``walks`` needs the route column."""
+    feasible = walks[walks["outcome"] == "home"]
+    top = (
+        feasible.sort_values(
+            ["experiment", "base", "coverage", "walker"], ascending=[True, True, False, True]
+        )
+        .groupby(["experiment", "base"], observed=True)
+        .head(n)
+        .copy()
+    )
+    top["rank"] = top.groupby(["experiment", "base"], observed=True).cumcount() + 1
+    geometry = [route_lines(grid, r) for r in top["route"]]
+    top["cells"] = [len(r) for r in top["route"]]
+    top["outcome"] = top["outcome"].astype(str)
+    columns = [
+        "experiment",
+        "base",
+        "rank",
+        "walker",
+        "alpha",
+        "beta",
+        "outcome",
+        "moves",
+        "proposals",
+        "distance_m",
+        "coverage",
+        "cells",
+    ]
+    return gpd.GeoDataFrame(top[columns].reset_index(drop=True), geometry=geometry, crs="EPSG:4326")

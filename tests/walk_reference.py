@@ -1,0 +1,141 @@
+"""Plain-Python reference of the biased random walk, written from MODEL.md section 6 literally:
+one uniform proposal at a time, accepted with probability clip(f), a dict as the walker's own
+importance copy. Shares no code with ``dronego.walk``; slow by design."""
+
+from __future__ import annotations
+
+import math
+import random
+
+import numpy as np
+
+NEIGHBOURS = {
+    4: [(-1, 0), (1, 0), (0, -1), (0, 1)],
+    8: [(-1, 0), (1, 0), (0, -1), (0, 1), (-1, -1), (-1, 1), (1, -1), (1, 1)],
+}
+NEIGHBOURS[12] = NEIGHBOURS[8] + [(-2, 0), (2, 0), (0, -2), (0, 2)]
+
+
+def reference_walk(
+    land,
+    importance,
+    elevation,
+    cell,
+    origin,
+    K,
+    alpha,
+    beta,
+    mfd,
+    decay,
+    max_proposals,
+    rng: random.Random,
+    radial=False,
+):
+    """One walker; returns (outcome, moves, proposals, distance_m, coverage, route)."""
+    height, width = len(land), len(land[0])
+    own = {}  # the walker's copy of the importance, for cells it changed
+
+    def feasible(r, c):
+        return 0 <= r < height and 0 <= c < width and land[r][c] == 1
+
+    r, c = origin
+    s = 0.0
+    moves = proposals = 0
+    route = [(r, c)]
+    seen = {(r, c)}
+    while True:
+        candidates = [
+            (r + dr, c + dc, dr, dc) for dr, dc in NEIGHBOURS[K] if feasible(r + dr, c + dc)
+        ]
+        if not candidates:
+            return "trapped", moves, proposals, s, _coverage(seen, importance), route
+        if proposals >= max_proposals:
+            return "stalled", moves, proposals, s, _coverage(seen, importance), route
+        proposals += 1
+        i = rng.randrange(len(candidates))
+        roads = [own.get((a, b), importance[a][b]) for a, b, _, _ in candidates]
+        homes = [-math.hypot(a - origin[0], b - origin[1]) for a, b, _, _ in candidates]
+        p_road = _softmax(roads)
+        p_home = _softmax(homes)
+        d = math.hypot(r - origin[0], c - origin[1]) * cell if radial else s
+        gamma = alpha * (d / mfd - beta) ** 3
+        f = min(1.0, max(0.0, p_road[i] + gamma * p_home[i]))
+        if rng.random() >= f:
+            continue  # rejected: stay, no distance
+        a, b, dr, dc = candidates[i]
+        if abs(dr) == 2 or abs(dc) == 2:
+            m = (r + dr // 2, c + dc // 2)
+            seen.add(m)
+            s += math.hypot(cell, elevation[m[0]][m[1]] - elevation[r][c])
+            s += math.hypot(cell, elevation[a][b] - elevation[m[0]][m[1]])
+        else:
+            s += math.sqrt(
+                (dr * cell) ** 2 + (dc * cell) ** 2 + (elevation[a][b] - elevation[r][c]) ** 2
+            )
+        r, c = a, b
+        own[(r, c)] = own.get((r, c), importance[r][c]) * decay
+        moves += 1
+        route.append((r, c))
+        seen.add((r, c))
+        if (r, c) == tuple(origin):
+            return "home", moves, proposals, s, _coverage(seen, importance), route
+        if s >= mfd:
+            return "exhausted", moves, proposals, s, _coverage(seen, importance), route
+
+
+def _softmax(values):
+    top = max(values)
+    weights = [math.exp(v - top) for v in values]
+    total = sum(weights)
+    return [w / total for w in weights]
+
+
+def _coverage(cells, importance):
+    return float(sum(importance[r][c] for r, c in cells))
+
+
+def reference_batch(field, origin, K, alphas, betas, mfd, decay, max_proposals, seed, radial=False):
+    """Walkers with the given per-walker alpha and beta; each its own ``random.Random``."""
+    land = field.land.tolist()
+    importance = field.importance.astype(float).tolist()
+    elevation = field.elevation.astype(float).tolist()
+    out = []
+    for i, (alpha, beta) in enumerate(zip(alphas, betas, strict=True)):
+        rng = random.Random(seed * 1_000_003 + i)
+        out.append(
+            reference_walk(
+                land,
+                importance,
+                elevation,
+                field.grid.cell_size,
+                origin,
+                K,
+                alpha,
+                beta,
+                mfd,
+                decay,
+                max_proposals,
+                rng,
+                radial,
+            )
+        )
+    return out
+
+
+def summary(results):
+    """Outcome shares and (mean, variance) of coverage, moves and distance."""
+    outcomes = [r[0] for r in results]
+    cov = np.array([r[4] for r in results])
+    moves = np.array([r[1] for r in results])
+    dist = np.array([r[3] for r in results])
+    proposals = np.array([r[2] for r in results])
+    return {
+        "n": len(results),
+        "shares": {
+            o: outcomes.count(o) / len(results) for o in ("home", "exhausted", "trapped", "stalled")
+        },
+        "coverage": (cov.mean(), cov.var()),
+        "moves": (moves.mean(), moves.var()),
+        "distance": (dist.mean(), dist.var()),
+        "proposals": (proposals.mean(), proposals.var()),
+    }

@@ -1,0 +1,25 @@
+"""Export the best feasible routes of an experiment as GeoJSON (EPSG:4326) with a figure."""
+
+import pandas as pd
+
+from dronego.field import read_field
+from dronego.files import atomic_path
+from dronego.logs import setup_logging
+from dronego.plots import plot_routes
+from dronego.walk.batch import best_routes, read_walks
+
+setup_logging(snakemake.log[0])
+field = read_field(snakemake.input.field)
+walks = read_walks(snakemake.input.shards, routes=True)
+routes = best_routes(walks, field.grid, snakemake.params.best)
+with atomic_path(snakemake.output.geojson) as tmp:
+    routes.to_file(tmp, driver="GeoJSON")
+bases = pd.read_csv(snakemake.input.bases)
+experiment = snakemake.wildcards.experiment
+plot_routes(
+    field,
+    routes,
+    bases,
+    snakemake.output.figure,
+    title=f"{snakemake.params.name}: best feasible routes, experiment {experiment}",
+)
