@@ -1,4 +1,10 @@
-"""Benchmarks that print figures: ``python -m dronego.bench packing``.
+"""Benchmarks that print figures: ``python -m dronego.bench packing`` and ``... walks``.
+
+``walks``: the walk engine on the Puerto Rico field from base 1 (K = 8, modified model):
+walks and accepted moves per second on 1 thread and on all cores, compile time apart, and
+the plain-Python reference (tests/walk_reference.py) on a small sample, with their ratio.
+Targets: 10 000 walks in at most 1 s on 2 cores, at least 10 million accepted moves per
+second per core, at least 500 times the reference per core.
 
 ``packing``: every cargo-bay decision of the default config (targets: all under 10 s in
 total) and one container per base (target: each under 60 s). The containers are those of
@@ -84,6 +90,144 @@ def bench_packing(root: Path, repeat: int) -> None:
         )
 
 
+PAPER_BASE_1 = (18.3147, -66.8219)
+
+
+def _walk_inputs(root: Path):
+    """Field, base 1 cell and settings for the walk benchmark (from results/ when present)."""
+    import geopandas as gpd
+    import yaml
+
+    from dronego.bases import road_cells
+    from dronego.field import build_field, read_field
+    from dronego.walk.batch import max_flight_distance_m
+    from dronego.walk.engine import WalkSettings
+
+    config = yaml.safe_load((root / "config" / "config.yaml").read_text())
+    field_path = root / "results" / "field" / "field.tif"
+    if field_path.is_file():
+        field, where = read_field(field_path), str(field_path.relative_to(root))
+    else:
+        mirror = root / config["data"]["mirror"]
+        settings = config["field"]
+        field, _ = build_field(
+            bbox=config["region"]["bbox"],
+            crs=settings["crs"],
+            cell_size_m=settings["cell_size_m"],
+            margin_m=settings["margin_m"],
+            tiles=sorted((mirror / "elevation/srtm1").glob("*.hgt.zip")),
+            roads=gpd.read_file(mirror / "roads/osm/pr_osm_highways_2024.gpkg"),
+            weights=settings["importance"],
+            road_buffer_m=settings["road_buffer_m"],
+            land=gpd.read_file(mirror / "land/pr_osm_island.gpkg"),
+            contours=gpd.read_file(mirror / "elevation/contours/contprl010a_contours.gpkg"),
+        )
+        where = f"built from {mirror}"
+    bases_csv = root / "results" / "bases" / "bases.csv"
+    if bases_csv.is_file():
+        base = pd.read_csv(bases_csv).set_index("base").loc[1]
+        origin, base_from = (int(base["row"]), int(base["col"])), str(bases_csv.relative_to(root))
+    else:
+        cells = road_cells(field)
+        x, y = field.grid.lonlat_to_xy(PAPER_BASE_1[1], PAPER_BASE_1[0])
+        nearest = int(((cells["x"] - x) ** 2 + (cells["y"] - y) ** 2).idxmin())
+        origin = (int(cells.loc[nearest, "row"]), int(cells.loc[nearest, "col"]))
+        base_from = f"the paper's base 1 {PAPER_BASE_1} snapped to a road cell"
+    folder = root / "config" / "fleet"
+    fleet = read_fleet(
+        folder / "drones.csv",
+        folder / "bays.csv",
+        folder / "packages.csv",
+        folder / "container.csv",
+    )
+    experiment = config["walks"]["experiments"]["modified"]
+    settings = WalkSettings.from_config(
+        {**experiment, "K": 8},
+        config["walks"],
+        max_flight_distance_m(config["walks"], fleet),
+        name="modified",
+    )
+    return field, where, origin, base_from, settings, config["seed"]
+
+
+def bench_walks(root: Path, walkers: int, reference_walkers: int, repeat: int) -> None:
+    """Time the engine on 1 thread and all cores and the plain-Python reference; print."""
+    import numba
+    import numpy as np
+
+    from dronego.walk.engine import simulate
+
+    field, where, origin, base_from, settings, seed = _walk_inputs(root)
+    cores = numba.config.NUMBA_NUM_THREADS
+    print(
+        f"field: {where} ({field.grid.height} x {field.grid.width} cells); base 1 at row "
+        f"{origin[0]}, column {origin[1]} ({base_from})"
+    )
+    print(
+        f"settings: modified model, K = {settings.K}, MFD {settings.mfd_m / 1000:.2f} km, "
+        f"decay {settings.decay}, seed {seed}"
+    )
+    start = time.perf_counter()
+    simulate(field, origin, settings, np.arange(10), seed)
+    print(
+        f"compile (or load from numba's cache) and first call: {time.perf_counter() - start:.2f} s"
+    )
+    rates = {}
+    for threads in sorted({1, cores}):
+        best, moves = np.inf, 0
+        for _ in range(repeat):
+            start = time.perf_counter()
+            result = simulate(field, origin, settings, np.arange(walkers), seed, threads=threads)
+            elapsed = time.perf_counter() - start
+            if elapsed < best:
+                best, moves = elapsed, int(result.table["moves"].sum())
+        rates[threads] = (walkers / best, moves / best)
+        print(
+            f"engine, {threads} thread(s): {walkers} walks in {best:.3f} s = "
+            f"{walkers / best:,.0f} walks/s, {moves / best / 1e6:.2f} M accepted moves/s "
+            f"({moves / best / threads / 1e6:.2f} M per core; best of {repeat})"
+        )
+    tests = root / "tests"
+    if not (tests / "walk_reference.py").is_file():
+        print("reference: tests/walk_reference.py not found (not a source checkout); skipped")
+        return
+    sys.path.insert(0, str(tests))
+    from walk_reference import reference_batch
+
+    sample = simulate(field, origin, settings, np.arange(reference_walkers), seed).table
+    start = time.perf_counter()
+    results = reference_batch(
+        field,
+        origin,
+        settings.K,
+        sample["alpha"],
+        sample["beta"],
+        settings.mfd_m,
+        settings.decay,
+        settings.max_proposals,
+        seed,
+    )
+    elapsed = time.perf_counter() - start
+    ref_moves = sum(r[1] for r in results)
+    ref_walks_rate, ref_moves_rate = reference_walkers / elapsed, ref_moves / elapsed
+    print(
+        f"reference (plain Python), 1 thread: {reference_walkers} walks in {elapsed:.2f} s = "
+        f"{ref_walks_rate:,.1f} walks/s, {ref_moves_rate:,.0f} accepted moves/s"
+    )
+    one_walks, one_moves = rates[1]
+    print(
+        f"ratio engine / reference per core: {one_moves / ref_moves_rate:,.0f} x (accepted "
+        f"moves/s), {one_walks / ref_walks_rate:,.0f} x (walks/s)"
+    )
+    all_walks, _ = rates[max(rates)]
+    print(
+        "targets: "
+        f"10 000 walks on {max(rates)} cores in {10000 / all_walks:.3f} s (target <= 1 s); "
+        f"{one_moves / 1e6:.2f} M accepted moves/s per core (target >= 10); "
+        f"{one_moves / ref_moves_rate:,.0f} x the reference per core (target >= 500)"
+    )
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(
         prog="python -m dronego.bench",
@@ -94,9 +238,18 @@ def main(argv: list[str] | None = None) -> int:
     packing = sub.add_parser("packing", help="cargo-bay decisions and container packings")
     packing.add_argument("--root", type=Path, default=ROOT, help="project root")
     packing.add_argument("--repeat", type=int, default=3, help="repetitions of the bay timing")
+    walks = sub.add_parser("walks", help="walk engine on 1 and all cores vs the reference")
+    walks.add_argument("--root", type=Path, default=ROOT, help="project root")
+    walks.add_argument("--walkers", type=int, default=10_000, help="walkers per timing")
+    walks.add_argument(
+        "--reference-walkers", type=int, default=200, help="walkers for the plain-Python reference"
+    )
+    walks.add_argument("--repeat", type=int, default=3, help="repetitions of each engine timing")
     args = parser.parse_args(argv)
     if args.command == "packing":
         bench_packing(args.root, args.repeat)
+    elif args.command == "walks":
+        bench_walks(args.root, args.walkers, args.reference_walkers, args.repeat)
     return 0
 
 
