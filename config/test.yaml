@@ -10,3 +10,11 @@ region:
   bbox: [-66.18, 18.30, -65.98, 18.50]
 
 destinations: config/test/destinations.csv
+
+# Small walk batches, split in 3 shards per experiment, so that sharding is exercised.
+walks:
+  experiments:
+    preliminary: {walkers_per_base: 600, walkers_per_shard: 250}
+    modified: {walkers_per_base: 600, walkers_per_shard: 250}
+    k4: {walkers_per_base: 600, walkers_per_shard: 250}
+    k12: {walkers_per_base: 600, walkers_per_shard: 250}

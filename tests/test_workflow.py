@@ -10,6 +10,7 @@ from pathlib import Path
 import geopandas as gpd
 import numpy as np
 import pandas as pd
+import pyarrow.parquet as pq
 import pyogrio
 import pytest
 import rasterio
@@ -28,7 +29,16 @@ RULES = [
     "retrieve_land",
     "retrieve_contours",
     "build_field",
+    "compute_ranges",
+    "pack_cargo_bays",
+    "cluster_bases",
+    "select_fleet",
+    "pack_containers",
+    "simulate_walks",
+    "collect_walks",
+    "export_best_routes",
 ]
+EXPERIMENTS = ["preliminary", "modified", "k4", "k12"]
 
 
 def run_workflow(workdir: Path, *configfiles: Path, extra: tuple[str, ...] = ()):
@@ -65,7 +75,8 @@ def test_run(tmp_path_factory, mirror):
 def test_every_rule_ran_and_logged(test_run):
     for rule in RULES:
         log = test_run / "logs" / f"{rule}.log"
-        assert log.is_file() and log.stat().st_size > 0, f"no log for {rule}"
+        logs = [log] if log.is_file() else list((test_run / "logs" / rule).rglob("*.log"))
+        assert logs and all(p.stat().st_size > 0 for p in logs), f"no log for {rule}"
 
 
 def test_field_outputs(test_run):
@@ -279,3 +290,56 @@ def test_unservable_destination_is_reported_and_the_run_finishes(tmp_path, mirro
     )
     assert assignment.loc["T1", "status"] == "no drone can carry its daily demand"
     assert (tmp_path / "results/containers/containers.csv").is_file()
+
+
+def test_walk_outputs(test_run):
+    bases = pd.read_csv(test_run / "results/bases/bases.csv")
+    for experiment in EXPERIMENTS:
+        for base in bases["base"]:
+            shards = sorted((test_run / f"results/walks/{experiment}/{base}").glob("*.parquet"))
+            assert [p.name for p in shards] == [f"shard_{i}.parquet" for i in range(3)]
+            walkers = [pq.read_table(p, columns=["walker"]).column(0).to_pylist() for p in shards]
+            assert walkers == [list(range(0, 250)), list(range(250, 500)), list(range(500, 600))]
+            assert (
+                test_run / f"benchmarks/simulate_walks/{experiment}/{base}/shard_0.tsv"
+            ).is_file()
+        walks = pd.read_parquet(test_run / f"results/walks/{experiment}/walks.parquet")
+        assert len(walks) == 600 * len(bases)
+        assert set(walks["outcome"].astype(str)) <= {"home", "exhausted", "trapped", "stalled"}
+        summary = pd.read_csv(test_run / f"results/walks/{experiment}/summary.csv")
+        assert len(summary) == len(bases) and summary["feasible_share"].between(0, 1).all()
+        routes = gpd.read_file(test_run / f"results/routes/{experiment}/best_routes.geojson")
+        assert routes.crs.to_epsg() == 4326 and len(routes) > 0
+        assert set(routes.geometry.geom_type) == {"LineString"}
+        assert {"base", "rank", "walker", "alpha", "beta", "coverage", "distance_m"} <= set(
+            routes.columns
+        )
+        base = bases.set_index("base").loc[routes["base"].iloc[0]]
+        start = routes.geometry.iloc[0].coords[0]
+        assert abs(start[0] - base["lon"]) < 1e-3 and abs(start[1] - base["lat"]) < 1e-3
+        assert routes.geometry.iloc[0].coords[-1] == start  # feasible routes end at home
+        best = walks[walks["outcome"] == "home"]["coverage"].max()
+        assert routes["coverage"].max() == pytest.approx(best)
+        assert (
+            imread(test_run / f"results/routes/{experiment}/best_routes.png")[..., :3].std() > 0.02
+        )
+
+
+def test_same_walks_with_other_shards_and_cores(test_run, tmp_path):
+    """Re-running modified with one shard of 600 on one core gives the same walks."""
+    config = write_yaml(
+        tmp_path / "c.yaml",
+        {
+            "walks": {
+                "experiments": {"modified": {"walkers_per_base": 600, "walkers_per_shard": 600}}
+            }
+        },
+    )
+    work = tmp_path / "work"
+    result = run_workflow(
+        work, config, extra=("--cores", "1", "results/walks/modified/walks.parquet")
+    )
+    assert result.returncode == 0, result.stderr[-3000:]
+    again = pd.read_parquet(work / "results/walks/modified/walks.parquet")
+    first = pd.read_parquet(test_run / "results/walks/modified/walks.parquet")
+    pd.testing.assert_frame_equal(again, first)

@@ -1,5 +1,7 @@
 """D(l), MFD and reach radii for every (destination, drone) pair (MODEL.md section 3)."""
 
+import logging
+
 from dronego.destinations import read_destinations
 from dronego.files import atomic_path
 from dronego.fleet import compute_ranges, read_fleet
@@ -9,5 +11,11 @@ setup_logging(snakemake.log[0])
 inputs = snakemake.input
 fleet = read_fleet(inputs.drones, inputs.bays, inputs.packages, inputs.container)
 ranges = compute_ranges(read_destinations(inputs.destinations), fleet, snakemake.params.mdc_factor)
+logging.getLogger("compute_ranges").info(
+    "%d (destination, drone) pairs, %d within payload; MFD per drone (km): %s",
+    len(ranges),
+    int(ranges["within_payload"].sum()),
+    ranges.groupby("drone")["MFD_km"].first().round(2).to_dict(),
+)
 with atomic_path(snakemake.output.ranges) as tmp:
     ranges.round(4).to_csv(tmp, index=False)

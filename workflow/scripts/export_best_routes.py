@@ -1,5 +1,7 @@
 """Export the best feasible routes of an experiment as GeoJSON (EPSG:4326) with a figure."""
 
+import logging
+
 import pandas as pd
 
 from dronego.field import read_field
@@ -12,6 +14,12 @@ setup_logging(snakemake.log[0])
 field = read_field(snakemake.input.field)
 walks = read_walks(snakemake.input.shards, routes=True)
 routes = best_routes(walks, field.grid, snakemake.params.best)
+logging.getLogger("export_best_routes").info(
+    "%d feasible routes exported (%d bases); best coverage %.2f",
+    len(routes),
+    routes["base"].nunique(),
+    routes["coverage"].max() if len(routes) else float("nan"),
+)
 with atomic_path(snakemake.output.geojson) as tmp:
     routes.to_file(tmp, driver="GeoJSON")
 bases = pd.read_csv(snakemake.input.bases)

@@ -1,6 +1,7 @@
 """Drones per base and feasible base-to-base medicine transfers (MODEL.md section 5)."""
 
 import json
+import logging
 
 import pandas as pd
 
@@ -24,6 +25,18 @@ table = select_fleet(
     params.tethered_per_base,
 )
 transfers = medicine_transfers(bases, table, fleet, params.mdc_factor, base_distances(bases))
+log = logging.getLogger("select_fleet")
+for base, group in table.groupby("base"):
+    log.info(
+        "base %s: %s",
+        base,
+        ", ".join(f"{r.drone} x {r.count} ({r.role})" for r in group.itertuples()),
+    )
+log.info(
+    "%d feasible base-to-base transfers of %d checked",
+    int(transfers["feasible"].sum()),
+    len(transfers),
+)
 with atomic_path(snakemake.output.fleet) as tmp:
     table.round(4).to_csv(tmp, index=False)
 with atomic_path(snakemake.output.transfers) as tmp:
