@@ -145,15 +145,17 @@ def check_origin(field: Field, row: int, col: int, name: str = "base") -> int:
 def importance_classes(field: Field) -> tuple[np.ndarray, np.ndarray]:
     """The distinct importance values of the land cells (float64) and each cell's index into
     them (uint8; 0 on sea). The kernel stores importance as such classes."""
-    importance = field.importance.astype(np.float64)
-    values = np.unique(importance[field.land == 1]) if (field.land == 1).any() else np.zeros(1)
+    on_land = field.land.ravel() == 1
+    codes, values = pd.factorize(field.importance.ravel()[on_land], sort=True)
     if len(values) > 254:
         raise InputDataError(
             f"the field has {len(values)} distinct importance values; the walk engine supports "
             "at most 254 (importance is a weight per road class)"
         )
-    index = np.searchsorted(values, importance).clip(0, len(values) - 1).astype(np.uint8)
-    return values, np.ascontiguousarray(np.where(field.land == 1, index, 0).astype(np.uint8))
+    index = np.zeros(field.importance.size, dtype=np.uint8)
+    index[on_land] = codes
+    values = np.asarray(values, dtype=np.float64) if len(values) else np.zeros(1)
+    return values, index.reshape(field.importance.shape)
 
 
 def simulate(
@@ -205,10 +207,7 @@ def simulate(
     finally:
         numba.set_num_threads(previous)
     outcome, moves, proposals, distance, coverage, length, routes = out
-    offsets = np.zeros(len(walkers) + 1, dtype=np.int64)
-    np.cumsum(length, out=offsets[1:])
-    mask = np.arange(max_length)[None, :] < length[:, None]
-    cells = routes[mask]
+    offsets, cells = kernel.compact_routes(routes, length)
     table = pd.DataFrame(
         {
             "walker": walkers,

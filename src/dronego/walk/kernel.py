@@ -81,7 +81,7 @@ def next_uniform(state):
     state[0] ^= state[3]
     state[2] ^= t
     state[3] = _rotl(state[3], 45)
-    return float(result >> np.uint64(11)) * _TWO53
+    return float(np.int64(result >> np.uint64(11))) * _TWO53
 
 
 @njit(cache=True, inline="always")
@@ -126,7 +126,6 @@ def _walk(
     origin,
     step_offsets,
     mid_offsets,
-    home_offsets,
     d_row,
     d_col,
     horizontal,
@@ -160,11 +159,10 @@ def _walk(
     f = np.empty(12)
     p_road = np.empty(12)
     p_home = np.empty(12)
-    side = 2 * radius + 1
+    side = radius + 1
     q = origin
     dr_home = 0  # row and column offsets from home
     dc_home = 0
-    h = radius * side + radius  # index of the current cell in home_table
     s = 0.0
     moves = 0
     proposals = 0
@@ -186,10 +184,12 @@ def _walk(
             qq = q + step_offsets[k]
             kind = cell_class[qq]
             ok = 1.0 if kind != 0 else 0.0
-            p_road[k] = road_table[kind, marks[qq] & COUNT]
-            p_home[k] = home_table[h + home_offsets[k]] * ok
-            road_sum += p_road[k]
-            home_sum += p_home[k]
+            rv = road_table[kind, marks[qq] & COUNT]
+            hv = home_table[abs(dr_home + d_row[k]) * side + abs(dc_home + d_col[k])] * ok
+            p_road[k] = rv
+            p_home[k] = hv
+            road_sum += rv
+            home_sum += hv
             n += kind != 0
         if n == 0:
             outcome = TRAPPED
@@ -200,21 +200,20 @@ def _walk(
             ratio = s / mfd
         x = ratio - beta
         gamma = alpha * x * x * x
+        # f_j = clip(p_road_j + gamma p_home_j, 0, 1) = w_j / road_sum with
+        # w_j = clip(road_j + c home_j, 0, road_sum), c = gamma road_sum / home_sum; infeasible
+        # offsets have road_j = home_j = 0, so w_j = 0.
+        c_home = gamma * road_sum / home_sum
         total = 0.0
-        inv_road = 1.0 / road_sum
-        g_home = gamma / home_sum
         for j in range(n_offsets):
-            value = p_road[j] * inv_road + g_home * p_home[j]
-            value = min(1.0, max(0.0, value))
-            if p_road[j] == 0.0:
-                value = 0.0
+            value = min(road_sum, max(0.0, p_road[j] + c_home * p_home[j]))
             f[j] = value
             total += value
         if total <= 0.0:
             proposals = max_proposals
             outcome = STALLED
             break
-        p = total / n
+        p = total / (n * road_sum)
         failures = 0
         if p < 1.0:
             u = 1.0 - next_uniform(state)  # (0, 1]
@@ -254,7 +253,6 @@ def _walk(
             dz = elevation[nq] - z0
             step = np.sqrt(horizontal[k] * horizontal[k] + dz * dz)
         q = nq
-        h += home_offsets[k]
         dr_home += d_row[k]
         dc_home += d_col[k]
         s += step
@@ -335,16 +333,13 @@ def run_walkers(
     # A walker stops once s >= mfd, and its straight distance from home never exceeds s, so
     # every candidate lies within mfd / cell + 2 cells of home.
     radius = int(np.ceil(mfd / cell)) + 3
-    side = 2 * radius + 1
+    side = radius + 1  # home_table[|dr| * side + |dc|] = exp(-sqrt(dr^2 + dc^2))
     home_table = np.empty(side * side)
     for i in prange(side):
         for j in range(side):
-            dr = i - radius
-            dc = j - radius
-            home_table[i * side + j] = np.exp(-np.sqrt(float(dr * dr + dc * dc)))
+            home_table[i * side + j] = np.exp(-np.sqrt(float(i * i + j * j)))
     step_offsets = np.empty(12, dtype=np.int64)
     mid_offsets = np.empty(12, dtype=np.int64)
-    home_offsets = np.empty(12, dtype=np.int64)
     d_row = np.empty(12, dtype=np.int64)
     d_col = np.empty(12, dtype=np.int64)
     horizontal = np.empty(12)
@@ -353,7 +348,6 @@ def run_walkers(
         d_col[k] = OFFSETS[k, 1]
         step_offsets[k] = d_row[k] * wp + d_col[k]
         mid_offsets[k] = (d_row[k] // 2) * wp + d_col[k] // 2
-        home_offsets[k] = d_row[k] * side + d_col[k]
         horizontal[k] = cell * np.sqrt(float(d_row[k] * d_row[k] + d_col[k] * d_col[k]))
     origin = (origin_row + PAD) * wp + origin_col + PAD
 
@@ -384,7 +378,6 @@ def run_walkers(
                 origin,
                 step_offsets,
                 mid_offsets,
-                home_offsets,
                 d_row,
                 d_col,
                 horizontal,
@@ -423,3 +416,17 @@ def draw_parameters(walkers, seed, lognormal, a_loc, a_scale, b_loc, b_scale):
             seed, walkers[i], lognormal, a_loc, a_scale, b_loc, b_scale
         )
     return alphas, betas
+
+
+@njit(cache=True)
+def compact_routes(routes, lengths):
+    """CSR form of the routes: (offsets, cells) with cells[offsets[i]:offsets[i + 1]] the
+    first ``lengths[i]`` entries of ``routes[i]``."""
+    n = lengths.shape[0]
+    offsets = np.zeros(n + 1, dtype=np.int64)
+    for i in range(n):
+        offsets[i + 1] = offsets[i] + lengths[i]
+    cells = np.empty(offsets[n], dtype=np.int32)
+    for i in range(n):
+        cells[offsets[i] : offsets[i + 1]] = routes[i, : lengths[i]]
+    return offsets, cells
