@@ -231,3 +231,37 @@ def test_shard_parquet_has_the_walker_table_and_routes(tmp_path):
     assert routes[7] == result.route(7).tolist()
     with pytest.raises(ConfigError, match="shard 3 does not exist"):
         shard_walkers(3, 50, 20)
+
+
+def test_walk_benchmark_prints_its_figures(capsys, root, mirror, tmp_path):
+    from dronego.bench import main
+
+    # Without results/ the benchmark builds the field from the mirror and uses the paper's
+    # base 1; a small run keeps the test short.
+    project = tmp_path / "project"
+    project.mkdir()
+    for name in ("config", "tests"):
+        (project / name).symlink_to(root / name)
+    (tmp_path / "shared" / "data").mkdir(parents=True)
+    (tmp_path / "shared" / "data" / "puerto-rico").symlink_to(mirror)
+    assert (
+        main(
+            [
+                "walks",
+                "--root",
+                str(project),
+                "--walkers",
+                "300",
+                "--reference-walkers",
+                "5",
+                "--repeat",
+                "1",
+            ]
+        )
+        == 0
+    )
+    out = capsys.readouterr().out
+    assert "the paper's base 1" in out and "compile (cold, empty numba cache)" in out
+    assert "engine, 1 thread(s): 300 walks" in out
+    assert "reference (plain Python), 1 thread: 5 walks" in out
+    assert "x the reference per core (target >= 500)" in out

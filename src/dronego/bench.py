@@ -150,6 +150,32 @@ def _walk_inputs(root: Path):
     return field, where, origin, base_from, settings, config["seed"]
 
 
+def _cold_compile_seconds() -> float:
+    """Seconds to compile the walk kernels in a fresh process with an empty numba cache."""
+    import os
+    import subprocess
+    import tempfile
+
+    code = (
+        "import time, numpy as np\n"
+        "from dronego.field import Field\n"
+        "from dronego.grid import grid_for_bounds\n"
+        "from dronego.walk.engine import WalkSettings, simulate\n"
+        "g = grid_for_bounds((0, 0, 500, 500), 100, 0, 'EPSG:3857')\n"
+        "z = np.zeros((5, 5), np.float32)\n"
+        "f = Field(g, z, z, np.ones((5, 5), np.uint8), np.ones((5, 5), np.uint8))\n"
+        "s = WalkSettings('modified', (0.5, 0.7), (0.5, 0.05), 8, 0.5, 1000.0)\n"
+        "t = time.perf_counter(); simulate(f, (2, 2), s, np.arange(4), 1)\n"
+        "print(time.perf_counter() - t)\n"
+    )
+    with tempfile.TemporaryDirectory() as cache:
+        env = {**os.environ, "NUMBA_CACHE_DIR": cache}
+        out = subprocess.run(
+            [sys.executable, "-c", code], env=env, capture_output=True, text=True, check=True
+        )
+    return float(out.stdout.strip().splitlines()[-1])
+
+
 def bench_walks(root: Path, walkers: int, reference_walkers: int, repeat: int) -> None:
     """Time the engine on 1 thread and all cores and the plain-Python reference; print."""
     import numba
@@ -167,11 +193,10 @@ def bench_walks(root: Path, walkers: int, reference_walkers: int, repeat: int) -
         f"settings: modified model, K = {settings.K}, MFD {settings.mfd_m / 1000:.2f} km, "
         f"decay {settings.decay}, seed {seed}"
     )
+    print(f"compile (cold, empty numba cache): {_cold_compile_seconds():.2f} s")
     start = time.perf_counter()
     simulate(field, origin, settings, np.arange(10), seed)
-    print(
-        f"compile (or load from numba's cache) and first call: {time.perf_counter() - start:.2f} s"
-    )
+    print(f"first call in this process (loads numba's cache): {time.perf_counter() - start:.2f} s")
     rates = {}
     for threads in sorted({1, cores}):
         best, moves = np.inf, 0

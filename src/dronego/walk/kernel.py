@@ -121,7 +121,6 @@ def _walk(
     class_values,
     road_table,
     home_table,
-    radius,
     elevation,
     origin,
     step_offsets,
@@ -159,7 +158,6 @@ def _walk(
     f = np.empty(12)
     p_road = np.empty(12)
     p_home = np.empty(12)
-    side = radius + 1
     q = origin
     dr_home = 0  # row and column offsets from home
     dc_home = 0
@@ -176,16 +174,16 @@ def _walk(
         road_sum = 0.0
         home_sum = 0.0
         # Every offset is evaluated, infeasible ones with weight 0 (branch-free). Softmax terms
-        # come from tables: road_table[class, visits] = exp(importance * decay^visits), 0 for
-        # infeasible cells, and home_table = exp(-distance to home in cells). Softmax is
-        # invariant to a common factor and both tables stay far from overflow and underflow
-        # (walkers never get more than ``radius`` cells from home), so no shift is needed.
+        # come from tables: road_table[class, visits] = exp(importance * decay^visits) and
+        # home_table[cell] = exp(-distance to home in cells), both 0 on infeasible cells.
+        # Softmax is invariant to a common factor and both tables stay far from overflow and
+        # underflow (walkers never get more than ``radius`` cells from home), so no shift is
+        # needed.
         for k in range(n_offsets):
             qq = q + step_offsets[k]
             kind = cell_class[qq]
-            ok = 1.0 if kind != 0 else 0.0
             rv = road_table[kind, marks[qq] & COUNT]
-            hv = home_table[abs(dr_home + d_row[k]) * side + abs(dc_home + d_col[k])] * ok
+            hv = home_table[qq]
             p_road[k] = rv
             p_home[k] = hv
             road_sum += rv
@@ -333,11 +331,18 @@ def run_walkers(
     # A walker stops once s >= mfd, and its straight distance from home never exceeds s, so
     # every candidate lies within mfd / cell + 2 cells of home.
     radius = int(np.ceil(mfd / cell)) + 3
-    side = radius + 1  # home_table[|dr| * side + |dc|] = exp(-sqrt(dr^2 + dc^2))
-    home_table = np.empty(side * side)
+    side = radius + 1
+    ring = np.empty(side * side)  # ring[|dr| * side + |dc|] = exp(-sqrt(dr^2 + dc^2))
     for i in prange(side):
         for j in range(side):
-            home_table[i * side + j] = np.exp(-np.sqrt(float(i * i + j * j)))
+            ring[i * side + j] = np.exp(-np.sqrt(float(i * i + j * j)))
+    # home_table[cell] = exp(-distance to home in cells) on feasible cells within reach, else 0.
+    home_table = np.zeros(cells)
+    for r in prange(max(0, origin_row - radius), min(height, origin_row + radius + 1)):
+        for c in range(max(0, origin_col - radius), min(width, origin_col + radius + 1)):
+            qq = (r + PAD) * wp + c + PAD
+            if class_p[qq] != 0:
+                home_table[qq] = ring[abs(r - origin_row) * side + abs(c - origin_col)]
     step_offsets = np.empty(12, dtype=np.int64)
     mid_offsets = np.empty(12, dtype=np.int64)
     d_row = np.empty(12, dtype=np.int64)
@@ -373,7 +378,6 @@ def run_walkers(
                 class_values,
                 road_table,
                 home_table,
-                radius,
                 elev_p,
                 origin,
                 step_offsets,
