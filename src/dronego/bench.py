@@ -35,15 +35,20 @@ PAPER_BASES = [
 ]
 
 
-def bench_packing(root: Path, repeat: int) -> None:
-    """Time the cargo-bay decisions and the container packings, and print the figures."""
+def _default_fleet(root: Path):
+    """The fleet tables of the default config."""
     folder = root / "config" / "fleet"
-    fleet = read_fleet(
+    return read_fleet(
         folder / "drones.csv",
         folder / "bays.csv",
         folder / "packages.csv",
         folder / "container.csv",
     )
+
+
+def bench_packing(root: Path, repeat: int) -> None:
+    """Time the cargo-bay decisions and the container packings, and print the figures."""
+    fleet = _default_fleet(root)
     destinations = read_destinations(root / "config" / "destinations.csv")
     ranges = compute_ranges(destinations, fleet, 1.3)
     times = []
@@ -133,13 +138,7 @@ def _walk_inputs(root: Path):
         nearest = int(((cells["x"] - x) ** 2 + (cells["y"] - y) ** 2).idxmin())
         origin = (int(cells.loc[nearest, "row"]), int(cells.loc[nearest, "col"]))
         base_from = f"the paper's base 1 {PAPER_BASE_1} snapped to a road cell"
-    folder = root / "config" / "fleet"
-    fleet = read_fleet(
-        folder / "drones.csv",
-        folder / "bays.csv",
-        folder / "packages.csv",
-        folder / "container.csv",
-    )
+    fleet = _default_fleet(root)
     experiment = config["walks"]["experiments"]["modified"]
     settings = WalkSettings.from_config(
         {**experiment, "K": 8},

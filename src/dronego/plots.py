@@ -65,6 +65,31 @@ def save_figure(fig, path: str | os.PathLike[str]) -> None:
     plt.close(fig)
 
 
+def draw_destinations(ax, destinations: pd.DataFrame, zorder: int = 5) -> None:
+    """Destinations (id, x, y in metres of the grid CRS) as labelled stars, axes in km."""
+    ax.scatter(
+        destinations["x"] / 1000,
+        destinations["y"] / 1000,
+        marker="*",
+        s=160,
+        c="#1d4ed8",
+        edgecolors="white",
+        linewidths=0.8,
+        zorder=zorder,
+        label="destinations",
+    )
+    for _, d in destinations.iterrows():
+        ax.annotate(
+            d["id"],
+            (d["x"] / 1000, d["y"] / 1000),
+            xytext=(5, 5),
+            textcoords="offset points",
+            fontsize=8,
+            color="#0b1f66",
+            weight="bold",
+        )
+
+
 def plot_field(
     field: Field,
     destinations: pd.DataFrame,
@@ -79,27 +104,7 @@ def plot_field(
     fig, ax, image = field_axes(field, dpi)
     fig.colorbar(image, ax=ax, shrink=0.7, pad=0.01, label="road importance")
     if len(destinations):
-        ax.scatter(
-            destinations["x"] / 1000,
-            destinations["y"] / 1000,
-            marker="*",
-            s=160,
-            c="#1d4ed8",
-            edgecolors="white",
-            linewidths=0.8,
-            zorder=5,
-            label="destinations",
-        )
-        for _, d in destinations.iterrows():
-            ax.annotate(
-                d["id"],
-                (d["x"] / 1000, d["y"] / 1000),
-                xytext=(5, 5),
-                textcoords="offset points",
-                fontsize=8,
-                color="#0b1f66",
-                weight="bold",
-            )
+        draw_destinations(ax, destinations)
         ax.legend(loc="lower right", fontsize=8)
     ax.set_title(title)
     save_figure(fig, path)

@@ -19,6 +19,7 @@ from mpl_toolkits.mplot3d.art3d import Poly3DCollection
 
 from dronego.field import Field
 from dronego.files import atomic_path
+from dronego.plots import draw_destinations
 
 COLOURS = {
     "MED1": "#e4572e",
@@ -196,25 +197,7 @@ def plot_bases(
             fontsize=9,
             weight="bold",
         )
-    ax.scatter(
-        destinations["x"] / 1e3,
-        destinations["y"] / 1e3,
-        marker="*",
-        s=150,
-        c="#1d4ed8",
-        edgecolors="white",
-        zorder=7,
-        label="destinations",
-    )
-    for _, d in destinations.iterrows():
-        ax.annotate(
-            d["id"],
-            (d["x"] / 1e3, d["y"] / 1e3),
-            xytext=(5, 5),
-            textcoords="offset points",
-            fontsize=8,
-            color="#0b1f66",
-        )
+    draw_destinations(ax, destinations, zorder=7)
     ax.set_xlim(xmin / 1e3, xmax / 1e3)
     ax.set_ylim(ymin / 1e3, ymax / 1e3)
     ax.set_aspect("equal")
