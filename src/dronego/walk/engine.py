@@ -145,17 +145,17 @@ def check_origin(field: Field, row: int, col: int, name: str = "base") -> int:
 def importance_classes(field: Field) -> tuple[np.ndarray, np.ndarray]:
     """The distinct importance values of the land cells (float64) and each cell's index into
     them (uint8; 0 on sea). The kernel stores importance as such classes."""
-    on_land = field.land.ravel() == 1
-    codes, values = pd.factorize(field.importance.ravel()[on_land], sort=True)
-    if len(values) > 254:
+    values, index = kernel.importance_classes(
+        np.ascontiguousarray(field.importance), np.ascontiguousarray(field.land), 254
+    )
+    if len(values) == 0 and (field.land == 1).any():
         raise InputDataError(
-            f"the field has {len(values)} distinct importance values; the walk engine supports "
+            "the field has more than 254 distinct importance values; the walk engine supports "
             "at most 254 (importance is a weight per road class)"
         )
-    index = np.zeros(field.importance.size, dtype=np.uint8)
-    index[on_land] = codes
-    values = np.asarray(values, dtype=np.float64) if len(values) else np.zeros(1)
-    return values, index.reshape(field.importance.shape)
+    if len(values) == 0:
+        values, index = np.zeros(1), np.zeros(field.land.shape, dtype=np.uint8)
+    return values, index
 
 
 def simulate(

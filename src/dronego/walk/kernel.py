@@ -179,10 +179,11 @@ def _walk(
         # Softmax is invariant to a common factor and both tables stay far from overflow and
         # underflow (walkers never get more than ``radius`` cells from home), so no shift is
         # needed.
-        for k in range(n_offsets):
-            qq = q + step_offsets[k]
+        # Unsigned indices spare numba's negative-index wraparound (all indices here are >= 0).
+        for k in range(np.uint64(n_offsets)):
+            qq = np.uint64(q + step_offsets[k])
             kind = cell_class[qq]
-            rv = road_table[kind, marks[qq] & COUNT]
+            rv = road_table[np.uint64(kind), np.uint64(marks[qq] & COUNT)]
             hv = home_table[qq]
             p_road[k] = rv
             p_home[k] = hv
@@ -203,7 +204,7 @@ def _walk(
         # offsets have road_j = home_j = 0, so w_j = 0.
         c_home = gamma * road_sum / home_sum
         total = 0.0
-        for j in range(n_offsets):
+        for j in range(np.uint64(n_offsets)):
             value = min(road_sum, max(0.0, p_road[j] + c_home * p_home[j]))
             f[j] = value
             total += value
@@ -225,7 +226,7 @@ def _walk(
         chosen = -1
         acc = 0.0
         for j in range(n_offsets):
-            acc += f[j]
+            acc += f[np.uint64(j)]
             if target < acc:
                 chosen = j
                 break
@@ -234,34 +235,36 @@ def _walk(
                 if f[j] > 0.0:
                     chosen = j
         k = chosen
-        nq = q + step_offsets[k]
-        z0 = elevation[q]
+        uk = np.uint64(k)
+        nq = q + step_offsets[uk]
+        z0 = elevation[np.uint64(q)]
         if k >= 8:  # two cells along an axis: over the middle cell at constant height
-            mq = q + mid_offsets[k]
+            mq = np.uint64(q + mid_offsets[uk])
             zm = elevation[mq]
-            z1 = elevation[nq]
+            z1 = elevation[np.uint64(nq)]
             step = np.sqrt(cell * cell + (zm - z0) * (zm - z0)) + np.sqrt(
                 cell * cell + (z1 - zm) * (z1 - zm)
             )
             if marks[mq] & SEEN == 0:
                 marks[mq] |= SEEN
                 if cell_class[mq] != 0:
-                    coverage += class_values[cell_class[mq] - 1]
+                    coverage += class_values[np.uint64(cell_class[mq] - 1)]
         else:
-            dz = elevation[nq] - z0
-            step = np.sqrt(horizontal[k] * horizontal[k] + dz * dz)
+            dz = elevation[np.uint64(nq)] - z0
+            step = np.sqrt(horizontal[uk] * horizontal[uk] + dz * dz)
         q = nq
-        dr_home += d_row[k]
-        dc_home += d_col[k]
+        dr_home += d_row[uk]
+        dc_home += d_col[uk]
         s += step
         moves += 1
-        mark = marks[q]
+        uq = np.uint64(q)
+        mark = marks[uq]
         if mark & SEEN == 0:
-            coverage += class_values[cell_class[q] - 1]
+            coverage += class_values[np.uint64(cell_class[uq] - 1)]  # feasible: class >= 1
         if mark & COUNT < COUNT:
             mark += 1
-        marks[q] = mark | SEEN
-        route[length] = q
+        marks[uq] = mark | SEEN
+        route[np.uint64(length)] = q
         length += 1
         if q == origin:
             outcome = HOME
@@ -269,13 +272,14 @@ def _walk(
         if s >= mfd or length >= route.shape[0]:  # the second never happens before the first
             outcome = EXHAUSTED
             break
-    marks[route[0]] = 0
+    marks[np.uint64(route[0])] = 0
     for i in range(1, length):
-        marks[route[i]] = 0
-        jump = route[i] - route[i - 1]
-        for k in range(8, n_offsets):  # the cell overflown by a two-cell move
-            if jump == step_offsets[k]:
-                marks[route[i - 1] + mid_offsets[k]] = 0
+        marks[np.uint64(route[i])] = 0
+        if n_offsets > 8:
+            jump = route[i] - route[i - 1]
+            for k in range(8, n_offsets):  # the cell overflown by a two-cell move
+                if jump == step_offsets[k]:
+                    marks[np.uint64(route[i - 1] + mid_offsets[k])] = 0
     out_outcome[w] = outcome
     out_moves[w] = moves
     out_proposals[w] = proposals
@@ -434,3 +438,38 @@ def compact_routes(routes, lengths):
     for i in range(n):
         cells[offsets[i] : offsets[i + 1]] = routes[i, : lengths[i]]
     return offsets, cells
+
+
+@njit(cache=True)
+def importance_classes(importance, land, max_classes):
+    """Distinct importance values of the land cells (sorted, float64) and each cell's index
+    into them (uint8; 0 on sea). More than ``max_classes`` values: returns no values."""
+    values = np.empty(max_classes + 1)
+    count = 0
+    height, width = land.shape
+    for r in range(height):
+        for c in range(width):
+            if land[r, c] != 1:
+                continue
+            v = float(importance[r, c])
+            found = False
+            for i in range(count):
+                if values[i] == v:
+                    found = True
+                    break
+            if not found:
+                if count == max_classes:
+                    return np.empty(0), np.zeros((0, 0), dtype=np.uint8)
+                values[count] = v
+                count += 1
+    values = np.sort(values[:count])
+    index = np.zeros((height, width), dtype=np.uint8)
+    for r in range(height):
+        for c in range(width):
+            if land[r, c] == 1:
+                v = float(importance[r, c])
+                for i in range(count):
+                    if values[i] == v:
+                        index[r, c] = i
+                        break
+    return values, index
