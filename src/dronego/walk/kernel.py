@@ -174,7 +174,7 @@ def _walk(
         road_sum = 0.0
         home_sum = 0.0
         # Every offset is evaluated, infeasible ones with weight 0 (branch-free). Softmax terms
-        # come from tables: road_table[class, visits] = exp(importance * decay^visits) and
+        # come from tables: road_table[class * 128 + visits] = exp(importance * decay^visits) and
         # home_table[cell] = exp(-distance to home in cells), both 0 on infeasible cells.
         # Softmax is invariant to a common factor and both tables stay far from overflow and
         # underflow (walkers never get more than ``radius`` cells from home), so no shift is
@@ -183,7 +183,7 @@ def _walk(
         for k in range(np.uint64(n_offsets)):
             qq = np.uint64(q + step_offsets[k])
             kind = cell_class[qq]
-            rv = road_table[np.uint64(kind), np.uint64(marks[qq] & COUNT)]
+            rv = road_table[(np.uint64(kind) << np.uint64(7)) | np.uint64(marks[qq] & COUNT)]
             hv = home_table[qq]
             p_road[k] = rv
             p_home[k] = hv
@@ -328,10 +328,10 @@ def run_walkers(
             if land[r, c] == 1:
                 class_p[qq] = road_class[r, c] + 1
             elev_p[qq] = elevation[r, c]
-    road_table = np.zeros((class_values.shape[0] + 1, 128))
+    road_table = np.zeros((class_values.shape[0] + 1) * 128)
     for i in range(class_values.shape[0]):
         for v in range(128):
-            road_table[i + 1, v] = np.exp(class_values[i] * decay**v)
+            road_table[(i + 1) * 128 + v] = np.exp(class_values[i] * decay**v)
     # A walker stops once s >= mfd, and its straight distance from home never exceeds s, so
     # every candidate lies within mfd / cell + 2 cells of home.
     radius = int(np.ceil(mfd / cell)) + 3
