@@ -352,4 +352,9 @@ def pack_base_containers(
             }
         )
         summary.append(row)
-    return pd.DataFrame(summary).fillna(0), pd.concat(items, ignore_index=True), packings
+    table = pd.DataFrame(summary)
+    drone_columns = sorted(c for c in table.columns if c.startswith("drone_"))
+    table[drone_columns] = table[drone_columns].fillna(0).astype(int)
+    first = ["base", "destinations", *[f"{n}_per_day" for n in packages], *packages, *drone_columns]
+    table = table[first + [c for c in table.columns if c not in first]]
+    return table, pd.concat(items, ignore_index=True), packings
