@@ -14,6 +14,7 @@ include: "workflow/rules/field.smk"
 include: "workflow/rules/fleet.smk"
 include: "workflow/rules/bases.smk"
 include: "workflow/rules/walks.smk"
+include: "workflow/rules/analysis.smk"
 
 
 rule all:
@@ -26,3 +27,5 @@ rule all:
         rules.pack_containers.output,
         expand(rules.collect_walks.output, experiment=EXPERIMENTS),
         expand(rules.export_best_routes.output, experiment=EXPERIMENTS),
+        expand(rules.combine_routes.output, experiment=EXPERIMENTS),
+        rules.fit_sensitivity.output,

@@ -147,3 +147,12 @@ walks:
       decay: 0.5
       walkers_per_base: 10000
       walkers_per_shard: 5000
+
+analysis:
+  # Route pairs are searched among this many feasible routes of highest coverage (per base).
+  top_routes: 300
+  # Routes in each base's fleet set (greedy on union coverage); null: the number of the base's
+  # reconnaissance drones in results/fleet/fleet.csv.
+  fleet_routes: null
+  # Lognormal fits of alpha and beta use the routes whose coverage is at or above this quantile.
+  coverage_quantile: 0.9

@@ -37,6 +37,8 @@ RULES = [
     "simulate_walks",
     "collect_walks",
     "export_best_routes",
+    "combine_routes",
+    "fit_sensitivity",
 ]
 EXPERIMENTS = ["preliminary", "modified", "k4", "k12"]
 
@@ -343,3 +345,40 @@ def test_same_walks_with_other_shards_and_cores(test_run, tmp_path):
     again = pd.read_parquet(work / "results/walks/modified/walks.parquet")
     first = pd.read_parquet(test_run / "results/walks/modified/walks.parquet")
     pd.testing.assert_frame_equal(again, first)
+
+
+def test_combine_outputs(test_run):
+    bases = pd.read_csv(test_run / "results/bases/bases.csv")
+    for experiment in EXPERIMENTS:
+        folder = test_run / f"results/combine/{experiment}"
+        pairs = pd.read_csv(folder / "pairs.csv")
+        assert set(pairs["kind"]) == {"max_ccr", "max_nc"}
+        assert (pairs["CCR"] <= 1 + 1e-9).all() and (pairs["NC"] > 0).all()
+        best = pairs.set_index(["base", "kind"])
+        for base in bases["base"]:
+            assert best.loc[(base, "max_nc"), "NC"] >= best.loc[(base, "max_ccr"), "NC"] - 1e-9
+            assert best.loc[(base, "max_ccr"), "CCR"] >= best.loc[(base, "max_nc"), "CCR"] - 1e-9
+        fleet_routes = pd.read_csv(folder / "fleet_routes.csv")
+        assert (
+            fleet_routes.groupby("base")["union_NC"]
+            .apply(lambda v: v.is_monotonic_increasing)
+            .all()
+        )
+        island = pd.read_csv(folder / "island.csv")
+        assert 0 < island["share"].iloc[0] < 1
+        routes = gpd.read_file(folder / "chosen_routes.geojson")
+        assert routes.crs.to_epsg() == 4326
+        assert set(routes["role"]) == {"max_ccr_pair", "max_nc_pair", "fleet"}
+
+
+def test_sensitivity_outputs(test_run):
+    folder = test_run / "results/sensitivity"
+    regression = pd.read_csv(folder / "regression.csv")
+    assert set(regression["experiment"]) == {"modified", "k4", "k12"}  # alpha, beta vary
+    assert set(regression["parameter"]) == {"alpha", "beta"}
+    fits = pd.read_csv(folder / "lognormal_fits.csv")
+    assert (fits["fitted_mean"] > 0).all() and fits["ks_p"].between(0, 1).all()
+    rules = pd.read_csv(folder / "neighbour_rules.csv")
+    assert sorted(rules["K"]) == [4, 8, 8, 12]
+    assert (rules["feasible_share_lo"] <= rules["feasible_share"]).all()
+    assert imread(folder / "sensitivity.png")[..., :3].std() > 0.02

@@ -2,7 +2,7 @@ $schema: "https://json-schema.org/draft/2020-12/schema"
 description: DroneGo workflow configuration (see config/config.yaml for the meaning of each key)
 type: object
 additionalProperties: false
-required: [run, seed, region, destinations, data, field, fleet, bases, walks]
+required: [run, seed, region, destinations, data, field, fleet, bases, walks, analysis]
 properties:
   seed: {type: integer, minimum: 0, maximum: 4294967295}
   run:
@@ -122,6 +122,14 @@ properties:
           if: {properties: {model: {const: preliminary}}}
           then: {properties: {alpha: {type: number}, beta: {type: number}}}
           else: {properties: {alpha: {type: object}, beta: {type: object}}}
+  analysis:
+    type: object
+    additionalProperties: false
+    required: [top_routes, fleet_routes, coverage_quantile]
+    properties:
+      top_routes: {type: integer, minimum: 2}
+      fleet_routes: {type: [integer, "null"], minimum: 1}
+      coverage_quantile: {type: number, minimum: 0, exclusiveMaximum: 1}
 $defs:
   parameter:
     oneOf:
