@@ -29,3 +29,4 @@ rule all:
         expand(rules.export_best_routes.output, experiment=EXPERIMENTS),
         expand(rules.combine_routes.output, experiment=EXPERIMENTS),
         rules.fit_sensitivity.output,
+        expand(rules.export_missions.output, experiment=EXPERIMENTS),

@@ -156,3 +156,7 @@ analysis:
   fleet_routes: null
   # Lognormal fits of alpha and beta use the routes whose coverage is at or above this quantile.
   coverage_quantile: 0.9
+
+missions:
+  # Height above ground (m) at which the exported missions fly every waypoint.
+  height_m: 50

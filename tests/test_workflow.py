@@ -18,6 +18,7 @@ import yaml
 from matplotlib.image import imread
 
 from conftest import ROOT, write_tile
+from test_missions import check_plan
 from test_osm import FIXTURE, STATUS
 from validators import check_placements
 
@@ -39,6 +40,7 @@ RULES = [
     "export_best_routes",
     "combine_routes",
     "fit_sensitivity",
+    "export_missions",
 ]
 EXPERIMENTS = ["preliminary", "modified", "k4", "k12"]
 
@@ -382,3 +384,26 @@ def test_sensitivity_outputs(test_run):
     assert sorted(rules["K"]) == [4, 8, 8, 12]
     assert (rules["feasible_share_lo"] <= rules["feasible_share"]).all()
     assert imread(folder / "sensitivity.png")[..., :3].std() > 0.02
+
+
+def test_mission_plans_match_their_routes(test_run):
+    from dronego.field import read_field
+
+    field = read_field(test_run / "results/field/field.tif")
+    for experiment in EXPERIMENTS:
+        folder = test_run / f"results/missions/{experiment}"
+        routes = gpd.read_file(folder / "routes.geojson")
+        assert routes.crs.to_epsg() == 4326 and len(routes) > 0
+        assert (folder / "routes.kml").read_text().count("<Placemark>") == len(routes)
+        walks = pd.concat(
+            [
+                pq.read_table(p).to_pandas()
+                for p in sorted(
+                    (test_run / f"results/walks/{experiment}").glob("*/shard_*.parquet")
+                )
+            ]
+        ).set_index(["base", "walker"])
+        for row in routes.itertuples():
+            plan = json.loads((folder / row.plan).read_text())
+            cells = np.asarray(walks.loc[(row.base, row.walker), "route"])
+            check_plan(plan, field, cells, row.height_m)

@@ -44,3 +44,24 @@ rule fit_sensitivity:
         "Fitting coverage regressions, lognormal laws and comparing neighbour rules"
     script:
         "../scripts/fit_sensitivity.py"
+
+
+rule export_missions:
+    input:
+        shards=experiment_shards,
+        fleet_routes=rules.combine_routes.output.fleet_routes,
+        field=rules.build_field.output.field,
+        drones=project_path(config["fleet"]["drones"]),
+        bays=project_path(config["fleet"]["bays"]),
+        packages=project_path(config["fleet"]["packages"]),
+        container=project_path(config["fleet"]["container"]),
+    output:
+        directory("results/missions/{experiment}"),
+    log:
+        "logs/export_missions/{experiment}.log",
+    params:
+        height_m=config["missions"]["height_m"],
+    message:
+        "Writing flight plans (GeoJSON, KML, QGroundControl) of experiment {wildcards.experiment}"
+    script:
+        "../scripts/export_missions.py"

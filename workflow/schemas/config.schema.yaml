@@ -2,7 +2,7 @@ $schema: "https://json-schema.org/draft/2020-12/schema"
 description: DroneGo workflow configuration (see config/config.yaml for the meaning of each key)
 type: object
 additionalProperties: false
-required: [run, seed, region, destinations, data, field, fleet, bases, walks, analysis]
+required: [run, seed, region, destinations, data, field, fleet, bases, walks, analysis, missions]
 properties:
   seed: {type: integer, minimum: 0, maximum: 4294967295}
   run:
@@ -130,6 +130,12 @@ properties:
       top_routes: {type: integer, minimum: 2}
       fleet_routes: {type: [integer, "null"], minimum: 1}
       coverage_quantile: {type: number, minimum: 0, exclusiveMaximum: 1}
+  missions:
+    type: object
+    additionalProperties: false
+    required: [height_m]
+    properties:
+      height_m: {type: number, exclusiveMinimum: 0, maximum: 500}
 $defs:
   parameter:
     oneOf:
