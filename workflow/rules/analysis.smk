@@ -3,14 +3,11 @@
 
 rule combine_routes:
     input:
+        unpack(fleet_inputs),
         shards=experiment_shards,
         field=rules.build_field.output.field,
         bases="results/bases/bases.csv",
         fleet=rules.select_fleet.output.fleet,
-        drones=project_path(config["fleet"]["drones"]),
-        bays=project_path(config["fleet"]["bays"]),
-        packages=project_path(config["fleet"]["packages"]),
-        container=project_path(config["fleet"]["container"]),
     output:
         pairs="results/combine/{experiment}/pairs.csv",
         fleet_routes="results/combine/{experiment}/fleet_routes.csv",
@@ -48,13 +45,10 @@ rule fit_sensitivity:
 
 rule export_missions:
     input:
+        unpack(fleet_inputs),
         shards=experiment_shards,
         fleet_routes=rules.combine_routes.output.fleet_routes,
         field=rules.build_field.output.field,
-        drones=project_path(config["fleet"]["drones"]),
-        bays=project_path(config["fleet"]["bays"]),
-        packages=project_path(config["fleet"]["packages"]),
-        container=project_path(config["fleet"]["container"]),
     output:
         directory("results/missions/{experiment}"),
     log:

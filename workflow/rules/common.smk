@@ -41,9 +41,12 @@ def field_inputs(wildcards):
     return inputs
 
 
-def fleet_tables():
-    """The four fleet tables of the config, as named inputs."""
-    return {name: project_path(config["fleet"][name]) for name in ("drones", "bays", "packages", "container")}
+def fleet_inputs(wildcards):
+    """The four fleet tables of the config, as named inputs (drones, bays, packages, container)."""
+    return {
+        name: project_path(config["fleet"][name])
+        for name in ("drones", "bays", "packages", "container")
+    }
 
 
 EXPERIMENTS = list(config["walks"]["experiments"])

@@ -4,7 +4,7 @@
 
 rule compute_ranges:
     input:
-        unpack(lambda wildcards: fleet_tables()),
+        unpack(fleet_inputs),
         destinations=project_path(config["destinations"]),
     output:
         ranges="results/fleet/ranges.csv",
@@ -20,7 +20,7 @@ rule compute_ranges:
 
 rule pack_cargo_bays:
     input:
-        unpack(lambda wildcards: fleet_tables()),
+        unpack(fleet_inputs),
         destinations=project_path(config["destinations"]),
         ranges=rules.compute_ranges.output.ranges,
     output:
@@ -37,7 +37,7 @@ rule pack_cargo_bays:
 
 rule select_fleet:
     input:
-        unpack(lambda wildcards: fleet_tables()),
+        unpack(fleet_inputs),
         plans=rules.pack_cargo_bays.output.plans,
         placements=rules.pack_cargo_bays.output.placements,
         bases="results/bases/bases.csv",
@@ -61,7 +61,7 @@ rule select_fleet:
 
 rule pack_containers:
     input:
-        unpack(lambda wildcards: fleet_tables()),
+        unpack(fleet_inputs),
         destinations=project_path(config["destinations"]),
         fleet=rules.select_fleet.output.fleet,
         assignment="results/bases/base_destinations.csv",

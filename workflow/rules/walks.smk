@@ -11,12 +11,9 @@ wildcard_constraints:
 
 rule simulate_walks:
     input:
+        unpack(fleet_inputs),
         field=rules.build_field.output.field,
         bases="results/bases/bases.csv",
-        drones=project_path(config["fleet"]["drones"]),
-        bays=project_path(config["fleet"]["bays"]),
-        packages=project_path(config["fleet"]["packages"]),
-        container=project_path(config["fleet"]["container"]),
     output:
         "results/walks/{experiment}/{base}/shard_{shard}.parquet",
     log:
