@@ -197,20 +197,25 @@ def synthetic_inputs(tmp_path):
     )
 
 
-def test_build_field_sources_sea_and_roads(tmp_path):
+def synthetic_field(tmp_path, with_contours: bool, cell_size_m: float = 100, margin_m=500):
+    """build_field on :func:`synthetic_inputs`, with or without the contour layer."""
     data = synthetic_inputs(tmp_path)
-    field, diagnostics = build_field(
+    return build_field(
         bbox=data["bbox"],
         crs=ALBERS,
-        cell_size_m=100,
-        margin_m=500,
+        cell_size_m=cell_size_m,
+        margin_m=margin_m,
         tiles=data["tiles"],
         roads=data["roads"],
         weights=WEIGHTS,
         road_buffer_m=50,
         land=data["land"],
-        contours=data["contours"],
+        contours=data["contours"] if with_contours else None,
     )
+
+
+def test_build_field_sources_sea_and_roads(tmp_path):
+    field, diagnostics = synthetic_field(tmp_path, with_contours=True)
     on_land = field.land == 1
     assert set(np.unique(field.elevation_source[on_land])) == {SOURCE_DEM, SOURCE_CONTOURS}
     assert (field.elevation_source[~on_land] == SOURCE_NONE).all()
@@ -234,18 +239,7 @@ def test_build_field_sources_sea_and_roads(tmp_path):
 
 
 def test_build_field_without_contours_fills_from_neighbours(tmp_path):
-    data = synthetic_inputs(tmp_path)
-    field, _ = build_field(
-        bbox=data["bbox"],
-        crs=ALBERS,
-        cell_size_m=100,
-        margin_m=500,
-        tiles=data["tiles"],
-        roads=data["roads"],
-        weights=WEIGHTS,
-        road_buffer_m=50,
-        land=data["land"],
-    )
+    field, _ = synthetic_field(tmp_path, with_contours=False)
     on_land = field.land == 1
     assert set(np.unique(field.elevation_source[on_land])) == {SOURCE_DEM, SOURCE_NEIGHBOURS}
     assert not np.isnan(field.elevation).any()
@@ -291,18 +285,7 @@ def test_build_field_derives_land_from_elevation(tmp_path):
 
 
 def test_field_geotiff_round_trip_with_band_names(tmp_path):
-    data = synthetic_inputs(tmp_path)
-    field, _ = build_field(
-        bbox=data["bbox"],
-        crs=ALBERS,
-        cell_size_m=200,
-        margin_m=0,
-        tiles=data["tiles"],
-        roads=data["roads"],
-        weights=WEIGHTS,
-        road_buffer_m=50,
-        land=data["land"],
-    )
+    field, _ = synthetic_field(tmp_path, with_contours=False, cell_size_m=200, margin_m=0)
     write_field(field, tmp_path / "field.tif")
     with rasterio.open(tmp_path / "field.tif") as src:
         assert src.descriptions == BANDS
