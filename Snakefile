@@ -15,6 +15,7 @@ include: "workflow/rules/fleet.smk"
 include: "workflow/rules/bases.smk"
 include: "workflow/rules/walks.smk"
 include: "workflow/rules/analysis.smk"
+include: "workflow/rules/learning.smk"
 
 
 rule all:
@@ -30,3 +31,4 @@ rule all:
         expand(rules.combine_routes.output, experiment=EXPERIMENTS),
         rules.fit_sensitivity.output,
         expand(rules.export_missions.output, experiment=EXPERIMENTS),
+        rules.compare_learning.output,

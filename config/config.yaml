@@ -157,6 +157,21 @@ analysis:
   # Lognormal fits of alpha and beta use the routes whose coverage is at or above this quantile.
   coverage_quantile: 0.9
 
+# Experience learning (MODEL.md section 7): an Elman network learns the moves of the best
+# routes of a first batch (the walks of `experiment`); a second batch of new walkers is then
+# walked on the same seeds without learning, with the network and with a control network
+# trained on as many feasible routes drawn at random.
+learning:
+  experiment: modified     # first batch: this experiment's walks; its settings walk the second
+  train_routes: 300        # best feasible routes per base the network learns from
+  mix: 0.5                 # proposal = (1 - mix) uniform + mix network (0 < mix <= 1)
+  walkers_per_base: 10000  # second batch per base, walked once per condition
+  hidden: 16               # hidden units of the Elman cell
+  epochs: 20               # passes over the training routes
+  batch_routes: 32         # routes per gradient step (backpropagation through time)
+  learning_rate: 0.01      # Adam step size
+  validation_share: 0.2    # routes held out; the epoch with the lowest validation loss is kept
+
 missions:
   # Height above ground (m) at which the exported missions fly every waypoint.
   height_m: 50

@@ -18,3 +18,9 @@ walks:
     modified: {walkers_per_base: 600, walkers_per_shard: 250}
     k4: {walkers_per_base: 600, walkers_per_shard: 250}
     k12: {walkers_per_base: 600, walkers_per_shard: 250}
+
+# A small second batch and a short training for experience learning.
+learning:
+  train_routes: 60
+  walkers_per_base: 600
+  epochs: 4

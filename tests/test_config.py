@@ -7,7 +7,7 @@ import copy
 import pytest
 import yaml
 
-from dronego.config import data_source, validate_config
+from dronego.config import check_consistency, data_source, validate_config
 from dronego.errors import ConfigError
 
 
@@ -59,6 +59,7 @@ def test_defaults_equal_the_model(default):
         ({"region": {"bbox": [-66, 18, -65]}}, r"config key region\.bbox: .* too short"),
         ({"data": {"http": {"retries": "3"}}}, r"config key data\.http\.retries: '3' is not"),
         ({"destinations": None}, r"config key destinations: None is not of type 'string'"),
+        ({"learning": {"mix": 0}}, r"config key learning\.mix: 0 is less than or equal"),
     ],
 )
 def test_bad_values_name_the_key(default, schema, override, message):
@@ -74,3 +75,10 @@ def test_data_source_auto(tmp_path, default):
     missing = merged(default, {"data": {"source": "mirror", "mirror": str(tmp_path / "no")}})
     with pytest.raises(ConfigError, match=r"config key data\.mirror"):
         data_source(missing, "/")
+
+
+def test_learning_experiment_must_be_an_experiment(root, default):
+    check_consistency(default, root)
+    config = merged(default, {"learning": {"experiment": "nosuch"}})
+    with pytest.raises(ConfigError, match=r"config key learning\.experiment: 'nosuch' is not one"):
+        check_consistency(config, root)

@@ -263,5 +263,6 @@ def test_walk_benchmark_prints_its_figures(capsys, root, mirror, tmp_path):
     out = capsys.readouterr().out
     assert "the paper's base 1" in out and "compile (cold, empty numba cache)" in out
     assert "engine, 1 thread(s): 300 walks" in out
+    assert "engine with a learned proposal (Elman, 16 hidden units, mix 0.5)" in out
     assert "reference (plain Python), 1 thread: 5 walks" in out
     assert "x the reference per core (target >= 500)" in out

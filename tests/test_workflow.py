@@ -41,6 +41,8 @@ RULES = [
     "combine_routes",
     "fit_sensitivity",
     "export_missions",
+    "learn_experience",
+    "compare_learning",
 ]
 EXPERIMENTS = ["preliminary", "modified", "k4", "k12"]
 
@@ -384,6 +386,35 @@ def test_sensitivity_outputs(test_run):
     assert sorted(rules["K"]) == [4, 8, 8, 12]
     assert (rules["feasible_share_lo"] <= rules["feasible_share"]).all()
     assert imread(folder / "sensitivity.png")[..., :3].std() > 0.02
+
+
+def test_learning_outputs(test_run):
+    """Per base a network, a training history and a second batch walked by new walkers
+    (after the first batch's 600) three times; the comparison pairs them."""
+    from dronego.learning import Elman
+
+    bases = pd.read_csv(test_run / "results/bases/bases.csv")
+    comparison = pd.read_csv(test_run / "results/learning/comparison.csv")
+    assert len(comparison) == 3 * len(bases)
+    for base in bases["base"]:
+        folder = test_run / f"results/learning/{base}"
+        for name in ("network.npz", "control_network.npz"):
+            network = Elman.load(folder / name)
+            assert network.shape == (20, 16, 8)  # K = 8 of experiment modified
+        history = pd.read_csv(folder / "training.csv")
+        assert set(history["network"]) == {"learned", "control"}
+        assert history["epoch"].max() == 4  # config/test.yaml
+        batch = pd.read_parquet(folder / "second_batch.parquet")
+        assert batch.groupby("learning").size().to_dict() == {
+            "without": 600,
+            "with": 600,
+            "control": 600,
+        }
+        assert set(batch["walker"]) == set(range(600, 1200))
+        mine = comparison[comparison["base"] == base].set_index("learning")
+        without = batch[batch["learning"] == "without"]
+        assert mine.loc["without", "mean_coverage"] == pytest.approx(without["coverage"].mean())
+    assert imread(test_run / "results/learning/learning.png")[..., :3].std() > 0.02
 
 
 def test_mission_plans_match_their_routes(test_run):

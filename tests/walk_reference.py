@@ -30,8 +30,17 @@ def reference_walk(
     max_proposals,
     rng: random.Random,
     radial=False,
+    network=None,
+    mix=0.0,
 ):
-    """One walker; returns (outcome, moves, proposals, distance_m, coverage, route)."""
+    """One walker; returns (outcome, moves, proposals, distance_m, coverage, route).
+
+    With a ``network`` (an object with U, W, b, V, c) and ``mix`` > 0, MODEL.md section 7:
+    each proposal is candidate i with probability (1 - mix) / n + mix * net_i, where net is
+    the Elman network's softmax over the feasible moves; its inputs per offset of the K rule
+    are the walker's importance of the cell (0 if infeasible) and the previous move
+    (one-hot), then the row and column offset from home and the distance to home over
+    MFD / 2 cells, and s / MFD. The hidden state advances on accepted moves only."""
     height, width = len(land), len(land[0])
     own = {}  # the walker's copy of the importance, for cells it changed
 
@@ -43,6 +52,8 @@ def reference_walk(
     moves = proposals = 0
     route = [(r, c)]
     seen = {(r, c)}
+    hidden = np.zeros(network.U.shape[0]) if network is not None else None
+    previous = None
     while True:
         candidates = [
             (r + dr, c + dc, dr, dc) for dr, dc in NEIGHBOURS[K] if feasible(r + dr, c + dc)
@@ -52,7 +63,25 @@ def reference_walk(
         if proposals >= max_proposals:
             return "stalled", moves, proposals, s, _coverage(seen, importance), route
         proposals += 1
-        i = rng.randrange(len(candidates))
+        if network is not None and mix > 0:
+            reach = mfd / (2 * cell)
+            x = [
+                own.get((r + dr, c + dc), importance[r + dr][c + dc])
+                if feasible(r + dr, c + dc)
+                else 0.0
+                for dr, dc in NEIGHBOURS[K]
+            ]
+            x += [1.0 if (dr, dc) == previous else 0.0 for dr, dc in NEIGHBOURS[K]]
+            hr, hc = r - origin[0], c - origin[1]
+            x += [hr / reach, hc / reach, math.hypot(hr, hc) / reach, s / mfd]
+            new_hidden = np.tanh(network.U @ np.array(x) + network.W @ hidden + network.b)
+            logits = network.V @ new_hidden + network.c
+            allowed = [k for k, (dr, dc) in enumerate(NEIGHBOURS[K]) if feasible(r + dr, c + dc)]
+            net = _softmax([logits[k] for k in allowed])
+            q = [(1 - mix) / len(candidates) + mix * p for p in net]
+            i = _draw(q, rng)
+        else:
+            i = rng.randrange(len(candidates))
         roads = [own.get((a, b), importance[a][b]) for a, b, _, _ in candidates]
         homes = [-math.hypot(a - origin[0], b - origin[1]) for a, b, _, _ in candidates]
         p_road = _softmax(roads)
@@ -63,6 +92,8 @@ def reference_walk(
         if rng.random() >= f:
             continue  # rejected: stay, no distance
         a, b, dr, dc = candidates[i]
+        if hidden is not None:
+            hidden, previous = new_hidden, (dr, dc)
         if abs(dr) == 2 or abs(dc) == 2:
             m = (r + dr // 2, c + dc // 2)
             seen.add(m)
@@ -83,6 +114,16 @@ def reference_walk(
             return "exhausted", moves, proposals, s, _coverage(seen, importance), route
 
 
+def _draw(weights, rng):
+    """Index drawn with probability proportional to ``weights``."""
+    u = rng.random() * sum(weights)
+    for i, w in enumerate(weights):
+        u -= w
+        if u < 0:
+            return i
+    return len(weights) - 1
+
+
 def _softmax(values):
     top = max(values)
     weights = [math.exp(v - top) for v in values]
@@ -94,7 +135,20 @@ def _coverage(cells, importance):
     return float(sum(importance[r][c] for r, c in cells))
 
 
-def reference_batch(field, origin, K, alphas, betas, mfd, decay, max_proposals, seed, radial=False):
+def reference_batch(
+    field,
+    origin,
+    K,
+    alphas,
+    betas,
+    mfd,
+    decay,
+    max_proposals,
+    seed,
+    radial=False,
+    network=None,
+    mix=0.0,
+):
     """Walkers with the given per-walker alpha and beta; each its own ``random.Random``."""
     land = field.land.tolist()
     importance = field.importance.astype(float).tolist()
@@ -117,6 +171,8 @@ def reference_batch(field, origin, K, alphas, betas, mfd, decay, max_proposals, 
                 max_proposals,
                 rng,
                 radial,
+                network,
+                mix,
             )
         )
     return out

@@ -211,6 +211,26 @@ def bench_walks(root: Path, walkers: int, reference_walkers: int, repeat: int) -
             f"{walkers / best:,.0f} walks/s, {moves / best / 1e6:.2f} M accepted moves/s "
             f"({moves / best / threads / 1e6:.2f} M per core; best of {repeat})"
         )
+    from dronego.learning import Elman
+    from dronego.walk.kernel import feature_count
+
+    network = Elman.initial(
+        feature_count(settings.K), 16, settings.K, np.random.default_rng(seed)
+    )  # random weights cost as much as trained ones
+    best, moves = np.inf, 0
+    for _ in range(repeat):
+        start = time.perf_counter()
+        result = simulate(
+            field, origin, settings, np.arange(walkers), seed, network=network, mix=0.5
+        )
+        elapsed = time.perf_counter() - start
+        if elapsed < best:
+            best, moves = elapsed, int(result.table["moves"].sum())
+    print(
+        f"engine with a learned proposal (Elman, 16 hidden units, mix 0.5), {cores} thread(s): "
+        f"{walkers} walks in {best:.3f} s = {walkers / best:,.0f} walks/s, "
+        f"{moves / best / 1e6:.2f} M accepted moves/s (best of {repeat})"
+    )
     tests = root / "tests"
     if not (tests / "walk_reference.py").is_file():
         print("reference: tests/walk_reference.py not found (not a source checkout); skipped")

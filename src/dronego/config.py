@@ -68,11 +68,18 @@ def data_source(config: Mapping[str, Any], root: str | os.PathLike[str]) -> str:
 
 
 def check_consistency(config: Mapping[str, Any], root: str | os.PathLike[str]) -> None:
-    """Cross-file rules: ``bases.k_max`` may exceed neither the number of destinations nor the
-    number of containers available (``max_count`` of the container table)."""
+    """Cross-key and cross-file rules: ``learning.experiment`` names an experiment of
+    ``walks.experiments``; ``bases.k_max`` may exceed neither the number of destinations nor
+    the number of containers available (``max_count`` of the container table)."""
     from dronego.destinations import read_destinations
     from dronego.fleet import read_container
 
+    experiment = config["learning"]["experiment"]
+    if experiment not in config["walks"]["experiments"]:
+        raise ConfigError(
+            f"config key learning.experiment: {experiment!r} is not one of walks.experiments "
+            f"({', '.join(config['walks']['experiments'])})"
+        )
     k_max = config["bases"]["k_max"]
     dest_path = Path(root) / config["destinations"]
     n_dest = len(read_destinations(dest_path))

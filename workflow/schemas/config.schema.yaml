@@ -2,7 +2,8 @@ $schema: "https://json-schema.org/draft/2020-12/schema"
 description: DroneGo workflow configuration (see config/config.yaml for the meaning of each key)
 type: object
 additionalProperties: false
-required: [run, seed, region, destinations, data, field, fleet, bases, walks, analysis, missions]
+required: [run, seed, region, destinations, data, field, fleet, bases, walks, analysis, learning,
+           missions]
 properties:
   seed: {type: integer, minimum: 0, maximum: 4294967295}
   run:
@@ -130,6 +131,21 @@ properties:
       top_routes: {type: integer, minimum: 2}
       fleet_routes: {type: [integer, "null"], minimum: 1}
       coverage_quantile: {type: number, minimum: 0, exclusiveMaximum: 1}
+  learning:
+    type: object
+    additionalProperties: false
+    required: [experiment, train_routes, mix, walkers_per_base, hidden, epochs, batch_routes,
+               learning_rate, validation_share]
+    properties:
+      experiment: {type: string}
+      train_routes: {type: integer, minimum: 2}
+      mix: {type: number, exclusiveMinimum: 0, maximum: 1}
+      walkers_per_base: {type: integer, minimum: 1}
+      hidden: {type: integer, minimum: 1, maximum: 256}
+      epochs: {type: integer, minimum: 1}
+      batch_routes: {type: integer, minimum: 1}
+      learning_rate: {type: number, exclusiveMinimum: 0, maximum: 1}
+      validation_share: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
   missions:
     type: object
     additionalProperties: false

@@ -6,7 +6,7 @@ import math
 import os
 from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, Protocol
 
 import numba
 import numpy as np
@@ -166,14 +166,19 @@ def simulate(
     seed: int,
     threads: int | None = None,
     origin_name: str = "base",
+    network: Network | None = None,
+    mix: float = 0.0,
 ) -> WalkResult:
     """Run the walkers with global indices ``walkers`` from ``origin`` (row, col).
 
     Results depend only on (seed, walker index), not on how walkers are grouped or on
-    ``threads`` (default: numba's default thread count).
+    ``threads`` (default: numba's default thread count). With a ``network`` and ``mix``
+    in (0, 1], moves are proposed from (1 - mix) uniform + mix the network's distribution
+    (MODEL.md section 7); its inputs are those of :func:`replay`.
     """
     settings.validate()
     check_origin(field, *origin, name=origin_name)
+    weights = _network_arrays(network, mix, settings.K)
     walkers = np.ascontiguousarray(walkers, dtype=np.int64)
     lognormal, a_loc, a_scale, b_loc, b_scale = settings.parameter_laws()
     alphas, betas = kernel.draw_parameters(walkers, seed, lognormal, a_loc, a_scale, b_loc, b_scale)
@@ -203,6 +208,8 @@ def simulate(
             int(settings.max_proposals),
             max_length,
             n_chunks,
+            *weights,
+            float(mix) if network is not None else 0.0,
         )
     finally:
         numba.set_num_threads(previous)
@@ -221,6 +228,101 @@ def simulate(
         }
     )
     return WalkResult(table, offsets, cells)
+
+
+class Network(Protocol):
+    """Weights of an Elman network: h_t = tanh(U x_t + W h_{t-1} + b), moves ~ softmax(V h_t
+    + c) over the feasible ones."""
+
+    U: np.ndarray
+    W: np.ndarray
+    b: np.ndarray
+    V: np.ndarray
+    c: np.ndarray
+
+
+def _network_arrays(network: Network | None, mix: float, K: int) -> tuple[np.ndarray, ...]:
+    """The kernel's (U, W, b, V, c); zero-size arrays without a network."""
+    if network is None:
+        return (np.zeros((0, 0)), np.zeros((0, 0)), np.zeros(0), np.zeros((0, 0)), np.zeros(0))
+    if not 0.0 < mix <= 1.0:
+        raise ConfigError(f"config key learning.mix: {mix} is not in (0, 1]")
+    inputs = int(kernel.feature_count(K))
+    U, W, b, V, c = (
+        np.ascontiguousarray(a, dtype=np.float64)
+        for a in (network.U, network.W, network.b, network.V, network.c)
+    )
+    hidden = U.shape[0]
+    if U.shape != (hidden, inputs) or W.shape != (hidden, hidden) or b.shape != (hidden,):
+        raise InputDataError(
+            f"the network's input weights are {U.shape}, recurrent {W.shape}, bias {b.shape}; "
+            f"K = {K} needs ({hidden}, {inputs}), ({hidden}, {hidden}) and ({hidden},)"
+        )
+    if V.shape != (K, hidden) or c.shape != (K,):
+        raise InputDataError(
+            f"the network's output weights are {V.shape} and {c.shape}; K = {K} needs "
+            f"({K}, {hidden}) and ({K},)"
+        )
+    return U, W, b, V, c
+
+
+@dataclass
+class Steps:
+    """Training data of routes: per step the network ``inputs``, the ``feasible`` moves and
+    the ``move`` made (index into the K offsets); route i's steps are
+    ``index[i]:index[i + 1]``; ``distance_m`` of each route, recomputed."""
+
+    inputs: np.ndarray
+    feasible: np.ndarray
+    move: np.ndarray
+    index: np.ndarray
+    distance_m: np.ndarray
+
+    def sequences(self) -> list[tuple[np.ndarray, np.ndarray, np.ndarray]]:
+        """(inputs, feasible, move) of each route."""
+        return [
+            (self.inputs[a:b], self.feasible[a:b], self.move[a:b])
+            for a, b in zip(self.index[:-1], self.index[1:], strict=True)
+        ]
+
+
+def replay(
+    field: Field,
+    origin: tuple[int, int],
+    settings: WalkSettings,
+    routes: list[np.ndarray],
+) -> Steps:
+    """Walk ``routes`` (flat cell indices, origin first) again and record, at every state,
+    the inputs the engine's network sees there (the walker's importance of each candidate,
+    the previous move, the offset and distance from home over MFD / 2, s / MFD), which
+    moves were feasible and which one the route took."""
+    check_origin(field, *origin)
+    lengths = np.array([len(r) for r in routes], dtype=np.int64)
+    offsets = np.concatenate([[0], np.cumsum(lengths)]).astype(np.int64)
+    cells = (
+        np.concatenate([np.asarray(r, dtype=np.int64) for r in routes])
+        if routes
+        else np.zeros(0, dtype=np.int64)
+    )
+    class_values, road_class = importance_classes(field)
+    try:
+        out = kernel.replay_routes(
+            np.ascontiguousarray(field.land, dtype=np.uint8),
+            road_class,
+            class_values,
+            np.ascontiguousarray(field.elevation, dtype=np.float32),
+            float(field.grid.cell_size),
+            int(origin[0]),
+            int(origin[1]),
+            settings.K,
+            float(settings.mfd_m),
+            float(settings.decay),
+            offsets,
+            cells,
+        )
+    except ValueError as error:
+        raise InputDataError(f"cannot replay the routes with K = {settings.K}: {error}") from None
+    return Steps(*out)
 
 
 def write_walks(result: WalkResult, path: str | os.PathLike[str], **columns: Any) -> None:

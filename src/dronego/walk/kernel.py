@@ -11,6 +11,11 @@ distribution of routes as proposing one by one.
 Each walker draws from its own xoshiro256** stream seeded by splitmix64 from
 (seed, walker index), so a walker's route depends on nothing else: not the shard,
 the thread or the order in which walkers run.
+
+Learned proposals (MODEL.md section 7): with a network and a mixing weight m > 0, the
+proposal is q_j = (1 - m) / n + m * net_j instead of 1 / n. A proposal is then accepted
+with probability sum_j q_j f_j and the accepted move is j with probability proportional to
+q_j f_j; the acceptance step itself is unchanged.
 """
 
 from __future__ import annotations
@@ -112,6 +117,81 @@ COUNT = np.uint8(127)
 SEEN = np.uint8(128)
 
 
+@njit(cache=True)
+def feature_count(n_offsets):
+    """Inputs of the network per step: the walker's importance of each candidate, the
+    previous move (one-hot), the row and column offset from home and the distance to home
+    (in units of the reach MFD / 2) and s / MFD."""
+    return 2 * n_offsets + 4
+
+
+@njit(cache=True, inline="always")
+def _features(
+    x, q, marks, cell_class, value_table, step_offsets, n_offsets, prev, dr, dc, s, mfd, reach
+):
+    """Fill ``x`` with the network inputs of the state (cell ``q``, previous move ``prev``
+    or -1, offset (``dr``, ``dc``) cells from home, travelled distance ``s`` m)."""
+    for k in range(n_offsets):
+        qq = np.uint64(q + step_offsets[k])
+        x[k] = value_table[
+            (np.uint64(cell_class[qq]) << np.uint64(7)) | np.uint64(marks[qq] & COUNT)
+        ]
+        x[n_offsets + k] = 1.0 if k == prev else 0.0
+    x[2 * n_offsets] = dr / reach
+    x[2 * n_offsets + 1] = dc / reach
+    x[2 * n_offsets + 2] = np.sqrt(float(dr * dr + dc * dc)) / reach
+    x[2 * n_offsets + 3] = s / mfd
+
+
+@njit(cache=True, inline="always")
+def _network_step(x, h, h_new, U, W, b, V, c, feasible, n_offsets, out):
+    """One Elman step: h_new = tanh(U x + W h + b) and ``out`` = softmax(V h_new + c) over
+    the feasible moves (0 elsewhere)."""
+    hidden = U.shape[0]
+    inputs = U.shape[1]
+    for i in range(hidden):
+        a = b[i]
+        for d in range(inputs):
+            a += U[i, d] * x[d]
+        for j in range(hidden):
+            a += W[i, j] * h[j]
+        h_new[i] = np.tanh(a)
+    top = -np.inf
+    for k in range(n_offsets):
+        if feasible[k]:
+            z = c[k]
+            for i in range(hidden):
+                z += V[k, i] * h_new[i]
+            out[k] = z
+            if z > top:
+                top = z
+    total = 0.0
+    for k in range(n_offsets):
+        if feasible[k]:
+            e = np.exp(out[k] - top)
+            out[k] = e
+            total += e
+        else:
+            out[k] = 0.0
+    for k in range(n_offsets):
+        out[k] /= total
+
+
+@njit(cache=True, inline="always")
+def _step_length(k, q, nq, elevation, mid_offsets, horizontal, cell):
+    """3-D length (m) of move ``k`` from padded cell ``q`` to ``nq``; a two-cell move goes
+    over the middle cell at constant height above ground."""
+    z0 = elevation[np.uint64(q)]
+    if k >= 8:
+        zm = elevation[np.uint64(q + mid_offsets[k])]
+        z1 = elevation[np.uint64(nq)]
+        return np.sqrt(cell * cell + (zm - z0) * (zm - z0)) + np.sqrt(
+            cell * cell + (z1 - zm) * (z1 - zm)
+        )
+    dz = elevation[np.uint64(nq)] - z0
+    return np.sqrt(horizontal[k] * horizontal[k] + dz * dz)
+
+
 @njit(cache=True, fastmath=True)
 def _walk(
     w,
@@ -135,6 +215,13 @@ def _walk(
     mfd,
     radial,
     max_proposals,
+    value_table,
+    net_U,
+    net_W,
+    net_b,
+    net_V,
+    net_c,
+    mix,
     route,
     marks,
     out_outcome,
@@ -150,6 +237,10 @@ def _walk(
     ``class_values`` otherwise. ``marks`` holds, per cell, this walker's visit count (low
     7 bits, saturating at 127) and whether the cell counts in its coverage (bit 7); it is
     all zero on entry and is left so.
+
+    With ``mix`` > 0 the proposal mixes uniform and the Elman network (``net_*``) whose
+    inputs are :func:`_features` (``value_table[class * 128 + visits]`` = the walker's
+    importance of a cell).
     """
     state = np.empty(4, dtype=np.uint64)
     seed_state(seed, walker, state)
@@ -158,6 +249,15 @@ def _walk(
     f = np.empty(12)
     p_road = np.empty(12)
     p_home = np.empty(12)
+    learned = mix > 0.0
+    hidden = net_U.shape[0]
+    net_x = np.empty(net_U.shape[1])
+    h = np.zeros(hidden)
+    h_new = np.empty(hidden)
+    proposal = np.empty(12)
+    feasible = np.empty(12, dtype=np.bool_)
+    reach = mfd / (2.0 * cell)
+    prev = -1
     q = origin
     dr_home = 0  # row and column offsets from home
     dc_home = 0
@@ -212,7 +312,40 @@ def _walk(
             proposals = max_proposals
             outcome = STALLED
             break
-        p = total / (n * road_sum)
+        if learned:
+            _features(
+                net_x,
+                q,
+                marks,
+                cell_class,
+                value_table,
+                step_offsets,
+                n_offsets,
+                prev,
+                dr_home,
+                dc_home,
+                s,
+                mfd,
+                reach,
+            )
+            for j in range(n_offsets):
+                feasible[j] = p_road[j] > 0.0
+            _network_step(
+                net_x, h, h_new, net_U, net_W, net_b, net_V, net_c, feasible, n_offsets, proposal
+            )
+            # P(accept j) = q_j f_j with q_j = (1 - mix) / n + mix net_j.
+            total = 0.0
+            for j in range(n_offsets):
+                if feasible[j]:
+                    f[j] *= (1.0 - mix) / n + mix * proposal[j]
+                total += f[j]
+            if total <= 0.0:
+                proposals = max_proposals
+                outcome = STALLED
+                break
+            p = total / road_sum
+        else:
+            p = total / (n * road_sum)
         failures = 0
         if p < 1.0:
             u = 1.0 - next_uniform(state)  # (0, 1]
@@ -237,21 +370,16 @@ def _walk(
         k = chosen
         uk = np.uint64(k)
         nq = q + step_offsets[uk]
-        z0 = elevation[np.uint64(q)]
-        if k >= 8:  # two cells along an axis: over the middle cell at constant height
+        step = _step_length(uk, q, nq, elevation, mid_offsets, horizontal, cell)
+        if k >= 8:  # two cells along an axis: the middle cell is overflown and filmed
             mq = np.uint64(q + mid_offsets[uk])
-            zm = elevation[mq]
-            z1 = elevation[np.uint64(nq)]
-            step = np.sqrt(cell * cell + (zm - z0) * (zm - z0)) + np.sqrt(
-                cell * cell + (z1 - zm) * (z1 - zm)
-            )
             if marks[mq] & SEEN == 0:
                 marks[mq] |= SEEN
                 if cell_class[mq] != 0:
                     coverage += class_values[np.uint64(cell_class[mq] - 1)]
-        else:
-            dz = elevation[np.uint64(nq)] - z0
-            step = np.sqrt(horizontal[uk] * horizontal[uk] + dz * dz)
+        if learned:
+            h[:] = h_new
+            prev = k
         q = nq
         dr_home += d_row[uk]
         dc_home += d_col[uk]
@@ -289,33 +417,11 @@ def _walk(
 
 
 @njit(cache=True, parallel=True)
-def run_walkers(
-    land,
-    road_class,
-    class_values,
-    elevation,
-    cell,
-    origin_row,
-    origin_col,
-    n_offsets,
-    walkers,
-    seed,
-    alphas,
-    betas,
-    mfd,
-    decay,
-    radial,
-    max_proposals,
-    max_length,
-    n_chunks,
-):
-    """Simulate ``walkers`` (global indices) from cell (``origin_row``, ``origin_col``).
+def _prepare(land, road_class, class_values, elevation, cell, origin_row, origin_col, mfd, decay):
+    """The padded, flattened field and the lookup tables of the kernel.
 
-    ``land``, ``road_class`` (index of each cell's importance in ``class_values``, at most
-    254 distinct values) and ``elevation`` are 2-D arrays of the field. Returns outcome
-    (int8 codes of :data:`OUTCOMES`), accepted moves, proposals, distance (m),
-    coverage, route lengths and the routes: an (n, max_length) int32 array of flat
-    cell indices (row * width + col), of which the first ``length`` entries count.
+    Returns (cell_class, elevation, road_table, value_table, home_table, step_offsets,
+    mid_offsets, d_row, d_col, horizontal, origin, padded width).
     """
     height, width = land.shape
     wp = width + 2 * PAD
@@ -328,9 +434,12 @@ def run_walkers(
             if land[r, c] == 1:
                 class_p[qq] = road_class[r, c] + 1
             elev_p[qq] = elevation[r, c]
+    # value_table[class * 128 + visits] = importance * decay^visits, road_table = its exp.
+    value_table = np.zeros((class_values.shape[0] + 1) * 128)
     road_table = np.zeros((class_values.shape[0] + 1) * 128)
     for i in range(class_values.shape[0]):
         for v in range(128):
+            value_table[(i + 1) * 128 + v] = class_values[i] * decay**v
             road_table[(i + 1) * 128 + v] = np.exp(class_values[i] * decay**v)
     # A walker stops once s >= mfd, and its straight distance from home never exceeds s, so
     # every candidate lies within mfd / cell + 2 cells of home.
@@ -359,7 +468,77 @@ def run_walkers(
         mid_offsets[k] = (d_row[k] // 2) * wp + d_col[k] // 2
         horizontal[k] = cell * np.sqrt(float(d_row[k] * d_row[k] + d_col[k] * d_col[k]))
     origin = (origin_row + PAD) * wp + origin_col + PAD
+    return (
+        class_p,
+        elev_p,
+        road_table,
+        value_table,
+        home_table,
+        step_offsets,
+        mid_offsets,
+        d_row,
+        d_col,
+        horizontal,
+        origin,
+        wp,
+    )
 
+
+@njit(cache=True, parallel=True)
+def run_walkers(
+    land,
+    road_class,
+    class_values,
+    elevation,
+    cell,
+    origin_row,
+    origin_col,
+    n_offsets,
+    walkers,
+    seed,
+    alphas,
+    betas,
+    mfd,
+    decay,
+    radial,
+    max_proposals,
+    max_length,
+    n_chunks,
+    net_U,
+    net_W,
+    net_b,
+    net_V,
+    net_c,
+    mix,
+):
+    """Simulate ``walkers`` (global indices) from cell (``origin_row``, ``origin_col``).
+
+    ``land``, ``road_class`` (index of each cell's importance in ``class_values``, at most
+    254 distinct values) and ``elevation`` are 2-D arrays of the field. ``net_*`` are the
+    Elman network's weights and ``mix`` its weight in the proposal (0: uniform proposals;
+    the network is then not used and may have zero size). Returns outcome (int8 codes of
+    :data:`OUTCOMES`), accepted moves, proposals, distance (m), coverage, route lengths and
+    the routes: an (n, max_length) int32 array of flat cell indices (row * width + col), of
+    which the first ``length`` entries count.
+    """
+    width = land.shape[1]
+    (
+        class_p,
+        elev_p,
+        road_table,
+        value_table,
+        home_table,
+        step_offsets,
+        mid_offsets,
+        d_row,
+        d_col,
+        horizontal,
+        origin,
+        wp,
+    ) = _prepare(
+        land, road_class, class_values, elevation, cell, origin_row, origin_col, mfd, decay
+    )
+    cells = class_p.shape[0]
     n = walkers.shape[0]
     out_outcome = np.empty(n, dtype=np.int8)
     out_moves = np.empty(n, dtype=np.int32)
@@ -396,6 +575,13 @@ def run_walkers(
                 mfd,
                 radial,
                 max_proposals,
+                value_table,
+                net_U,
+                net_W,
+                net_b,
+                net_V,
+                net_c,
+                mix,
                 routes[w],
                 marks,
                 out_outcome,
@@ -411,6 +597,111 @@ def run_walkers(
             qq = routes[i, j]
             routes[i, j] = (qq // wp - PAD) * width + (qq % wp - PAD)
     return out_outcome, out_moves, out_proposals, out_distance, out_coverage, out_length, routes
+
+
+@njit(cache=True)
+def replay_routes(
+    land,
+    road_class,
+    class_values,
+    elevation,
+    cell,
+    origin_row,
+    origin_col,
+    n_offsets,
+    mfd,
+    decay,
+    offsets,
+    cells,
+):
+    """The network's training data of routes (CSR ``offsets`` into ``cells``, flat indices
+    row * width + col, origin first): the inputs :func:`_features` gives at every state a
+    walker passed through, the feasible moves there and the move it made.
+
+    Returns (inputs (steps, features), feasible (steps, n_offsets) bool, move (steps,) int64,
+    step offsets (CSR per route), distance (m) of each route recomputed). A jump that is not
+    one of the K moves raises ValueError.
+    """
+    width = land.shape[1]
+    (
+        class_p,
+        elev_p,
+        _road_table,
+        value_table,
+        _home_table,
+        step_offsets,
+        mid_offsets,
+        d_row,
+        d_col,
+        horizontal,
+        origin,
+        wp,
+    ) = _prepare(
+        land, road_class, class_values, elevation, cell, origin_row, origin_col, mfd, decay
+    )
+    n_routes = offsets.shape[0] - 1
+    steps = 0
+    for i in range(n_routes):
+        steps += max(0, offsets[i + 1] - offsets[i] - 1)
+    inputs = np.zeros((steps, feature_count(n_offsets)))
+    feasible = np.zeros((steps, n_offsets), dtype=np.bool_)
+    moves = np.empty(steps, dtype=np.int64)
+    step_index = np.zeros(n_routes + 1, dtype=np.int64)
+    distance = np.zeros(n_routes)
+    marks = np.zeros(class_p.shape[0], dtype=np.uint8)
+    reach = mfd / (2.0 * cell)
+    t = 0
+    for i in range(n_routes):
+        route = cells[offsets[i] : offsets[i + 1]]
+        padded = np.empty(route.shape[0], dtype=np.int64)
+        for j in range(route.shape[0]):
+            padded[j] = (route[j] // width + PAD) * wp + route[j] % width + PAD
+        if padded.shape[0] > 0 and padded[0] != origin:
+            raise ValueError("a route does not start at the origin")
+        dr = 0
+        dc = 0
+        s = 0.0
+        prev = -1
+        for j in range(padded.shape[0] - 1):
+            q = padded[j]
+            jump = padded[j + 1] - q
+            k = -1
+            for m in range(n_offsets):
+                if step_offsets[m] == jump:
+                    k = m
+            if k < 0 or class_p[padded[j + 1]] == 0:
+                raise ValueError("a route makes a move that is not one of the K moves")
+            _features(
+                inputs[t],
+                q,
+                marks,
+                class_p,
+                value_table,
+                step_offsets,
+                n_offsets,
+                prev,
+                dr,
+                dc,
+                s,
+                mfd,
+                reach,
+            )
+            for m in range(n_offsets):
+                feasible[t, m] = class_p[q + step_offsets[m]] != 0
+            moves[t] = k
+            t += 1
+            nq = padded[j + 1]
+            s += _step_length(k, q, nq, elev_p, mid_offsets, horizontal, cell)
+            dr += d_row[k]
+            dc += d_col[k]
+            if marks[nq] & COUNT < COUNT:
+                marks[nq] += 1
+            prev = k
+        for j in range(padded.shape[0]):
+            marks[padded[j]] = 0
+        distance[i] = s
+        step_index[i + 1] = t
+    return inputs, feasible, moves, step_index, distance
 
 
 @njit(cache=True, parallel=True)
