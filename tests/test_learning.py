@@ -26,7 +26,7 @@ from dronego.walk.engine import replay, simulate
 from dronego.walk.kernel import OFFSETS, feature_count
 
 from test_walk import ORIGIN, settings, small_field
-from walk_reference import reference_batch, summary
+from walk_reference import assert_agrees, mean_gaps, reference_batch, summary
 
 
 def random_sequences(rng, lengths, dim=6, moves=4):
@@ -185,24 +185,13 @@ def test_learned_proposals_agree_with_the_reference(K):
             mix=0.8,
         )
     )
+    assert_agrees(table, ref)
     uniform = simulate(field, ORIGIN, s, np.arange(n_engine), seed=11).table
-    differs = False
-    for column, key in (("coverage", "coverage"), ("moves", "moves"), ("proposals", "proposals")):
-        mean_ref, var_ref = ref[key]
-        values = table[column].to_numpy(float)
-        bound = 4 * math.sqrt(var_ref / n_ref + values.var() / n_engine) + 1e-9
-        assert abs(values.mean() - mean_ref) <= bound, (column, values.mean(), mean_ref)
-        base = uniform[column].to_numpy(float)
-        differs |= abs(base.mean() - mean_ref) > 2 * bound
-    assert differs, "the network should change the walks"
-    for outcome, p_ref in ref["shares"].items():
-        p_eng = float((table["outcome"] == outcome).mean())
-        pooled = (p_ref + p_eng) / 2
-        bound = 4 * math.sqrt(max(pooled * (1 - pooled), 1e-4) * (1 / n_engine + 1 / n_ref))
-        assert abs(p_eng - p_ref) <= bound, (outcome, p_eng, p_ref)
+    gaps = mean_gaps(uniform, ref)
+    assert any(gap > 2 * bound for gap, bound in gaps.values()), gaps  # the network matters
 
 
-def test_learned_walks_do_not_depend_on_threads_and_mix_zero_is_uniform():
+def test_learned_walks_do_not_depend_on_threads_and_bad_networks_are_errors():
     field = small_field()
     s = settings()
     network = strong_network(8)

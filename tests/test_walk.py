@@ -17,7 +17,7 @@ from dronego.walk.engine import WalkSettings, lognormal_moments, simulate, write
 from dronego.walk.kernel import OFFSETS
 
 from conftest import ALBERS
-from walk_reference import reference_batch, summary
+from walk_reference import assert_agrees, reference_batch, summary
 
 
 def small_field(size=31, sea=True):
@@ -86,21 +86,7 @@ def test_engine_agrees_with_the_reference(case):
             radial=s.gamma_distance == "radial",
         )
     )
-    for outcome, p_ref in ref["shares"].items():
-        p_eng = float((engine["outcome"] == outcome).mean())
-        pooled = (p_ref + p_eng) / 2
-        bound = 4 * math.sqrt(max(pooled * (1 - pooled), 1e-4) * (1 / n_engine + 1 / n_ref))
-        assert abs(p_eng - p_ref) <= bound, (outcome, p_eng, p_ref)
-    for column, key in (
-        ("coverage", "coverage"),
-        ("moves", "moves"),
-        ("distance_m", "distance"),
-        ("proposals", "proposals"),
-    ):
-        mean_ref, var_ref = ref[key]
-        values = engine[column].to_numpy(float)
-        bound = 4 * math.sqrt(var_ref / n_ref + values.var() / n_engine) + 1e-9
-        assert abs(values.mean() - mean_ref) <= bound, (column, values.mean(), mean_ref)
+    assert_agrees(engine, ref)
     if case.get("max_proposals") == 40:
         assert (engine["outcome"] == "stalled").mean() > 0.05  # the case exercises stalling
         assert (engine.loc[engine["outcome"] == "stalled", "proposals"] == 40).all()

@@ -195,3 +195,37 @@ def summary(results):
         "distance": (dist.mean(), dist.var()),
         "proposals": (proposals.mean(), proposals.var()),
     }
+
+
+#: Engine table column of each :func:`summary` statistic.
+COLUMNS = {
+    "coverage": "coverage",
+    "moves": "moves",
+    "distance": "distance_m",
+    "proposals": "proposals",
+}
+
+
+def mean_gaps(table, ref):
+    """Per statistic of :func:`summary`: (|engine mean - reference mean|, 4 standard errors of
+    that difference) of an engine walker table against a reference summary."""
+    gaps = {}
+    for key, column in COLUMNS.items():
+        mean_ref, var_ref = ref[key]
+        values = table[column].to_numpy(float)
+        bound = 4 * math.sqrt(var_ref / ref["n"] + values.var() / len(values)) + 1e-9
+        gaps[key] = (abs(values.mean() - mean_ref), bound)
+    return gaps
+
+
+def assert_agrees(table, ref):
+    """Outcome shares and mean coverage, moves, distance and proposals of an engine walker
+    table and of a reference summary agree within 4 standard errors."""
+    n_engine, n_ref = len(table), ref["n"]
+    for outcome, p_ref in ref["shares"].items():
+        p_eng = float((table["outcome"] == outcome).mean())
+        pooled = (p_ref + p_eng) / 2
+        bound = 4 * math.sqrt(max(pooled * (1 - pooled), 1e-4) * (1 / n_engine + 1 / n_ref))
+        assert abs(p_eng - p_ref) <= bound, (outcome, p_eng, p_ref)
+    for key, (gap, bound) in mean_gaps(table, ref).items():
+        assert gap <= bound, (key, gap, bound)

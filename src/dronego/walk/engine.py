@@ -158,6 +158,21 @@ def importance_classes(field: Field) -> tuple[np.ndarray, np.ndarray]:
     return values, index
 
 
+def _kernel_field(field: Field, origin: tuple[int, int]) -> tuple:
+    """The kernel's first arguments: land, importance class per cell, class values,
+    elevation (float32), cell size (m), origin row and column."""
+    class_values, road_class = importance_classes(field)
+    return (
+        np.ascontiguousarray(field.land, dtype=np.uint8),
+        road_class,
+        class_values,
+        np.ascontiguousarray(field.elevation, dtype=np.float32),
+        float(field.grid.cell_size),
+        int(origin[0]),
+        int(origin[1]),
+    )
+
+
 def simulate(
     field: Field,
     origin: tuple[int, int],
@@ -188,15 +203,8 @@ def simulate(
         numba.set_num_threads(threads)
     try:
         n_chunks = max(1, min(len(walkers), numba.get_num_threads()))
-        class_values, road_class = importance_classes(field)
         out = kernel.run_walkers(
-            np.ascontiguousarray(field.land, dtype=np.uint8),
-            road_class,
-            class_values,
-            np.ascontiguousarray(field.elevation, dtype=np.float32),
-            float(field.grid.cell_size),
-            int(origin[0]),
-            int(origin[1]),
+            *_kernel_field(field, origin),
             settings.K,
             walkers,
             int(seed),
@@ -304,16 +312,9 @@ def replay(
         if routes
         else np.zeros(0, dtype=np.int64)
     )
-    class_values, road_class = importance_classes(field)
     try:
         out = kernel.replay_routes(
-            np.ascontiguousarray(field.land, dtype=np.uint8),
-            road_class,
-            class_values,
-            np.ascontiguousarray(field.elevation, dtype=np.float32),
-            float(field.grid.cell_size),
-            int(origin[0]),
-            int(origin[1]),
+            *_kernel_field(field, origin),
             settings.K,
             float(settings.mfd_m),
             float(settings.decay),

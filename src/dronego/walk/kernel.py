@@ -623,22 +623,12 @@ def replay_routes(
     one of the K moves raises ValueError.
     """
     width = land.shape[1]
-    (
-        class_p,
-        elev_p,
-        _road_table,
-        value_table,
-        _home_table,
-        step_offsets,
-        mid_offsets,
-        d_row,
-        d_col,
-        horizontal,
-        origin,
-        wp,
-    ) = _prepare(
+    tables = _prepare(
         land, road_class, class_values, elevation, cell, origin_row, origin_col, mfd, decay
     )
+    class_p, elev_p, value_table = tables[0], tables[1], tables[3]
+    step_offsets, mid_offsets, d_row, d_col, horizontal = tables[5:10]
+    origin, wp = tables[10], tables[11]
     n_routes = offsets.shape[0] - 1
     steps = 0
     for i in range(n_routes):
