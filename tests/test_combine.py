@@ -5,13 +5,17 @@ from __future__ import annotations
 import itertools
 
 import numpy as np
+import pandas as pd
 import pytest
 
 from dronego.combine import (
     best_pairs,
     build_route_sets,
+    chosen_route_features,
     combine_base_routes,
     greedy_set,
+    island_coverage,
+    reconnaissance_drones,
     road_table,
     route_cells,
 )
@@ -96,3 +100,38 @@ def test_combine_base_routes_tables(walks):
     assert len(chosen) == 2 and len(cells) == 2
     feasible = set(table.loc[table["outcome"] == "home", "walker"])
     assert set(pairs["walker_a"]) | set(pairs["walker_b"]) | set(chosen["walker"]) <= feasible
+
+
+def test_chosen_route_features_and_island_coverage(walks):
+    field, table = walks
+    pairs, chosen, cells = combine_base_routes(table, field, ORIGIN, 3000.0, top=60, fleet_routes=2)
+    features = chosen_route_features(table, pairs, chosen, field.grid, base=7)
+    assert [f["role"] for f in features] == ["max_ccr_pair"] * 2 + ["max_nc_pair"] * 2 + [
+        "fleet"
+    ] * 2
+    assert [f["order"] for f in features[4:]] == [1, 2]
+    by_walker = table.set_index("walker")
+    for f in features:
+        assert f["base"] == 7
+        assert len(f["geometry"].coords) == len(by_walker.loc[f["walker"], "route"])
+        assert f["coverage"] == pytest.approx(by_walker.loc[f["walker"], "coverage"])
+    union = set().union(*(c.tolist() for c in cells))
+    island = island_coverage(field, union)
+    expected = sum(float(field.importance.flat[c]) for c in union)
+    assert island["union_NC"] == pytest.approx(expected)
+    assert island["island_road_importance"] == pytest.approx(float(field.importance.sum()))
+    assert island["share"] == pytest.approx(expected / float(field.importance.sum()))
+    assert island_coverage(field, set())["union_NC"] == 0.0
+
+
+def test_reconnaissance_drones_split_multi_role_rows():
+    fleet = pd.DataFrame(
+        {
+            "base": [1, 1, 1, 2],
+            "role": ["delivery", "reconnaissance", "delivery+reconnaissance", "reconnaissance"],
+            "count": [4, 2, 2, 6],
+        }
+    )
+    assert reconnaissance_drones(fleet, 1) == 3.0
+    assert reconnaissance_drones(fleet, 2) == 6.0
+    assert reconnaissance_drones(fleet, 3) == 0.0

@@ -3,11 +3,13 @@
 from __future__ import annotations
 
 import json
+import re
 import subprocess
 import sys
 from pathlib import Path
 
 import geopandas as gpd
+import nbformat
 import numpy as np
 import pandas as pd
 import pyarrow.parquet as pq
@@ -43,6 +45,7 @@ RULES = [
     "export_missions",
     "learn_experience",
     "compare_learning",
+    "render_report",
 ]
 EXPERIMENTS = ["preliminary", "modified", "k4", "k12"]
 
@@ -388,6 +391,14 @@ def test_sensitivity_outputs(test_run):
     assert imread(folder / "sensitivity.png")[..., :3].std() > 0.02
 
 
+def test_geojson_layers_are_named_after_their_files(test_run):
+    """GIS tools show the GeoJSON ``name`` as the layer name: not the temporary file's."""
+    paths = sorted((test_run / "results").rglob("*.geojson"))
+    assert len(paths) >= 3 * len(EXPERIMENTS)
+    for path in paths:
+        assert json.loads(path.read_text())["name"] == path.stem, path
+
+
 def test_learning_outputs(test_run):
     """Per base a network, a training history and a second batch walked by new walkers
     (after the first batch's 600) three times; the comparison pairs them."""
@@ -438,3 +449,38 @@ def test_mission_plans_match_their_routes(test_run):
             plan = json.loads((folder / row.plan).read_text())
             cells = np.asarray(walks.loc[(row.base, row.walker), "route"])
             check_plan(plan, field, cells, row.height_m)
+
+
+def test_report_outputs(test_run):
+    """One self-contained HTML report: every section, no code, images and plotly.js inlined,
+    the executed notebooks beside it."""
+    from bs4 import BeautifulSoup
+
+    from dronego.report import SECTIONS
+
+    folder = test_run / "results/report"
+    path = folder / "report.html"
+    assert 1e6 < path.stat().st_size < 15e6
+    html = path.read_text(encoding="utf-8")
+    soup = BeautifulSoup(html, "html.parser")
+    headings = [h.get_text().rstrip("¶").strip() for h in soup.find_all("h2")]
+    assert [h for h in headings if h in SECTIONS] == list(SECTIONS)
+    assert soup.title.get_text() == "DroneGo report: San Juan test region"
+    assert not soup.select(".jp-CodeCell .jp-InputArea, .jp-InputPrompt, .jp-OutputPrompt")
+    assert "os.chdir(root)" not in html and "report.show_image(" not in html
+    assert not soup.find_all("script", src=True)  # nothing from a CDN: plotly.js is inlined
+    assert '<script src="https://cdn' not in html
+    assert "Plotly.newPlot" in html and "plotly.js v" in html
+    images = [img["src"] for img in soup.find_all("img")]
+    assert len(images) >= 9 and all(src.startswith("data:image/") for src in images)
+    # The interactive map's field background (plotly's JSON writes "/" as \u002f).
+    assert re.search(r"data:image(/|\\u002f)jpeg;base64,", html)
+    text = soup.get_text()
+    assert "© OpenStreetMap contributors, ODbL" in text
+    assert "0.82" in text and "8 best, 4 worst" in text
+    for name in ("01_field_and_fleet", "02_routes", "03_analyses"):
+        executed = nbformat.read(folder / f"{name}.ipynb", as_version=4)
+        assert executed.metadata.papermill.parameters["root"] == str(test_run)
+        assert any(c.get("outputs") for c in executed.cells if c.cell_type == "code")
+    config = yaml.safe_load((folder / "config.yaml").read_text())
+    assert config["run"]["name"] == "San Juan test region"

@@ -15,6 +15,8 @@ import numpy as np
 import pandas as pd
 
 from dronego.field import Field
+from dronego.grid import Grid
+from dronego.walk.batch import route_lines
 
 _POPCOUNT = np.array([bin(i).count("1") for i in range(256)], dtype=np.int64)
 
@@ -212,3 +214,62 @@ def combine_base_routes(
         chosen_rows, columns=["order", "walker", "coverage", "union_NC", "reach_normalised"]
     )
     return pairs, chosen, chosen_cells
+
+
+def reconnaissance_drones(fleet: pd.DataFrame, base: int) -> float:
+    """Reconnaissance drones of a base in ``results/fleet/fleet.csv``: a drone row serving
+    several roles ("delivery+reconnaissance") counts for each role in equal parts."""
+    rows = fleet[fleet["base"] == base]
+    return float(
+        sum(
+            r.count / (r.role.count("+") + 1)
+            for r in rows.itertuples()
+            if "reconnaissance" in r.role
+        )
+    )
+
+
+def chosen_route_features(
+    walks: pd.DataFrame, pairs: pd.DataFrame, chosen: pd.DataFrame, grid: Grid, base: int
+) -> list[dict]:
+    """GeoJSON-ready records (EPSG:4326 LineStrings) of the routes of one base's pairs (role
+    ``<kind>_pair``) and fleet set (role ``fleet``, with its ``order``); ``walks`` holds the
+    base's walkers with routes."""
+    by_walker = walks.set_index("walker")
+    features = []
+    for p in pairs.itertuples():
+        for walker in (p.walker_a, p.walker_b):
+            features.append(
+                {
+                    "base": base,
+                    "role": f"{p.kind}_pair",
+                    "walker": int(walker),
+                    "coverage": float(by_walker.loc[walker, "coverage"]),
+                    "geometry": route_lines(grid, by_walker.loc[walker, "route"]),
+                }
+            )
+    for c in chosen.itertuples():
+        features.append(
+            {
+                "base": base,
+                "role": "fleet",
+                "walker": int(c.walker),
+                "coverage": c.coverage,
+                "order": c.order,
+                "geometry": route_lines(grid, by_walker.loc[c.walker, "route"]),
+            }
+        )
+    return features
+
+
+def island_coverage(field: Field, cells: set[int]) -> dict[str, float]:
+    """Road importance of the union of flat cell indices ``cells`` (``union_NC``), of all
+    land cells (``island_road_importance``) and their ratio (``share``)."""
+    importance = field.importance.ravel()
+    total = float(importance[field.land.ravel() == 1].sum())
+    union = float(importance[np.fromiter(cells, dtype=np.int64)].sum()) if cells else 0.0
+    return {
+        "union_NC": union,
+        "island_road_importance": total,
+        "share": union / total if total else np.nan,
+    }

@@ -50,3 +50,10 @@ def write_json(path: str | os.PathLike[str], data: Any) -> None:
     """Write ``data`` as indented JSON, atomically."""
     with atomic_path(path) as tmp:
         tmp.write_text(json.dumps(data, indent=2) + "\n")
+
+
+def write_geojson(frame: Any, path: str | os.PathLike[str], layer: str | None = None) -> None:
+    """Write a GeoDataFrame as GeoJSON atomically, its layer ``name`` being ``layer`` (default:
+    the file name without suffix) rather than the temporary file's name."""
+    with atomic_path(path) as tmp:
+        frame.to_file(tmp, driver="GeoJSON", layer=layer or Path(path).stem)

@@ -3,15 +3,19 @@
 import logging
 
 import geopandas as gpd
-import numpy as np
 import pandas as pd
 
-from dronego.combine import combine_base_routes
+from dronego.combine import (
+    chosen_route_features,
+    combine_base_routes,
+    island_coverage,
+    reconnaissance_drones,
+)
 from dronego.field import read_field
-from dronego.files import atomic_path
+from dronego.files import atomic_path, write_geojson
 from dronego.fleet import read_fleet
 from dronego.logs import setup_logging
-from dronego.walk.batch import max_flight_distance_m, read_walks, route_lines
+from dronego.walk.batch import max_flight_distance_m, read_walks
 
 setup_logging(snakemake.log[0])
 log = logging.getLogger("combine_routes")
@@ -26,45 +30,19 @@ walks = read_walks(inputs.shards, routes=True)
 pair_tables, set_tables, features, island_cells = [], [], [], set()
 for base in bases.itertuples():
     mine = walks[walks["base"] == base.base]
-    # Reconnaissance drones of the base: a drone row serving several roles ("delivery+
-    # reconnaissance") counts for each role in equal parts.
-    rows = fleet_table[fleet_table["base"] == base.base]
-    recon = sum(
-        r.count / (r.role.count("+") + 1) for r in rows.itertuples() if "reconnaissance" in r.role
+    n_routes = params.analysis["fleet_routes"] or max(
+        1, round(reconnaissance_drones(fleet_table, base.base))
     )
-    n_routes = params.analysis["fleet_routes"] or max(1, round(recon))
     pairs, chosen, cells = combine_base_routes(
         mine, field, (base.row, base.col), mfd_m, params.analysis["top_routes"], n_routes
     )
+    features += chosen_route_features(mine, pairs, chosen, field.grid, base.base)
     pairs.insert(0, "base", base.base)
     chosen.insert(0, "base", base.base)
     pair_tables.append(pairs)
     set_tables.append(chosen)
     for c in cells:
         island_cells.update(c.tolist())
-    by_walker = mine.set_index("walker")
-    for p in pairs.itertuples():
-        for walker in (p.walker_a, p.walker_b):
-            features.append(
-                {
-                    "base": base.base,
-                    "role": f"{p.kind}_pair",
-                    "walker": int(walker),
-                    "coverage": float(by_walker.loc[walker, "coverage"]),
-                    "geometry": route_lines(field.grid, by_walker.loc[walker, "route"]),
-                }
-            )
-    for c in chosen.itertuples():
-        features.append(
-            {
-                "base": base.base,
-                "role": "fleet",
-                "walker": int(c.walker),
-                "coverage": c.coverage,
-                "order": c.order,
-                "geometry": route_lines(field.grid, by_walker.loc[c.walker, "route"]),
-            }
-        )
     for p in pairs.itertuples():
         log.info(
             "base %s %s: walkers %d + %d, NC %.2f, A %.2f, CCR %.3f, reach-normalised %.4f",
@@ -77,26 +55,22 @@ for base in bases.itertuples():
             p.CCR,
             p.reach_normalised,
         )
-importance = field.importance.ravel()
-island_total = float(importance[field.land.ravel() == 1].sum())
-union = float(importance[np.fromiter(island_cells, dtype=np.int64)].sum()) if island_cells else 0.0
+routes_count = int(sum(len(t) for t in set_tables))
 island = pd.DataFrame(
     [
         {
             "experiment": experiment,
             "bases": len(bases),
-            "routes": int(sum(len(t) for t in set_tables)),
-            "union_NC": union,
-            "island_road_importance": island_total,
-            "share": union / island_total if island_total else np.nan,
+            "routes": routes_count,
+            **island_coverage(field, island_cells),
         }
     ]
 )
 log.info(
     "island: %d routes cover %.2f of %.2f road importance (%.4f)",
-    island["routes"][0],
-    union,
-    island_total,
+    routes_count,
+    island["union_NC"][0],
+    island["island_road_importance"][0],
     island["share"][0],
 )
 for name, table in (
@@ -111,5 +85,4 @@ for name, table in (
 routes = gpd.GeoDataFrame(
     pd.DataFrame(features).assign(experiment=experiment), geometry="geometry", crs="EPSG:4326"
 )
-with atomic_path(snakemake.output.geojson) as tmp:
-    routes.to_file(tmp, driver="GeoJSON")
+write_geojson(routes, snakemake.output.geojson)

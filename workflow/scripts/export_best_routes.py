@@ -5,7 +5,7 @@ import logging
 import pandas as pd
 
 from dronego.field import read_field
-from dronego.files import atomic_path
+from dronego.files import write_geojson
 from dronego.logs import setup_logging
 from dronego.plots import plot_routes
 from dronego.walk.batch import best_routes, read_walks
@@ -20,8 +20,7 @@ logging.getLogger("export_best_routes").info(
     routes["base"].nunique(),
     routes["coverage"].max() if len(routes) else float("nan"),
 )
-with atomic_path(snakemake.output.geojson) as tmp:
-    routes.to_file(tmp, driver="GeoJSON")
+write_geojson(routes, snakemake.output.geojson)
 bases = pd.read_csv(snakemake.input.bases)
 experiment = snakemake.wildcards.experiment
 plot_routes(

@@ -9,7 +9,7 @@ import pandas as pd
 from shapely.geometry import LineString
 
 from dronego.field import read_field
-from dronego.files import atomic_path, write_json
+from dronego.files import atomic_path, write_geojson, write_json
 from dronego.fleet import read_fleet, reconnaissance_drone
 from dronego.logs import setup_logging
 from dronego.missions import kml_document, qgc_plan, route_waypoints
@@ -56,7 +56,6 @@ for r in chosen.itertuples():
     )
     log.info("%s: %d waypoints, %.2f km", name, len(points), walk["distance_m"] / 1000)
 table = gpd.GeoDataFrame(rows, geometry="geometry", crs="EPSG:4326")
-with atomic_path(out / "routes.geojson") as tmp:
-    table.to_file(tmp, driver="GeoJSON")
+write_geojson(table, out / "routes.geojson")
 with atomic_path(out / "routes.kml") as tmp:
     tmp.write_text(kml_document(f"DroneGo {experiment} fleet routes", kml_routes))
