@@ -16,6 +16,7 @@ include: "workflow/rules/bases.smk"
 include: "workflow/rules/walks.smk"
 include: "workflow/rules/analysis.smk"
 include: "workflow/rules/learning.smk"
+include: "workflow/rules/report.smk"
 
 
 rule all:
@@ -31,4 +32,5 @@ rule all:
         expand(rules.combine_routes.output, experiment=EXPERIMENTS),
         rules.fit_sensitivity.output,
         expand(rules.export_missions.output, experiment=EXPERIMENTS),
+        rules.render_report.output,
         rules.compare_learning.output,

@@ -15,3 +15,7 @@ class DownloadError(DroneGoError):
 
 class ConfigError(DroneGoError):
     """The workflow configuration is invalid; the message names the key path."""
+
+
+class ReportError(DroneGoError):
+    """A report notebook failed; the message names the notebook, the cell and the error."""

@@ -16,6 +16,30 @@ from matplotlib.colors import LightSource, ListedColormap
 from dronego.field import Field
 from dronego.files import atomic_path
 
+#: Colour of sea cells and of the axes behind the field.
+SEA_COLOUR = "#cfe3f0"
+#: Road importance colours, for weights 1 (secondary) to 2 (motorway) on the scale 0.9 to 2.1.
+ROAD_CMAP = ListedColormap(["#ffd23f", "#f78c1f", "#e8341c", "#8e0c3a"])
+
+
+def shaded_relief(field: Field) -> np.ndarray:
+    """RGBA image (rows, columns, 4; floats in [0, 1]) of the field's hillshaded elevation
+    on land, sea cells in :data:`SEA_COLOUR`."""
+    on_land = field.land == 1
+    top = max(50.0, float(field.elevation[on_land].max())) if on_land.any() else 50.0
+    shade = LightSource(azdeg=315, altdeg=45).shade(
+        field.elevation.astype(float),
+        cmap=plt.get_cmap("gist_earth"),
+        blend_mode="soft",
+        vert_exag=3,
+        dx=field.grid.cell_size,
+        dy=field.grid.cell_size,
+        vmin=-0.2 * top,
+        vmax=1.05 * top,
+    )
+    shade[~on_land] = (0.81, 0.89, 0.94, 1.0)
+    return shade
+
 
 def field_axes(field: Field, dpi: int, road_alpha: float = 1.0):
     """A figure with the field drawn: hillshaded elevation on land, sea in light blue, roads
@@ -23,30 +47,16 @@ def field_axes(field: Field, dpi: int, road_alpha: float = 1.0):
     grid = field.grid
     xmin, ymin, xmax, ymax = grid.bounds
     extent = (xmin / 1000, xmax / 1000, ymin / 1000, ymax / 1000)
-    on_land = field.land == 1
     aspect = grid.width / grid.height
     width_in = 14.0 if aspect >= 1 else 9.0
     fig, ax = plt.subplots(figsize=(width_in, width_in / aspect * 0.85 + 1.0), dpi=dpi)
-    ax.set_facecolor("#cfe3f0")
-    top = max(50.0, float(field.elevation[on_land].max()))
-    shade = LightSource(azdeg=315, altdeg=45).shade(
-        field.elevation.astype(float),
-        cmap=plt.get_cmap("gist_earth"),
-        blend_mode="soft",
-        vert_exag=3,
-        dx=grid.cell_size,
-        dy=grid.cell_size,
-        vmin=-0.2 * top,
-        vmax=1.05 * top,
-    )
-    shade[~on_land] = (0.81, 0.89, 0.94, 1.0)
-    ax.imshow(shade, extent=extent, interpolation="nearest")
+    ax.set_facecolor(SEA_COLOUR)
+    ax.imshow(shaded_relief(field), extent=extent, interpolation="nearest")
     roads = np.ma.masked_where(field.importance <= 0, field.importance)
-    cmap = ListedColormap(["#ffd23f", "#f78c1f", "#e8341c", "#8e0c3a"])
     image = ax.imshow(
         roads,
         extent=extent,
-        cmap=cmap,
+        cmap=ROAD_CMAP,
         vmin=0.9,
         vmax=2.1,
         interpolation="nearest",

@@ -73,3 +73,23 @@ def experiment_shards(wildcards):
         for base in base_ids()
         for shard in range(shard_count(wildcards.experiment))
     ]
+
+
+def report_data(wildcards):
+    """The raw-input folders whose provenance.json the report lists."""
+    folders = ["resources/data/elevation", "resources/data/roads"]
+    return folders + [f"resources/data/{r}" for r in ("land", "contours") if dataset_available(r)]
+
+
+def report_manifest(wildcards):
+    """The mirror's MANIFEST.csv when the data come from the mirror."""
+    return [os.path.join(MIRROR, "MANIFEST.csv")] if DATA_SOURCE == "mirror" else []
+
+
+def first_batch(wildcards):
+    """The walk shards of the learning experiment from one base."""
+    experiment = config["learning"]["experiment"]
+    return [
+        f"results/walks/{experiment}/{wildcards.base}/shard_{shard}.parquet"
+        for shard in range(shard_count(experiment))
+    ]

@@ -3,15 +3,6 @@
 # a second batch, compared on the same seeds with the same batch without learning.
 
 
-def first_batch(wildcards):
-    """The walk shards of the learning experiment from one base."""
-    experiment = config["learning"]["experiment"]
-    return [
-        f"results/walks/{experiment}/{wildcards.base}/shard_{shard}.parquet"
-        for shard in range(shard_count(experiment))
-    ]
-
-
 rule learn_experience:
     input:
         unpack(fleet_inputs),

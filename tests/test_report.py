@@ -1,0 +1,727 @@
+"""The report library: paper tables, comparisons, images, the offline map and the rendering of
+notebooks (papermill and nbconvert) on tiny notebooks."""
+
+from __future__ import annotations
+
+import io
+import json
+import re
+import sys
+from pathlib import Path
+
+import geopandas as gpd
+import nbformat
+import numpy as np
+import pandas as pd
+import pytest
+from affine import Affine
+from PIL import Image
+from shapely.geometry import LineString, Point
+
+from dronego import report
+from dronego.errors import ReportError
+from dronego.field import Field
+from dronego.grid import Grid
+
+from conftest import ALBERS, ROOT
+
+NOTEBOOKS = sorted((ROOT / "notebooks").glob("*.ipynb"))
+
+
+# --------------------------------------------------------------------------- paper tables
+
+
+def drones() -> pd.DataFrame:
+    return pd.read_csv(ROOT / "config" / "fleet" / "drones.csv")
+
+
+def test_paper_ranges_are_the_model_check_values_and_the_formula_reproduces_them():
+    # MODEL.md section 3, in the paper's table order.
+    assert PAPER_D == [36.00, 31.39, 28.44, 27.19, 40.13, 32.72, 23.21, 18.97, 47.06, 35.16]
+    empty = pd.DataFrame(columns=["drone", "load_lb", "D_km"])
+    comparison = report.range_comparison(empty, drones(), 1.3)
+    assert (comparison["ours_from"] == "formula (load not in this run)").all()
+    assert comparison["our_D_km"].round(2).tolist() == PAPER_D
+    assert (comparison["difference_km"].abs() < 1e-9).all()
+
+
+PAPER_D = report.PAPER_RANGES["paper_D_km"].tolist()
+
+
+def test_range_comparison_takes_our_value_from_ranges_by_drone_and_load():
+    ranges = pd.DataFrame(
+        {
+            "destination": ["X", "X", "Y"],
+            "drone": ["B", "A", "C"],
+            "load_lb": [5.0, 5.0, 12.0],
+            "D_km": [35.0, np.nan, 18.97],  # B 5 lb off by 1 km; A too heavy (no D)
+        }
+    )
+    comparison = report.range_comparison(ranges, drones(), 1.3).set_index(["drone", "load_lb"])
+    assert comparison.loc[("B", 5.0), "our_D_km"] == 35.0
+    assert comparison.loc[("B", 5.0), "difference_km"] == pytest.approx(-1.0)
+    assert comparison.loc[("B", 5.0), "ours_from"] == "ranges.csv"
+    assert comparison.loc[("C", 12.0), "ours_from"] == "ranges.csv"
+    assert comparison.loc[("F", 7.0), "ours_from"].startswith("formula")
+
+
+def test_paper_experiment_is_the_modified_model_with_k8():
+    experiments = {
+        "preliminary": {"model": "preliminary", "K": 8},
+        "k4": {"model": "modified", "K": 4},
+        "modified": {"model": "modified", "K": 8},
+    }
+    assert report.paper_experiment(experiments) == "modified"
+    assert report.paper_experiment({"a": {"model": "preliminary", "K": 8}}) == "a"
+    assert (
+        report.paper_experiment({"p": {"model": "preliminary"}, "m": {"model": "modified", "K": 4}})
+        == "m"
+    )
+    with pytest.raises(ValueError):
+        report.paper_experiment({})
+
+
+def test_pair_comparison_shows_both_pairs_beside_the_paper():
+    pairs = pd.DataFrame(
+        {
+            "experiment": "modified",
+            "base": [2, 2, 1, 1],
+            "kind": ["max_nc", "max_ccr", "max_nc", "max_ccr"],
+            "NC": [200.0, 80.0, 77.0, 58.0],
+            "A": [224.0, 80.0, 90.0, 58.0],
+            "CCR": [0.89, 1.0, 0.85, 1.0],
+            "walker_a": [1, 2, 3, 4],
+            "walker_b": [5, 6, 7, 8],
+            "reach_importance": 1.0,
+            "reach_normalised": [0.09, 0.03, 0.013, 0.01],
+        }
+    )
+    out = report.pair_comparison(pairs)
+    assert out["base"].tolist() == [1, 1, 2, 2]
+    assert out["kind"].tolist() == ["max CCR", "max NC", "max CCR", "max NC"]
+    assert (out["paper_CCR"] == 0.82).all()
+    assert "reach_normalised" in out and "reach_importance" not in out
+
+
+def rules_table() -> pd.DataFrame:
+    return pd.DataFrame(
+        {
+            "experiment": ["k4", "modified", "preliminary", "k12"],
+            "K": [4, 8, 8, 12],
+            "model": ["modified", "modified", "preliminary", "modified"],
+            "feasible_share": [0.77, 0.68, 0.99, 0.61],
+            "mean_distance_m": [13960.0, 19510.0, 99999.0, 23971.0],
+            "mean_coverage": [14.0, 17.8, 99.0, 22.6],
+        }
+    )
+
+
+def test_k_ranking_ranks_the_modified_model_experiments():
+    rules = rules_table()
+    assert report.k_ranking(rules, "mean_coverage") == "12 best, 4 worst"
+    assert report.k_ranking(rules, "feasible_share") == "4 best, 12 worst"  # preliminary ignored
+    # Without a model filter the first experiment of each K counts (here preliminary for K 8).
+    assert report.k_ranking(rules.iloc[[0, 2, 1, 3]], "feasible_share", model=None) == (
+        "8 best, 12 worst"
+    )
+    assert report.k_ranking(rules.iloc[:1], "mean_coverage") == "(fewer than two rules)"
+
+
+def test_table_aligns_text_left_and_rounds_floats():
+    frame = pd.DataFrame({"name": ["a", "b"], "value": [1.23456, 2.0], "flag": [True, False]})
+    html = report.table(frame, precision=3).to_html()
+    assert "1.235" in html and "1.23456" not in html
+    assert re.search(r"th\.col0 \{\s*text-align: left", html)  # header of the text column
+    assert re.search(r"_row0_col0, #T_\w+_row1_col0 \{\s*text-align: left", html)
+    assert "col1 {" not in html and "col2 {" not in html  # numbers and flags stay right
+    assert ">0<" not in html  # no index column
+
+
+def test_value_span():
+    assert report.value_span([1.0, 1.0001]) == "1.00"
+    assert report.value_span(pd.Series([0.555, 0.9, np.nan])) == "0.56 to 0.90"
+    assert report.value_span([]) == "-"
+
+
+SUMMARY = {
+    "shape": {"rows": 235, "columns": 253},
+    "cell_size_m": 100.0,
+    "land_cells": 35563,
+    "land_area_km2": 355.6,
+    "road_cells": 2093,
+    "road_cells_per_weight": [
+        {"weight": 1.0, "classes": ["secondary"], "cells": 674},
+        {"weight": 2.0, "classes": ["motorway"], "cells": 1051},
+    ],
+    "elevation_m": {"min": -4.6, "max": 351.4},
+    "elevation_source_share": {"dem_tile": 0.107, "contour_interpolation": 0.893},
+    "contours_vs_dem": {"cells": 3786, "bias_m": 7.6, "rmse_m": 19.8, "correlation": 0.968},
+    "destinations": [{"id": "HPS"}, {"id": "PRCH"}],
+}
+
+
+def test_field_key_figures():
+    figures = report.field_key_figures(SUMMARY).set_index("quantity")["value"]
+    assert figures["grid (rows x columns)"] == "235 x 253"
+    assert figures["land cells"] == "35,563"
+    assert figures["road cells of weight 2 (motorway)"] == "1,051"
+    assert figures["land elevation from contour interpolation"] == "89.3 %"
+    assert figures["contours against the DEM (bias, RMSE, correlation)"].startswith(
+        "+7.6 m, 19.8 m"
+    )
+    assert figures["destinations"] == "HPS, PRCH"
+
+
+def test_plan_and_items_summaries():
+    plans = pd.DataFrame(
+        {
+            "destination": ["HPS", "HPS", "HPS", "PRCH"],
+            "drone": ["A", "B", "C", "F"],
+            "weight_lb": [4.0, 4.0, 4.0, 12.0],
+            "D_km": [np.nan, 40.13, 32.72, np.nan],
+            "feasible": [False, True, True, False],
+            "reason": [
+                "too heavy: 4 lb > payload 3.5 lb",
+                "placement found",
+                "placement found",
+                "bound",
+            ],
+        }
+    )
+    summary = report.plan_summary(plans).set_index("destination")
+    assert summary.loc["HPS", ["plans", "feasible", "too heavy", "no placement"]].tolist() == [
+        3,
+        2,
+        1,
+        0,
+    ]
+    assert summary.loc["HPS", "best drone"] == "B" and summary.loc["HPS", "best D_km"] == 40.13
+    assert summary.loc["PRCH", "no placement"] == 1 and summary.loc["PRCH", "best drone"] == ""
+    items = pd.DataFrame(
+        {
+            "base": [1, 1, 1, 2],
+            "kind": ["drone", "package", "package", "package"],
+            "name": ["H", "MED1", "MED1", "MED3"],
+        }
+    )
+    wide = report.items_summary(items).set_index("base")
+    assert wide.loc[1, "package MED1"] == 2 and wide.loc[2, "package MED1"] == 0
+    assert wide.loc[1, "drone H"] == 1
+
+
+def test_headlines_of_a_small_run():
+    ranges = pd.DataFrame(
+        {
+            "drone": ["B", "C"],
+            "load_lb": [5.0, 5.0],
+            "D_km": [36.0, 31.3885],
+            "MFD_km": [52.6667, 37.3333],
+        }
+    )
+    comparison = report.range_comparison(ranges, drones(), 1.3)
+    bases = pd.DataFrame(
+        {
+            "base": [1, 2],
+            "lat": [18.3, 18.33],
+            "lon": [-66.78, -65.66],
+            "destinations": ["HPA", "CMC"],
+        }
+    )
+    fleet = pd.DataFrame(
+        {
+            "base": [1, 1, 2],
+            "drone": ["B", "H", "F"],
+            "role": ["delivery+reconnaissance", "tethered", "delivery"],
+        }
+    )
+    containers = pd.DataFrame(
+        {"base": [1, 2], "destinations": ["HPA", "CMC"], "supporting_days": [2805.0, 1710.0]}
+    )
+    pairs = pd.DataFrame(
+        {"base": [1, 1, 2, 2], "kind": ["max_ccr", "max_nc"] * 2, "CCR": [1.0, 0.86, 1.0, 0.9]}
+    )
+    regression = pd.DataFrame(
+        {
+            "experiment": "modified",
+            "parameter": ["alpha", "beta"],
+            "intercept": [14.6, 1.0],
+            "slope": [6.47, 33.4],
+            "slope_p": [0.0, 0.0],
+            "r2": [0.022, 0.055],
+        }
+    )
+    fits = pd.DataFrame(
+        {
+            "experiment": "modified",
+            "parameter": ["alpha", "beta"],
+            "prior_mean": [0.5, 0.5],
+            "prior_variance": [0.7, 0.05],
+            "mean": [0.73, 0.61],
+            "variance": [0.98, 0.08],
+            "fitted_mean": [0.79, 0.61],
+            "fitted_variance": [2.16, 0.088],
+            "r2_density": [0.988, 0.988],
+            "ks_p": [0.02, 0.35],
+        }
+    )
+    ours = report.our_headlines(
+        SUMMARY,
+        ranges,
+        comparison,
+        bases,
+        fleet,
+        containers,
+        pairs,
+        regression,
+        fits,
+        rules_table(),
+        "modified",
+        learning_comparison(),
+    )
+    keys = [key for key, *_ in report.PAPER_HEADLINES]
+    assert set(ours) == set(keys)
+    assert ours["grid"] == "235 x 253"
+    assert ours["mfd"] == "52.67"
+    assert ours["ranges"].endswith("(10 of 10 equal to 2 decimals)")
+    assert ours["bases"] == "2"
+    assert ours["delivery"] == "B (HPA), F (CMC)"
+    assert ours["days"] == "2805 (HPA), 1710 (CMC)"
+    assert ours["ccr"] == "max-CCR pair per base: 1.00, 1.00; max-NC pair per base: 0.86, 0.90"
+    assert ours["regression"].startswith("alpha: slope 6.47 (p < 1e-06), R² 0.022")
+    assert report.p_value(0.0213) == "0.021"
+    assert ours["alpha_fit"].startswith("0.99")
+    assert ours["alpha_variance"].startswith("0.7 -> 2.16 fitted, 0.98 sample")
+    assert "mean 0.61, variance 0.08" in ours["beta_fit"]
+    assert ours["k_rule"].startswith("by mean distance: 12 best, 4 worst")
+    assert ours["learning"] == (
+        "with vs without on the same walkers: feasible share 5.0 to 10.0 points higher, mean "
+        "feasible coverage 50 to 100 % higher, best route 20 % higher; control network (random "
+        "routes): mean feasible coverage 0 to 10 % higher"
+    )
+    table = report.headline_table(ours)
+    assert table["quantity"].tolist() == [q for _, q, _, _ in report.PAPER_HEADLINES]
+    ccr = table.set_index("quantity").loc["CCR of the best pair of routes"]
+    assert ccr["paper"] == "0.82"
+    assert report.headline_table({}).loc[0, "ours"] == "-"
+
+
+def test_paper_headlines_hold_the_numbers_of_model_md_section_8():
+    paper = {key: value for key, _, value, _ in report.PAPER_HEADLINES}
+    assert paper["ccr"] == "0.82"
+    assert paper["alpha_fit"] == "0.89"
+    assert paper["alpha_variance"].startswith("0.7 -> 0.61")
+    assert "mean 0.43, variance 0.29" in paper["beta_fit"]
+    assert paper["k_rule"] == "8 best, 4 worst"
+
+
+def test_provenance_and_manifest_tables(tmp_path):
+    record = {
+        "role": "elevation_tile",
+        "mode": "mirror",
+        "retrieved_at": "2026-12-13T13:12:13+00:00",
+        "files": [
+            {
+                "path": f"t{i}",
+                "bytes": 1_000_000,
+                "dataset": "SRTM",
+                "source": "NASA",
+                "licence": "public domain",
+            }
+            for i in range(3)
+        ],
+    }
+    # Download records carry source (and for roads the licence) at the top, not per file.
+    roads = {
+        "role": "roads",
+        "mode": "download",
+        "source": "Overpass",
+        "licence": "ODbL 1.0",
+        "files": [{"path": "r", "bytes": 2_000_000, "sha256": "x"}],
+    }
+    tiles = {
+        "role": "elevation_tile",
+        "mode": "download",
+        "source": "https://example.org/{tile}.tif",
+        "files": [{"path": "n19w067.tif", "bytes": 500_000}],
+    }
+    paths = []
+    for name, data in (("elevation", record), ("roads", roads), ("tiles", tiles)):
+        (tmp_path / name).mkdir()
+        paths.append(tmp_path / name / "provenance.json")
+        paths[-1].write_text(json.dumps(data))
+    table = report.provenance_table(paths)
+    assert table[["role", "files", "MB", "licence"]].values.tolist() == [
+        ["elevation_tile", 3, 3.0, "public domain"],
+        ["roads", 1, 2.0, "ODbL 1.0"],
+        ["elevation_tile", 1, 0.5, "(not recorded)"],
+    ]
+    assert table["dataset"].tolist() == ["SRTM", "(not recorded)", "(not recorded)"]
+    assert table["source"].tolist()[1:] == ["Overpass", "https://example.org/{tile}.tif"]
+    manifest = tmp_path / "MANIFEST.csv"
+    manifest.write_text(
+        "path,role,bytes,sha256,dataset,source,licence,notes\n"
+        "a,elevation_tile,1,x,SRTM,NASA,public domain,\n"
+        "b,elevation_tile,1,x,SRTM,NASA,public domain,\n"
+        "c,roads,1,x,OSM,Geofabrik,ODbL 1.0,\n"
+    )
+    summary = report.manifest_table(manifest)
+    assert summary.values.tolist() == [
+        ["SRTM", "NASA", "public domain", "elevation_tile", 2],
+        ["OSM", "Geofabrik", "ODbL 1.0", "roads", 1],
+    ]
+    assert report.OSM_ATTRIBUTION == "© OpenStreetMap contributors, ODbL"
+
+
+# --------------------------------------------------------------------------- images
+
+
+def test_compact_image_scales_down_and_falls_back_to_jpeg(tmp_path):
+    flat = tmp_path / "flat.png"
+    Image.new("RGBA", (3000, 1000), (200, 10, 10, 255)).save(flat)
+    data, fmt = report.compact_image(flat, max_width=1200)
+    assert fmt == "png" and Image.open(io.BytesIO(data)).size == (1200, 400)
+    noisy = tmp_path / "noisy.png"
+    rng = np.random.default_rng(0)
+    Image.fromarray(rng.integers(0, 255, (600, 800, 4), dtype=np.uint8)).save(noisy)
+    data, fmt = report.compact_image(noisy, max_width=1600, max_bytes=100_000)
+    image = Image.open(io.BytesIO(data))
+    assert fmt == "jpeg" and image.format == "JPEG" and image.size == (800, 600)
+    shown = report.show_image(flat, width=500, alt="a flat figure")
+    assert shown.format == "png" and shown.width == 500 and shown.alt == "a flat figure"
+
+
+# --------------------------------------------------------------------------- interactive map
+
+
+def tiny_field() -> Field:
+    """A 30 x 40 field of 100 m cells near San Juan: land in the middle, one road row."""
+    grid = Grid(
+        crs=ALBERS, transform=Affine(100.0, 0, 40000.0, 0, -100.0, 380000.0), width=40, height=30
+    )
+    rows, cols = np.mgrid[0:30, 0:40]
+    land = ((rows > 3) & (rows < 27) & (cols > 3) & (cols < 37)).astype(np.uint8)
+    importance = np.where((rows == 15) & (land == 1), 2.0, 0.0).astype(np.float32)
+    elevation = np.where(land == 1, 10.0 * cols + rows, 0.0).astype(np.float32)
+    return Field(grid, elevation, importance, land, land.copy())
+
+
+def map_layers(field: Field):
+    from pyproj import Transformer
+
+    to_lonlat = Transformer.from_crs(ALBERS, "EPSG:4326", always_xy=True)
+    bx, by = to_lonlat.transform(41500.0, 378500.0)
+    dx, dy = to_lonlat.transform(43000.0, 378000.0)
+    bases = gpd.GeoDataFrame(
+        {
+            "base": [1],
+            "lat": [by],
+            "lon": [bx],
+            "destinations": ["HPS"],
+            "margins_round_trip_km": ["HPS:13.95"],
+        },
+        geometry=[Point(bx, by)],
+        crs="EPSG:4326",
+    )
+    destinations = gpd.GeoDataFrame(
+        {
+            "id": ["HPS"],
+            "name": ["Hospital"],
+            "MED1": [1],
+            "MED2": [1],
+            "MED3": [0],
+            "base": [1],
+            "distance_km": [1.6],
+            "status": ["reachable"],
+        },
+        geometry=[Point(dx, dy)],
+        crs="EPSG:4326",
+    )
+    line = LineString([(bx, by), (dx, dy), (bx, by)])
+    routes = {
+        e: gpd.GeoDataFrame(
+            {
+                "base": [1, 1, 1],
+                "role": ["max_ccr_pair", "fleet", "fleet"],
+                "walker": [3, 1, 2],
+                "coverage": [5.0, 9.0, 7.0],
+                "order": [np.nan, 1.0, 2.0],
+                "experiment": e,
+            },
+            geometry=[line, line, line],
+            crs="EPSG:4326",
+        )
+        for e in ("preliminary", "modified")
+    }
+    return bases, destinations, routes
+
+
+def test_field_background_is_a_lonlat_image_of_the_field():
+    field = tiny_field()
+    data, (west, south, east, north) = report.field_background(field, max_width=30)
+    image = Image.open(io.BytesIO(data))
+    assert image.format == "JPEG" and image.width <= 30
+    from pyproj import Transformer
+
+    to_lonlat = Transformer.from_crs(ALBERS, "EPSG:4326", always_xy=True)
+    lon, lat = to_lonlat.transform(42000.0, 378500.0)  # the grid's centre
+    assert west < lon < east and south < lat < north
+    assert 0.02 < east - west < 0.06 and 0.02 < north - south < 0.04  # 4 km x 3 km
+
+
+def test_interactive_map_traces_menu_and_offline_html():
+    field = tiny_field()
+    bases, destinations, routes = map_layers(field)
+    fig = report.interactive_map(field, bases, destinations, routes, title="test map")
+    names = [t.name for t in fig.data]
+    # Per experiment: the fleet routes first (one trace per route), then the pair; then the
+    # destinations and the bases.
+    assert names == ["base 1: fleet routes"] * 2 + ["base 1: max-CCR pair"] + [
+        "base 1: fleet routes"
+    ] * 2 + [
+        "base 1: max-CCR pair",
+        "destinations",
+        "bases",
+    ]
+    visible = [t.visible for t in fig.data]
+    assert visible == [True, True, "legendonly", False, False, False, True, True]
+    assert [t.showlegend for t in fig.data[:3]] == [True, False, True]
+    buttons = fig.layout.updatemenus[0].buttons
+    assert [b.label for b in buttons] == ["preliminary", "modified"]
+    assert buttons[1].args[0]["visible"] == [
+        False,
+        False,
+        False,
+        True,
+        True,
+        "legendonly",
+        True,
+        True,
+    ]
+    assert "walker 2, coverage 7.0" in fig.data[1].hovertemplate
+    assert "HPS" in fig.data[-2].hovertext[0] and "base 1" in fig.data[-1].hovertext[0]
+    assert fig.layout.images[0].source.startswith("data:image/jpeg;base64,")
+    assert fig.layout.yaxis.scaleanchor == "x" and fig.layout.yaxis.scaleratio > 1
+    assert 400 <= fig.layout.height <= 800
+    assert "OpenStreetMap" in fig.layout.annotations[0].text
+    html = report.figure_html(fig)
+    assert "<script src=" not in html
+    assert re.search(r"plotly\.js v\d", html)  # the library itself, inlined
+    assert "Plotly.newPlot" in html
+
+
+# --------------------------------------------------------------------------- rendering
+
+
+def notebook(path: Path, *cells: str, parameters: str = "value = 1") -> Path:
+    nb = nbformat.v4.new_notebook(
+        metadata={
+            "kernelspec": {"name": "python3", "display_name": "Python 3", "language": "python"}
+        }
+    )
+    params = nbformat.v4.new_code_cell(parameters)
+    params.metadata["tags"] = ["parameters"]
+    nb.cells = [nbformat.v4.new_markdown_cell(f"## Section of {path.stem}"), params]
+    nb.cells += [nbformat.v4.new_code_cell(c) for c in cells]
+    nbformat.write(nb, path)
+    return path
+
+
+def test_render_notebooks_writes_one_self_contained_html(tmp_path, monkeypatch):
+    # A JUPYTER_PATH kernel spec named python3 that cannot start: the report's kernel runs on
+    # this interpreter whatever kernel specs are installed.
+    broken = tmp_path / "jupyter" / "kernels" / "python3"
+    broken.mkdir(parents=True)
+    (broken / "kernel.json").write_text(
+        json.dumps(
+            {
+                "argv": ["/nonexistent/python", "-f", "{connection_file}"],
+                "display_name": "x",
+                "language": "python",
+            }
+        )
+    )
+    monkeypatch.setenv("JUPYTER_PATH", str(tmp_path / "jupyter"))
+    work = tmp_path / "work"
+    work.mkdir()
+    (work / "data.txt").write_text("from the working directory")
+    Image.new("RGB", (50, 40), (0, 120, 200)).save(work / "figure.png")
+    first = notebook(
+        tmp_path / "01_first.ipynb",
+        "import os, sys\nprint('executable', sys.executable)\nprint('cwd', os.getcwd())",
+        "SECRET_CODE_TEXT = open('data.txt').read()\nprint(SECRET_CODE_TEXT, value)",
+    )
+    second = notebook(
+        tmp_path / "02_second.ipynb",
+        "from dronego import report\nreport.say(f'**computed** {value * 2}')",
+        "from dronego import report\nreport.show_image('figure.png', alt='a blue box')",
+        parameters="value = 1\nother = 'default'",
+    )
+    html_path = tmp_path / "out" / "report.html"
+    html_path.parent.mkdir()
+    html_path.write_text("old report")
+    report.render_notebooks(
+        [first, second],
+        {"value": 21, "unused": "ignored"},
+        html_path,
+        kernel_name="python3",
+        cwd=work,
+        title="Tiny report",
+        intro="An intro.",
+    )
+    html = html_path.read_text()
+    assert "old report" not in html
+    assert "<h1" in html and "Tiny report" in html and "An intro." in html
+    assert "Section of 01_first" in html and "Section of 02_second" in html
+    assert f"executable {sys.executable}" in html
+    assert f"cwd {work}" in html
+    assert "from the working directory 21" in html
+    assert "<strong>computed</strong> 42" in html
+    assert "SECRET_CODE_TEXT" not in html  # no code cell input
+    assert not re.search(r"In&nbsp;\[\d|Out\[\d", html)  # no prompts
+    assert re.search(r'<img alt="a blue box" src="data:image/png;base64,', html)
+    assert not re.search(r"<script[^>]+src=", html)  # no require.js, MathJax or mermaid CDN
+    assert 'href="#Section-of-01_first"' in html  # table of contents
+    for name in ("01_first.ipynb", "02_second.ipynb"):
+        executed = nbformat.read(html_path.parent / name, as_version=4)
+        assert executed.metadata.kernelspec.name == "python3"
+        assert any("injected-parameters" in c.metadata.get("tags", []) for c in executed.cells)
+    injected = nbformat.read(html_path.parent / "02_second.ipynb", as_version=4).cells[2]
+    assert "value = 21" in injected.source and "unused" not in injected.source
+
+
+def test_a_failing_notebook_names_itself_and_leaves_no_report(tmp_path):
+    good = notebook(tmp_path / "01_good.ipynb", "print('fine')")
+    bad = notebook(
+        tmp_path / "02_bad.ipynb", "import pandas as pd\npd.read_csv('results/missing.csv')"
+    )
+    out = tmp_path / "out"
+    out.mkdir()
+    html_path = out / "report.html"
+    html_path.write_text("an older report")
+    with pytest.raises(ReportError) as error:
+        report.render_notebooks([good, bad], {}, html_path, cwd=tmp_path)
+    message = str(error.value)
+    assert message.startswith("notebook 02_bad.ipynb failed at In [2]: FileNotFoundError")
+    assert "results/missing.csv" in message and "Traceback" not in message.splitlines()[0]
+    assert not html_path.exists()
+    assert [p.name for p in out.iterdir()] == ["01_good.ipynb"]  # no partial 02_bad output
+
+
+def test_executed_notebooks_never_overwrite_their_sources(tmp_path):
+    source = notebook(tmp_path / "01_only.ipynb", "print('fine')")
+    with pytest.raises(ValueError, match="would overwrite"):
+        report.render_notebooks([source], {}, tmp_path / "report.html")
+
+
+# --------------------------------------------------------------------------- the notebooks
+
+
+def test_notebooks_hold_the_report_sections_in_order():
+    headings = []
+    for path in NOTEBOOKS:
+        nb = nbformat.read(path, as_version=4)
+        for cell in nb.cells:
+            if cell.cell_type == "markdown":
+                headings += re.findall(r"^## (.+)$", cell.source, flags=re.M)
+    assert headings == list(report.SECTIONS)
+
+
+def rule_inputs() -> set[str]:
+    """Named inputs of rule render_report (workflow/rules/report.smk)."""
+    text = (ROOT / "workflow" / "rules" / "report.smk").read_text()
+    block = text[text.index("rule render_report:") :]
+    block = block[block.index("input:") : block.index("output:")]
+    return set(re.findall(r"^\s{8}(\w+)=", block, flags=re.M))
+
+
+def test_notebook_parameters_are_what_the_rule_passes():
+    import papermill
+
+    passed = rule_inputs() | {"root", "config_file", "run_name", "experiments", "provenance_json"}
+    assert {"notebooks", "data"} <= passed
+    for path in NOTEBOOKS:
+        nb = nbformat.read(path, as_version=4)
+        tagged = [c for c in nb.cells if "parameters" in c.metadata.get("tags", [])]
+        assert len(tagged) == 1, path.name
+        declared = set(papermill.inspect_notebook(str(path)))
+        assert declared <= passed, (path.name, declared - passed)
+        assert {"root", "config_file", "run_name"} <= declared, path.name
+        assert nb.metadata.kernelspec.name == "python3"
+        assert all(not c.get("outputs") for c in nb.cells if c.cell_type == "code"), path.name
+
+
+def learning_comparison() -> pd.DataFrame:
+    """A results/learning/comparison.csv of two bases."""
+    rows = []
+    for base, share, cov, best, d_lo in ((1, 0.60, 4.0, 50.0, 1.0), (2, 0.70, 8.0, 100.0, -0.5)):
+        for name, s_gain, c_factor, b_factor in (
+            ("without", 0.0, 1.0, 1.0),
+            ("with", 0.05 if base == 1 else 0.10, 1.5 if base == 1 else 2.0, 1.2),
+            ("control", 0.02, 1.0 if base == 1 else 1.1, 1.0),
+        ):
+            rows.append(
+                {
+                    "base": base,
+                    "learning": name,
+                    "feasible_share": share + s_gain,
+                    "feasible_share_lo": share + s_gain - 0.01,
+                    "feasible_share_hi": share + s_gain + 0.01,
+                    "mean_coverage_feasible": cov * c_factor,
+                    "best_coverage_feasible": best * b_factor,
+                    "top10_coverage_feasible": 0.8 * best * b_factor,
+                    "paired_coverage_difference": 0.0 if name == "without" else 2.0,
+                    "paired_coverage_difference_lo": 0.0 if name == "without" else d_lo,
+                    "paired_coverage_difference_hi": 0.0 if name == "without" else 3.0,
+                }
+            )
+    return pd.DataFrame(rows)
+
+
+def test_learning_table_and_gains():
+    comparison = learning_comparison()
+    gains = report.learning_gains(comparison)
+    assert gains == {
+        "feasible_points": "5.0 to 10.0",
+        "mean_percent": "50 to 100",
+        "best_percent": "20",
+        "significant_everywhere": "no",  # base 2's interval reaches below 0
+    }
+    assert report.learning_gains(comparison, "control")["mean_percent"] == "0 to 10"
+    table = report.learning_table(comparison)
+    assert list(table["learning"]) == ["without", "with", "control"] * 2
+    assert table.loc[1, "95 % interval"] == "0.640 to 0.660"
+    assert table.loc[0, "paired coverage difference"] == ""
+    assert table.loc[4, "paired coverage difference"] == "+2.00 [-0.50, +3.00]"
+
+
+def test_every_figure_the_notebooks_show_is_displayed():
+    """A figure built in the middle of a cell shows only when passed to display()."""
+    for path in NOTEBOOKS:
+        for cell in nbformat.read(path, as_version=4).cells:
+            if cell.cell_type != "code":
+                continue
+            lines = cell.source.rstrip().splitlines()
+            for i, line in enumerate(lines):
+                if "report.show_image(" in line and i < len(lines) - 1:
+                    assert "display(report.show_image(" in line, (path.name, line)
+
+
+def test_learning_sentence_follows_the_figures():
+    comparison = learning_comparison()
+    settings = {
+        "train_routes": 300,
+        "experiment": "modified",
+        "mix": 0.5,
+        "walkers_per_base": 10000,
+    }
+    text = report.learning_sentence(comparison, settings)
+    assert "learning **does not help at every base**" in text  # base 2's interval reaches 0
+    assert "feasible share changes by 5.0 to 10.0 points" in text
+    assert "comes from what the network learnt from the best routes" in text
+    better = comparison.copy()
+    better.loc[better["learning"] == "with", "paired_coverage_difference_lo"] = 0.5
+    control = better["learning"] == "control"
+    better.loc[control & (better["base"] == 2), "mean_coverage_feasible"] = 50.0
+    text = report.learning_sentence(better, settings)
+    assert "learning **helps**" in text
+    assert "matches or beats the learned network at some base" in text
