@@ -222,6 +222,8 @@ def _walk(
     net_V,
     net_c,
     mix,
+    scratch,
+    feasible,
     route,
     marks,
     out_outcome,
@@ -240,7 +242,8 @@ def _walk(
 
     With ``mix`` > 0 the proposal mixes uniform and the Elman network (``net_*``) whose
     inputs are :func:`_features` (``value_table[class * 128 + visits]`` = the walker's
-    importance of a cell).
+    importance of a cell); ``scratch`` (inputs + 2 hidden + 12 floats) and ``feasible``
+    (12 bools) are work arrays.
     """
     state = np.empty(4, dtype=np.uint64)
     seed_state(seed, walker, state)
@@ -251,11 +254,13 @@ def _walk(
     p_home = np.empty(12)
     learned = mix > 0.0
     hidden = net_U.shape[0]
-    net_x = np.empty(net_U.shape[1])
-    h = np.zeros(hidden)
-    h_new = np.empty(hidden)
-    proposal = np.empty(12)
-    feasible = np.empty(12, dtype=np.bool_)
+    # Network state and inputs live in the chunk's scratch arrays (no allocation per walker).
+    net_x = scratch[: net_U.shape[1]]
+    h = scratch[net_U.shape[1] : net_U.shape[1] + hidden]
+    h_new = scratch[net_U.shape[1] + hidden : net_U.shape[1] + 2 * hidden]
+    proposal = scratch[net_U.shape[1] + 2 * hidden :]
+    if learned:
+        h[:] = 0.0
     reach = mfd / (2.0 * cell)
     prev = -1
     q = origin
@@ -550,6 +555,8 @@ def run_walkers(
     chunk = (n + n_chunks - 1) // n_chunks
     for b in prange(n_chunks):
         marks = np.zeros(cells, dtype=np.uint8)
+        scratch = np.empty(net_U.shape[1] + 2 * net_U.shape[0] + 12)
+        feasible = np.empty(12, dtype=np.bool_)
         start = b * chunk
         stop = min(n, start + chunk)
         for w in range(start, stop):
@@ -582,6 +589,8 @@ def run_walkers(
                 net_V,
                 net_c,
                 mix,
+                scratch,
+                feasible,
                 routes[w],
                 marks,
                 out_outcome,
