@@ -99,15 +99,9 @@ def pr_field(mirror):
 @pytest.fixture(scope="session")
 def fleet(root):
     """The fleet tables of the default config."""
-    from dronego.fleet import read_fleet
+    from dronego.fleet import read_fleet_folder
 
-    folder = root / "config" / "fleet"
-    return read_fleet(
-        folder / "drones.csv",
-        folder / "bays.csv",
-        folder / "packages.csv",
-        folder / "container.csv",
-    )
+    return read_fleet_folder(root / "config" / "fleet")
 
 
 @pytest.fixture(scope="session")

@@ -23,7 +23,7 @@ import pandas as pd
 from dronego.cargo import cargo_bay_plans
 from dronego.container import pack_base_containers
 from dronego.destinations import read_destinations
-from dronego.fleet import compute_ranges, read_fleet
+from dronego.fleet import compute_ranges, read_fleet_folder
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -35,20 +35,9 @@ PAPER_BASES = [
 ]
 
 
-def _default_fleet(root: Path):
-    """The fleet tables of the default config."""
-    folder = root / "config" / "fleet"
-    return read_fleet(
-        folder / "drones.csv",
-        folder / "bays.csv",
-        folder / "packages.csv",
-        folder / "container.csv",
-    )
-
-
 def bench_packing(root: Path, repeat: int) -> None:
     """Time the cargo-bay decisions and the container packings, and print the figures."""
-    fleet = _default_fleet(root)
+    fleet = read_fleet_folder(root / "config" / "fleet")
     destinations = read_destinations(root / "config" / "destinations.csv")
     ranges = compute_ranges(destinations, fleet, 1.3)
     times = []
@@ -138,7 +127,7 @@ def _walk_inputs(root: Path):
         nearest = int(((cells["x"] - x) ** 2 + (cells["y"] - y) ** 2).idxmin())
         origin = (int(cells.loc[nearest, "row"]), int(cells.loc[nearest, "col"]))
         base_from = f"the paper's base 1 {PAPER_BASE_1} snapped to a road cell"
-    fleet = _default_fleet(root)
+    fleet = read_fleet_folder(root / "config" / "fleet")
     experiment = config["walks"]["experiments"]["modified"]
     settings = WalkSettings.from_config(
         {**experiment, "K": 8},

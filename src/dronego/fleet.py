@@ -9,6 +9,7 @@ from __future__ import annotations
 import os
 from collections.abc import Mapping
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 import pandas as pd
@@ -142,6 +143,18 @@ def read_fleet(
         bays=bay.set_index("bay"),
         packages=pkg.set_index("package"),
         container=read_container(container),
+    )
+
+
+def read_fleet_folder(folder: str | os.PathLike[str]) -> Fleet:
+    """:func:`read_fleet` of the tables named as in ``config/fleet/``: drones.csv, bays.csv,
+    packages.csv and container.csv in ``folder``."""
+    folder = Path(folder)
+    return read_fleet(
+        folder / "drones.csv",
+        folder / "bays.csv",
+        folder / "packages.csv",
+        folder / "container.csv",
     )
 
 

@@ -75,6 +75,20 @@ def save_figure(fig, path: str | os.PathLike[str]) -> None:
     plt.close(fig)
 
 
+def draw_base(ax, base: pd.Series, colour, size: float = 90, zorder: int = 6) -> None:
+    """A base (``base``, ``x``, ``y`` in m of the grid CRS) as a labelled square, axes in km."""
+    x, y = base["x"] / 1000, base["y"] / 1000
+    ax.scatter([x], [y], marker="s", s=size, color=colour, edgecolors="k", zorder=zorder)
+    ax.annotate(
+        f"base {base['base']}",
+        (x, y),
+        xytext=(6, -12),
+        textcoords="offset points",
+        fontsize=9,
+        weight="bold",
+    )
+
+
 def draw_destinations(ax, destinations: pd.DataFrame, zorder: int = 5) -> None:
     """Destinations (id, x, y in metres of the grid CRS) as labelled stars, axes in km."""
     ax.scatter(
@@ -144,22 +158,6 @@ def plot_routes(
             alpha=1.0 if r["rank"] == 1 else 0.6,
         )
     for _, b in bases.iterrows():
-        ax.scatter(
-            [b["x"] / 1000],
-            [b["y"] / 1000],
-            marker="s",
-            s=80,
-            color=palette((int(b["base"]) - 1) % 10),
-            edgecolors="k",
-            zorder=6,
-        )
-        ax.annotate(
-            f"base {b['base']}",
-            (b["x"] / 1000, b["y"] / 1000),
-            xytext=(6, -12),
-            textcoords="offset points",
-            fontsize=9,
-            weight="bold",
-        )
+        draw_base(ax, b, palette((int(b["base"]) - 1) % 10), size=80)
     ax.set_title(f"{title} (thick: highest coverage per base)")
     save_figure(fig, path)

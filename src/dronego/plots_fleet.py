@@ -19,7 +19,7 @@ from mpl_toolkits.mplot3d.art3d import Poly3DCollection
 
 from dronego.field import Field
 from dronego.files import atomic_path
-from dronego.plots import draw_destinations
+from dronego.plots import draw_base, draw_destinations
 
 COLOURS = {
     "MED1": "#e4572e",
@@ -186,17 +186,7 @@ def plot_bases(
                             alpha=0.7,
                         )
                     )
-        ax.scatter(
-            [b["x"] / 1e3], [b["y"] / 1e3], marker="s", s=90, color=colour, edgecolors="k", zorder=6
-        )
-        ax.annotate(
-            f"base {b['base']}",
-            (b["x"] / 1e3, b["y"] / 1e3),
-            xytext=(6, -12),
-            textcoords="offset points",
-            fontsize=9,
-            weight="bold",
-        )
+        draw_base(ax, b, colour, size=90)
     draw_destinations(ax, destinations, zorder=7)
     ax.set_xlim(xmin / 1e3, xmax / 1e3)
     ax.set_ylim(ymin / 1e3, ymax / 1e3)
