@@ -4,7 +4,7 @@ import logging
 
 from dronego.files import atomic_path
 from dronego.logs import setup_logging
-from dronego.walk.batch import read_walks, summarise
+from dronego.walk.batch import TRIVIAL_MOVES, read_walks, summarise
 
 setup_logging(snakemake.log[0])
 log = logging.getLogger("collect_walks")
@@ -17,13 +17,15 @@ with atomic_path(snakemake.output.summary) as tmp:
     summary.round(6).to_csv(tmp, index=False)
 for row in summary.itertuples():
     log.info(
-        "%s base %s: %d walkers, feasible %.3f, mean distance %.0f m, mean coverage %.2f, "
-        "best %.2f",
+        "%s base %s: %d walkers, feasible share %.3f; feasible routes: %.1f %% trivial "
+        "(<= %d moves), median distance %.0f m, mean coverage %.2f, best %.2f",
         row.experiment,
         row.base,
         row.walkers,
         row.feasible_share,
-        row.mean_distance_m,
-        row.mean_coverage,
+        100 * row.trivial_share_feasible,
+        TRIVIAL_MOVES,
+        row.median_distance_feasible_m,
+        row.mean_coverage_feasible,
         row.best_coverage_feasible,
     )

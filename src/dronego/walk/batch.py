@@ -46,9 +46,17 @@ def read_walks(paths: Sequence[str | os.PathLike[str]], routes: bool = False) ->
     return pd.concat(frames, ignore_index=True)
 
 
+#: A feasible route with at most this many moves is trivial: it barely leaves the base
+#: (MODEL.md section 8 reports their share beside the feasible share).
+TRIVIAL_MOVES = 2
+
+
 def summarise(walks: pd.DataFrame) -> pd.DataFrame:
-    """Per experiment and base: walkers, outcome shares, feasible (home) share with a 95 %
-    interval, mean distance (m), mean and best coverage (all walkers and feasible ones)."""
+    """Per experiment and base: walkers, the feasible (home) share of all walkers with a 95 %
+    interval, outcome shares; of the feasible routes their number, the share that is trivial
+    (at most :data:`TRIVIAL_MOVES` moves), median and mean distance (m), mean and best
+    coverage; of all walkers (columns ending in ``_all``) mean moves, proposals, distance (m)
+    and coverage."""
     rows = []
     for (experiment, base), group in walks.groupby(["experiment", "base"], observed=True):
         n = len(group)
@@ -66,14 +74,21 @@ def summarise(walks: pd.DataFrame) -> pd.DataFrame:
         }
         for outcome in ("home", "exhausted", "trapped", "stalled"):
             row[f"share_{outcome}"] = float((group["outcome"] == outcome).mean())
+        some = len(feasible) > 0
         row.update(
             {
-                "mean_moves": group["moves"].mean(),
-                "mean_proposals": group["proposals"].mean(),
-                "mean_distance_m": group["distance_m"].mean(),
-                "mean_coverage": group["coverage"].mean(),
-                "mean_coverage_feasible": feasible["coverage"].mean() if len(feasible) else np.nan,
-                "best_coverage_feasible": feasible["coverage"].max() if len(feasible) else np.nan,
+                "feasible_routes": len(feasible),
+                "trivial_share_feasible": float((feasible["moves"] <= TRIVIAL_MOVES).mean())
+                if some
+                else np.nan,
+                "median_distance_feasible_m": feasible["distance_m"].median() if some else np.nan,
+                "mean_distance_feasible_m": feasible["distance_m"].mean() if some else np.nan,
+                "mean_coverage_feasible": feasible["coverage"].mean() if some else np.nan,
+                "best_coverage_feasible": feasible["coverage"].max() if some else np.nan,
+                "mean_moves_all": group["moves"].mean(),
+                "mean_proposals_all": group["proposals"].mean(),
+                "mean_distance_all_m": group["distance_m"].mean(),
+                "mean_coverage_all": group["coverage"].mean(),
             }
         )
         rows.append(row)
