@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import itertools
 import math
 
@@ -12,8 +13,15 @@ import pytest
 from dronego.errors import ConfigError, InputDataError
 from dronego.field import Field
 from dronego.grid import grid_for_bounds
+from dronego.walk import kernel
 from dronego.walk.batch import shard_walkers
-from dronego.walk.engine import WalkSettings, lognormal_moments, simulate, write_walks
+from dronego.walk.engine import (
+    WalkSettings,
+    importance_classes,
+    lognormal_moments,
+    simulate,
+    write_walks,
+)
 from dronego.walk.kernel import OFFSETS
 
 from conftest import ALBERS
@@ -36,7 +44,39 @@ def small_field(size=31, sea=True):
     return Field(grid, elevation, importance, land, np.ones_like(land))
 
 
+def rugged_field(size=31):
+    """:func:`small_field`'s land, roads and sea on steep, rough terrain: a valley along
+    column 12 with flanks rising 60 m per cell and a 200 m checkerboard on top (whole metres,
+    exact in float32). A move's 3-D length is up to 2.8 times its horizontal length, and the
+    middle cell of a two-cell move lies 200 m above or below both its ends, so the 3-D step
+    length and the overflight of the middle cell both decide when walkers are exhausted."""
+    field = small_field(size)
+    rows, cols = np.mgrid[0:size, 0:size]
+    terrain = 200.0 * ((rows + cols) % 2) + 60.0 * np.abs(cols - 12)
+    field.elevation[:] = (terrain * field.land).astype(np.float32)
+    return field
+
+
+def route_length_m(field, cells):
+    """3-D length (m) of a route of flat cell indices, computed here from the field's
+    elevation and cell size: sqrt(dx^2 + dy^2 + dz^2) per move, and a two-cell move as two
+    segments over its middle cell (constant height above ground)."""
+    rows, cols = np.divmod(np.asarray(cells, dtype=np.int64), field.grid.width)
+    z = field.elevation.astype(np.float64)
+    cell = float(field.grid.cell_size)
+    dr, dc = np.diff(rows), np.diff(cols)
+    two = (np.abs(dr) == 2) | (np.abs(dc) == 2)
+    z0, z1 = z[rows[:-1], cols[:-1]], z[rows[1:], cols[1:]]
+    zm = z[rows[:-1] + dr // 2, cols[:-1] + dc // 2]  # the middle cell (= the start if one cell)
+    one_cell = np.sqrt((dr * cell) ** 2 + (dc * cell) ** 2 + (z1 - z0) ** 2)
+    two_cell = np.sqrt(cell**2 + (zm - z0) ** 2) + np.sqrt(cell**2 + (z1 - zm) ** 2)
+    return float(np.where(two, two_cell, one_cell).sum())
+
+
 ORIGIN = (15, 16)
+#: Off the roads: every first move is equally likely, along the rows or the columns.
+OFF_ROAD = (10, 16)
+FIELDS = {"small": small_field, "rugged": rugged_field}
 
 
 def settings(**kw):
@@ -54,6 +94,11 @@ def settings(**kw):
     return WalkSettings(**base)
 
 
+#: Home push: gamma = 8 (s / MFD - 0.5)^3 is -1 at home, so f = clip(p_road - p_home) nearly
+#: cancels and whether a walker gets away, and how fast, hangs on the exact home distances.
+HOME_PUSH = dict(model="preliminary", alpha=8.0, beta=0.5, K=8, mfd_m=3000.0)
+
+
 @pytest.mark.parametrize(
     "case",
     [
@@ -61,21 +106,44 @@ def settings(**kw):
         dict(model="preliminary", alpha=0.2, beta=0.3, K=12, gamma_distance="radial"),
         dict(K=4, decay=1.0, max_proposals=40),
         dict(model="preliminary", alpha=50.0, beta=0.05, mfd_m=4000.0),
+        # The 3-D step length and the two segments of a two-cell move over its middle cell.
+        dict(field="rugged", K=12),
+        # The home distance (Euclidean, in cells) of every candidate.
+        HOME_PUSH,
+        # gamma from the straight distance to home, not the distance travelled.
+        dict(HOME_PUSH, gamma_distance="radial"),
+        # MFD just above a round trip along the columns (2 x 100.011 m) and below one along
+        # the rows (2 x 100.045 m): back home with s > MFD is exhausted, not a feasible route.
+        dict(origin=OFF_ROAD, model="preliminary", alpha=5.0, beta=0.0, K=4, mfd_m=200.05),
     ],
-    ids=["K8-modified", "K12-preliminary-radial", "K4-nodecay-stalls", "K8-strong-home-pull"],
+    ids=[
+        "K8-modified",
+        "K12-preliminary-radial",
+        "K4-nodecay-stalls",
+        "K8-strong-home-pull",
+        "K12-rugged-terrain",
+        "K8-home-push",
+        "K8-home-push-radial",
+        "K4-back-home-beyond-MFD",
+    ],
 )
 def test_engine_agrees_with_the_reference(case):
     """Outcome shares and mean coverage, moves, distance and proposals of the engine (20 000
     walkers, direct sampling) and of the literal reference (3 000 other walkers, one proposal
-    at a time) agree within 4 standard errors."""
-    field = small_field()
+    at a time) agree within 4 standard errors. The last four cases are built so that a wrong
+    3-D step length (2-D, or straight over a two-cell move's middle cell), home distance
+    (Manhattan, Chebyshev), gamma distance (travelled for radial) or classification of a
+    walker back home with s > MFD moves some figure by well over 4 standard errors."""
+    case = dict(case)
+    field = FIELDS[case.pop("field", "small")]()
+    origin = case.pop("origin", ORIGIN)
     s = settings(**case)
     n_engine, n_ref = 20000, 3000
-    engine = simulate(field, ORIGIN, s, np.arange(n_engine), seed=7).table
+    engine = simulate(field, origin, s, np.arange(n_engine), seed=7).table
     ref = summary(
         reference_batch(
             field,
-            ORIGIN,
+            origin,
             s.K,
             engine["alpha"][:n_ref],
             engine["beta"][:n_ref],
@@ -92,8 +160,9 @@ def test_engine_agrees_with_the_reference(case):
         assert (engine.loc[engine["outcome"] == "stalled", "proposals"] == 40).all()
 
 
-def test_routes_are_walks_on_land_with_consistent_figures():
-    field = small_field()
+@pytest.mark.parametrize("terrain", ["small", "rugged"])
+def test_routes_are_walks_on_land_with_consistent_figures(terrain):
+    field = FIELDS[terrain]()
     for K in (4, 8, 12):
         result = simulate(field, ORIGIN, settings(K=K), np.arange(300), seed=3)
         allowed = {tuple(o) for o in OFFSETS[:K]}
@@ -106,8 +175,11 @@ def test_routes_are_walks_on_land_with_consistent_figures():
             assert (field.land[r, c] == 1).all()
             steps = set(zip(np.diff(r).tolist(), np.diff(c).tolist(), strict=True))
             assert steps <= allowed
+            # Distance: the route's 3-D length, computed here from the elevation.
+            assert row["distance_m"] == pytest.approx(route_length_m(field, cells), rel=1e-12)
             if row["outcome"] == "home":
                 assert cells[-1] == cells[0] and row["moves"] > 0
+                assert row["distance_m"] <= 2500
             elif row["outcome"] == "exhausted":
                 assert row["distance_m"] >= 2500
             assert row["proposals"] >= row["moves"]
@@ -118,6 +190,131 @@ def test_routes_are_walks_on_land_with_consistent_figures():
                     visited.add((a + b) // 2)
             expected = sum(float(field.importance.flat[v]) for v in visited)
             assert row["coverage"] == pytest.approx(expected, rel=1e-9)
+
+
+@pytest.mark.parametrize("K", [4, 8, 12])
+def test_back_home_beyond_mfd_is_exhausted_not_a_feasible_route(K):
+    """MODEL.md 6 step 7: a walker back on its base with s <= MFD has a feasible route
+    (``home``); back with s > MFD it ran out of battery on the way (``exhausted``). MFD lies
+    just above a round trip along the columns (2 x 100.011 m) and below one along the rows
+    (2 x 100.045 m) or over a diagonal (2 x 141.4 m), so both happen often."""
+    field = small_field()
+    mfd = 200.05
+    s = settings(model="preliminary", alpha=5.0, beta=0.0, K=K, mfd_m=mfd)
+    result = simulate(field, OFF_ROAD, s, np.arange(5000), seed=3)
+    table = result.table
+    base = OFF_ROAD[0] * field.grid.width + OFF_ROAD[1]
+    routes = [result.route(i) for i in range(len(table))]
+    back = np.array([len(r) > 1 and r[-1] == base for r in routes])
+    length = np.array([route_length_m(field, r) for r in routes])
+    np.testing.assert_allclose(table["distance_m"], length, rtol=1e-12)
+    home = (table["outcome"] == "home").to_numpy()
+    assert (length[home] <= mfd).all()
+    np.testing.assert_array_equal(home, back & (length <= mfd))
+    beyond = back & (length > mfd)
+    assert beyond.mean() > 0.1 and home.sum() > 0  # the case exercises both
+    assert (table.loc[beyond, "outcome"] == "exhausted").all()
+    # The reference classifies alike.
+    ref = reference_batch(
+        field, OFF_ROAD, K, table["alpha"][:1000], table["beta"][:1000], mfd, 0.5, 2000, seed=5
+    )
+    ref_back = np.array([moves > 0 and route[-1] == OFF_ROAD for _, moves, *_, route in ref])
+    ref_length = np.array([distance for _, _, _, distance, _, _ in ref])
+    ref_home = np.array([outcome == "home" for outcome, *_ in ref])
+    np.testing.assert_array_equal(ref_home, ref_back & (ref_length <= mfd))
+    assert (ref_back & (ref_length > mfd)).mean() > 0.1
+    # s == MFD exactly on getting back (flat ground, MFD two steps) is still a feasible route.
+    flat = small_field()
+    flat.elevation[:] = 0
+    exact = simulate(flat, OFF_ROAD, dataclasses.replace(s, mfd_m=200.0), np.arange(2000), 3)
+    ends = np.array([exact.route(i)[-1] == base for i in range(2000)])
+    at_mfd = ends & (exact.table["distance_m"] == 200.0).to_numpy()
+    assert at_mfd.sum() > 100
+    assert (exact.table.loc[at_mfd, "outcome"] == "home").all()
+
+
+def test_step_length_is_the_3d_length_over_the_middle_cell():
+    """The kernel's step length on a known elevation grid (30 m cells, padded by the
+    kernel's preparation) against lengths worked out by hand."""
+    elevation = np.array(
+        [
+            [0, 0, 0, 0, 0],
+            [0, 12, 40, 7, 0],
+            [0, 30, 100, 55, 0],
+            [0, 5, 80, 20, 0],
+            [0, 0, 0, 0, 0],
+        ],
+        dtype=np.float32,
+    )
+    land = np.ones((5, 5), np.uint8)
+    tables = kernel._prepare(
+        land, np.zeros((5, 5), np.uint8), np.zeros(1), elevation, 30.0, 2, 2, 1000.0, 0.5
+    )
+    elev_p, step_offsets, mid_offsets, horizontal, wp = (tables[i] for i in (1, 5, 6, 9, 11))
+
+    def length(k, row, col):
+        q = (row + kernel.PAD) * wp + col + kernel.PAD
+        return kernel._step_length(k, q, q + step_offsets[k], elev_p, mid_offsets, horizontal, 30.0)
+
+    # K4, north from (2, 2) (100 m) to (1, 2) (40 m).
+    assert length(0, 2, 2) == pytest.approx(math.sqrt(30**2 + 60**2), rel=1e-12)
+    # K4, east from (3, 1) (5 m) to (3, 2) (80 m).
+    assert length(3, 3, 1) == pytest.approx(math.sqrt(30**2 + 75**2), rel=1e-12)
+    # Diagonal, south-east from (2, 2) (100 m) to (3, 3) (20 m).
+    assert length(7, 2, 2) == pytest.approx(math.sqrt(30**2 + 30**2 + 80**2), rel=1e-12)
+    # Diagonal, north-west from (3, 3) (20 m) to (2, 2).
+    assert length(4, 3, 3) == pytest.approx(math.sqrt(30**2 + 30**2 + 80**2), rel=1e-12)
+    # K12, two cells west from (2, 2) (100 m) over (2, 1) (30 m) to (2, 0) (0 m).
+    assert length(10, 2, 2) == pytest.approx(
+        math.sqrt(30**2 + 70**2) + math.sqrt(30**2 + 30**2), rel=1e-12
+    )
+    # K12, two cells north from (3, 2) (80 m) over (2, 2) (100 m) to (1, 2) (40 m): not the
+    # straight line sqrt(60^2 + 40^2) = 72.1 m.
+    assert length(8, 3, 2) == pytest.approx(
+        math.sqrt(30**2 + 20**2) + math.sqrt(30**2 + 60**2), rel=1e-12
+    )
+    # K12, two cells east from (1, 1) (12 m) over (1, 2) (40 m) to (1, 3) (7 m).
+    assert length(11, 1, 1) == pytest.approx(
+        math.sqrt(30**2 + 28**2) + math.sqrt(30**2 + 33**2), rel=1e-12
+    )
+
+
+@pytest.mark.parametrize("mfd", [10_000.0, 800.0])
+def test_home_table_is_exp_of_minus_the_euclidean_distance(mfd):
+    """The kernel's home term of every cell, exp(-distance to home in cells), against numpy:
+    exp(-hypot(dr, dc)) on land, 0 at sea and on the padding. With a short MFD the table may
+    stop beyond the cells a walker can reach (within MFD / cell + 2 cells of home)."""
+    field = small_field()
+    origin = (25, 3)  # far off the grid's diagonal and near its edge
+    class_values, road_class = importance_classes(field)
+    tables = kernel._prepare(
+        field.land,
+        road_class,
+        class_values,
+        field.elevation,
+        100.0,
+        *origin,
+        mfd,
+        0.5,
+    )
+    home_table, wp = tables[4], tables[11]
+    height, width = field.land.shape
+    padded = home_table.reshape(height + 2 * kernel.PAD, wp)
+    inner = padded[kernel.PAD : -kernel.PAD, kernel.PAD : -kernel.PAD]
+    rows, cols = np.mgrid[0:height, 0:width]
+    distance = np.hypot(rows - origin[0], cols - origin[1])
+    expected = np.where(field.land == 1, np.exp(-distance), 0.0)
+    reach = distance <= mfd / 100.0 + 2
+    np.testing.assert_allclose(inner[reach], expected[reach], rtol=1e-14, atol=0)
+    border = np.ones(padded.shape, bool)
+    border[kernel.PAD : -kernel.PAD, kernel.PAD : -kernel.PAD] = False
+    assert (padded[border] == 0).all()
+    if mfd > 5000:
+        assert reach.all()
+    else:
+        beyond = inner[~reach]
+        assert not reach.all()
+        assert ((beyond == 0) | np.isclose(beyond, expected[~reach], rtol=1e-14, atol=0)).all()
 
 
 def test_same_seed_same_routes_whatever_the_shards_and_threads():

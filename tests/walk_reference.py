@@ -109,7 +109,9 @@ def reference_walk(
         route.append((r, c))
         seen.add((r, c))
         if (r, c) == tuple(origin):
-            return "home", moves, proposals, s, _coverage(seen, importance), route
+            # Back on o: a feasible route if s <= MFD, else the battery ran out on the way.
+            outcome = "home" if s <= mfd else "exhausted"
+            return outcome, moves, proposals, s, _coverage(seen, importance), route
         if s >= mfd:
             return "exhausted", moves, proposals, s, _coverage(seen, importance), route
 
@@ -218,14 +220,31 @@ def mean_gaps(table, ref):
     return gaps
 
 
-def assert_agrees(table, ref):
-    """Outcome shares and mean coverage, moves, distance and proposals of an engine walker
-    table and of a reference summary agree within 4 standard errors."""
+def agreement_z(table, ref):
+    """z statistic (engine - reference, in standard errors of the difference) of each outcome
+    share and of mean coverage, moves, distance and proposals, keyed ``share_<outcome>`` and
+    by the :func:`summary` statistic."""
     n_engine, n_ref = len(table), ref["n"]
+    z = {}
     for outcome, p_ref in ref["shares"].items():
         p_eng = float((table["outcome"] == outcome).mean())
         pooled = (p_ref + p_eng) / 2
-        bound = 4 * math.sqrt(max(pooled * (1 - pooled), 1e-4) * (1 / n_engine + 1 / n_ref))
-        assert abs(p_eng - p_ref) <= bound, (outcome, p_eng, p_ref)
-    for key, (gap, bound) in mean_gaps(table, ref).items():
-        assert gap <= bound, (key, gap, bound)
+        se = math.sqrt(max(pooled * (1 - pooled), 1e-4) * (1 / n_engine + 1 / n_ref))
+        z[f"share_{outcome}"] = (p_eng - p_ref) / se
+    for key, column in COLUMNS.items():
+        mean_ref, var_ref = ref[key]
+        values = table[column].to_numpy(float)
+        se = math.sqrt(var_ref / n_ref + values.var() / len(values)) + 1e-9 / 4
+        z[key] = (values.mean() - mean_ref) / se
+    return z
+
+
+def assert_agrees(table, ref):
+    """Outcome shares and mean coverage, moves, distance and proposals of an engine walker
+    table and of a reference summary agree within 4 standard errors; the message gives the
+    z statistic of every figure."""
+    z = agreement_z(table, ref)
+    worst = max(z, key=lambda key: abs(z[key]))
+    figures = ", ".join(f"{key} z = {value:+.1f}" for key, value in z.items())
+    message = f"engine and reference differ: {worst} z = {z[worst]:+.1f} ({figures})"
+    assert abs(z[worst]) <= 4, message

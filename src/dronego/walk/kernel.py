@@ -399,7 +399,10 @@ def _walk(
         marks[uq] = mark | SEEN
         route[np.uint64(length)] = q
         length += 1
-        if q == origin:
+        # MODEL.md 6 step 7: home with s <= mfd is a feasible route; back home with s > mfd
+        # the battery ran out on the way, so that walker is exhausted like one at s >= mfd
+        # anywhere else (it meets the test below).
+        if q == origin and s <= mfd:
             outcome = HOME
             break
         if s >= mfd or length >= route.shape[0]:  # the second never happens before the first
