@@ -79,6 +79,9 @@ fleet:
   # Reach of a destination: "round_trip" (2 r <= D(l): out loaded and back empty) or "paper"
   # (r <= D(l), what the paper's base placement implicitly uses).
   range_model: round_trip
+  # A destination whose reach margin (km; reach radius of the base's delivery drone minus the
+  # distance) is below this is flagged "tight" in the tables, the bases map and the report.
+  tight_margin_km: 1.0
   # Fleet counts per base are multiplied by this for spares (paper: doubled).
   spares_factor: 2
   # Tethered drones (H) per base for communications.

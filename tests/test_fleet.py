@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import numpy as np
 import pandas as pd
 import pytest
 
@@ -10,6 +11,8 @@ from dronego.errors import InputDataError
 from dronego.fleet import (
     compute_ranges,
     delivery_choice,
+    drone_margins,
+    fleet_warnings,
     max_flight_distance_km,
     medicine_transfers,
     read_fleet,
@@ -115,10 +118,61 @@ def plans(fleet, destinations):
 def test_delivery_drone_has_the_best_worst_case_margin(plans):
     # HIMA 12.9 km, HPS 14.5 km, PRCH 11.3 km: only F reaches all three on a round trip.
     dist = {"HIMA": 12.9, "HPS": 14.5, "PRCH": 11.3}
-    drones, margin = delivery_choice(list(dist), dist, plans, "round_trip")
-    assert drones == ["F"] and margin == pytest.approx(29.22 / 2 - 14.5, abs=0.01)  # HPS
-    drones, margin = delivery_choice(["HPA"], {"HPA": 10.0}, plans, "round_trip")
-    assert drones == ["B"] and margin == pytest.approx(23.53 - 10, abs=0.01)
+    choice = delivery_choice(list(dist), dist, plans, "round_trip")
+    assert choice.drone == "F" and choice.complete and choice.reaches_all
+    assert choice.worst_margin_km == pytest.approx(29.22 / 2 - 14.5, abs=0.01)  # HPS
+    # The margins are F's at every destination, not the best drone's (B's at HPS: 5.56).
+    assert choice.margins_km["HPS"] == pytest.approx(29.2241 / 2 - 14.5, abs=1e-4)
+    assert choice.margins_km["PRCH"] == pytest.approx(23.2106 / 2 - 11.3, abs=1e-4)
+    one = delivery_choice(["HPA"], {"HPA": 10.0}, plans, "round_trip")
+    assert one.drone == "B" and one.worst_margin_km == pytest.approx(23.53 - 10, abs=0.01)
+
+
+def test_delivery_drone_with_a_negative_worst_margin_is_still_one_type(plans):
+    # CMC 35.7 km and PRCH 19.6 km under the paper model: C (31.39, 18.97) has plans for both
+    # and the best worst margin; B reaches CMC alone but has no plan for PRCH.
+    dist = {"CMC": 35.73, "PRCH": 19.62}
+    choice = delivery_choice(list(dist), dist, plans, "paper")
+    assert choice.drone == "C" and choice.complete and not choice.reaches_all
+    assert choice.unreached == pytest.approx(
+        {"CMC": 35.73 - 31.3885, "PRCH": 19.62 - 18.9727}, abs=1e-3
+    )
+    assert drone_margins("F", list(dist), dist, plans, "paper").worst_margin_km == (
+        pytest.approx(28.5732 - 35.73, abs=1e-3)
+    )
+
+
+def test_without_a_type_for_every_destination_one_type_is_chosen_deterministically():
+    plans = pd.DataFrame(
+        {
+            "destination": ["A", "A", "B", "C", "C"],
+            "drone": ["X", "Y", "Y", "X", "Z"],
+            "feasible": [True, True, True, True, True],
+            "D_km": [40.0, 30.0, 30.0, 40.0, 100.0],
+        }
+    )
+    dist = {"A": 10.0, "B": 10.0, "C": 10.0}
+    # X reaches A and C, Y reaches A and B (margins 10, 5 vs 5, 5): same count, X's worst
+    # margin is better; Z reaches only C. B has no plan of X.
+    choice = delivery_choice(list(dist), dist, plans, "round_trip")
+    assert choice.drone == "X" and not choice.complete and not choice.reaches_all
+    assert choice.margins_km == pytest.approx(
+        {"A": 10.0, "B": float("nan"), "C": 10.0}, nan_ok=True
+    )
+    assert list(choice.unreached) == ["B"] and np.isnan(choice.unreached["B"])
+    # A destination no drone can carry does not stop a type from being complete.
+    none = pd.concat(
+        [
+            plans,
+            pd.DataFrame(
+                {"destination": ["D"], "drone": ["X"], "feasible": [False], "D_km": [np.nan]}
+            ),
+        ]
+    )
+    served = delivery_choice(["A", "C", "D"], {"A": 10.0, "C": 10.0, "D": 1.0}, none, "round_trip")
+    assert served.drone == "X"
+    assert served.complete and list(served.unreached) == ["D"]
+    assert delivery_choice(["D"], {"D": 1.0}, none, "round_trip").drone is None
 
 
 def test_select_fleet_counts(plans, fleet):
@@ -133,6 +187,59 @@ def test_select_fleet_counts(plans, fleet):
     assert counts[(2, "F")] == ("delivery", 2)  # F serves HIMA and PRCH with the best margin
     assert counts[(2, "B")] == ("reconnaissance", 2)
     assert reconnaissance_drone(fleet) == "B"
+
+
+def test_delivery_drone_falling_short_is_visible_in_the_fleet_table(plans, fleet):
+    # One base serving CMC at 35.73 km and PRCH at 19.62 km under the paper model: its
+    # delivery drone C misses CMC by 4.34 km and PRCH by 0.65 km.
+    assignment = pd.DataFrame(
+        {
+            "destination": ["CMC", "PRCH", "HPA"],
+            "base": [1, 1, 2],
+            "distance_km": [35.73, 19.62, 40.0],
+        }
+    )
+    bases = pd.DataFrame({"base": [1, 2]})
+    table = select_fleet(assignment, bases, plans, fleet, "paper", 2, 2)
+    delivery = table[table["role"].str.contains("delivery")].set_index("base")
+    assert delivery.loc[1, "drone"] == "C" and not delivery.loc[1, "reaches_all"]
+    assert delivery.loc[1, "shortfall_km"] == pytest.approx(35.73 - 31.3885, abs=1e-3)
+    assert delivery.loc[1, "unreached"] == "CMC:4.34;PRCH:0.65"
+    assert delivery.loc[2, "drone"] == "B" and delivery.loc[2, "reaches_all"]
+    assert delivery.loc[2, "shortfall_km"] == 0 and not delivery.loc[2, "tight"]  # 7.06 km
+    warnings = fleet_warnings(table, "paper")
+    assert any(
+        w.startswith("base 1: delivery drone C does not reach CMC:4.34;PRCH:0.65")
+        and "4.34 km" in w
+        for w in warnings
+    )
+
+
+def test_select_fleet_takes_the_delivery_drone_of_the_bases_stage(plans, fleet):
+    assignment = pd.DataFrame(
+        {"destination": ["HIMA", "PRCH"], "base": [1, 1], "distance_km": [11.0, 11.0]}
+    )
+    decided = select_fleet(
+        assignment, pd.DataFrame({"base": [1]}), plans, fleet, "round_trip", 2, 0
+    )
+    assert decided.loc[decided["role"] == "delivery", "drone"].tolist() == ["F"]
+    recorded = pd.DataFrame({"base": [1], "delivery_drone": ["C"]})
+    table = select_fleet(
+        assignment, recorded, plans, fleet, "round_trip", 2, 0, tight_margin_km=1.0
+    )
+    row = table[table["role"] == "delivery"].iloc[0]
+    assert row["drone"] == "C" and not row["reaches_all"]  # C reaches PRCH only to 9.49 km
+    assert row["unreached"] == "PRCH:1.51" and row["shortfall_km"] == pytest.approx(
+        1.5137, abs=1e-3
+    )
+    f = select_fleet(
+        assignment, recorded.assign(delivery_drone="F"), plans, fleet, "round_trip", 2, 0
+    ).iloc[0]
+    assert f["reaches_all"] and f["tight"]  # F: PRCH 11.61 - 11 = 0.61 km < 1 km
+    with pytest.raises(InputDataError, match=r"base 1: delivery drone 'Q'"):
+        select_fleet(
+            assignment, recorded.assign(delivery_drone="Q"), plans, fleet, "round_trip", 2, 0
+        )
 
 
 def test_transfers_use_the_one_way_range(fleet):

@@ -5,11 +5,10 @@ from __future__ import annotations
 
 import itertools
 
-import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from dronego.cargo import cargo_bay_plans
+from dronego.cargo import cargo_bay_plans, undecided_plans
 from dronego.fleet import compute_ranges
 from dronego.packing import pack_bin
 
@@ -148,6 +147,35 @@ def test_medical_plans_are_valid_or_bounded(counts, bay):
             assert volume > bay[0] * bay[1] * bay[2]
 
 
-def test_pack_bin_node_limit_is_reported():
-    with pytest.raises(RuntimeError, match="exceeded"):
-        pack_bin((20, 20, 20), [("c", (3, 4, 5))] * 12 + [("d", (7, 7, 7))] * 2, node_limit=10)
+HARD = [("c", (3, 4, 5))] * 12 + [("d", (7, 7, 7))] * 2
+
+
+def test_search_limit_is_an_undecided_outcome_not_a_crash():
+    result = pack_bin((20, 20, 20), HARD, node_limit=10)
+    assert not result.feasible and not result.decided and result.placements == []
+    assert result.outcome == "search limit"
+    assert result.reason == "search limit: 10 nodes (undecided)"
+    # Decided results say so.
+    assert pack_bin(BAY1, [MED1, MED3]).outcome == "placed"
+    assert pack_bin(BAY1, [MED1] * 3).outcome == "does not fit"
+    assert pack_bin((5, 5, 5), [("a", (3, 3, 3)), ("b", (3, 3, 3))]).outcome == "does not fit"
+
+
+def test_plans_show_the_outcome_and_keep_undecided_plans(fleet, destinations):
+    ranges = compute_ranges(destinations, fleet, 1.3)
+    plans, _ = cargo_bay_plans(destinations, fleet, ranges)
+    assert set(plans["outcome"]) == {"placed", "too heavy", "does not fit"}
+    assert (plans["feasible"] == (plans["outcome"] == "placed")).all()
+    by = plans.set_index(["destination", "drone"])["outcome"]
+    assert by[("PRCH", "B")] == "too heavy" and by[("HIMA", "B")] == "does not fit"
+    assert undecided_plans(plans).empty
+    # A node limit too small for any packing search leaves every packing undecided.
+    tiny, tiny_placements = cargo_bay_plans(destinations, fleet, ranges, node_limit=0)
+    heavy = tiny["reason"].str.startswith("too heavy")
+    assert (tiny.loc[heavy, "outcome"] == "too heavy").all()
+    packed = tiny[~heavy & ~tiny["reason"].str.startswith("bound")]
+    assert len(packed) > 0 and (packed["outcome"] == "search limit").all()
+    assert (packed["reason"] == "search limit: 0 nodes (undecided)").all()
+    assert not packed["feasible"].any() and packed["D_km"].isna().all()
+    assert packed["rank"].isna().all() and tiny_placements == {}
+    assert len(undecided_plans(tiny)) == len(packed)

@@ -3,8 +3,10 @@
 Distances between bases and destinations are geodesic (WGS 84 ellipsoid), in km.
 A destination is reached from a base by a drone type when the distance is within
 that type's reach radius for the destination's plan (see
-:func:`dronego.fleet.reach_radius_km`); a base's destinations must all be reached
-by one delivery drone type, because each base carries one delivery type.
+:func:`dronego.fleet.reach_radius_km`). Each base carries one delivery drone type,
+chosen by :func:`dronego.fleet.delivery_choice` (the same function the fleet stage
+uses), and reach is always judged with that type: the k search, each destination's
+status, margin and shortfall, never "any drone".
 """
 
 from __future__ import annotations
@@ -19,7 +21,7 @@ from sklearn.cluster import KMeans
 
 from dronego.errors import ConfigError, InputDataError
 from dronego.field import Field
-from dronego.fleet import reach_radius_km
+from dronego.fleet import RANGE_MODELS, delivery_choice, drone_margins, reach_radius_km
 
 log = logging.getLogger(__name__)
 GEOD = Geod(ellps="WGS84")
@@ -92,14 +94,29 @@ def margins_by_drone(
 
 @dataclass
 class BaseLayout:
-    """Bases for one k: their cells, destinations and reach figures."""
+    """Bases for one k: their cells, delivery drones, destinations and reach figures."""
 
     k: int
-    bases: pd.DataFrame  # base, row, col, x, y, lon, lat, centroid_x, centroid_y
-    assignment: pd.DataFrame  # destination, base, distance_km, per-model margins, ...
+    bases: pd.DataFrame  # base, row, col, x, y, lon, lat, centroid_x, centroid_y, snap_km,
+    #                      delivery_drone, worst_margin_km
+    assignment: pd.DataFrame  # destination, base, distance_km, delivery_drone, per-model
+    #                           margins, shortfall_km, tight, status, ...
     rounds: int
     destination_weight: float
+    range_model: str = "round_trip"
     unreachable: list[str] = field(default_factory=list)
+
+    @property
+    def shortfalls_km(self) -> dict[str, float]:
+        """Unreachable destinations: km their base's delivery drone falls short (NaN when it
+        has no plan for the destination)."""
+        rows = self.assignment.set_index("destination")["shortfall_km"]
+        return {d: float(rows[d]) for d in self.unreachable}
+
+    @property
+    def total_shortfall_km(self) -> float:
+        """Sum of the finite shortfalls (km) of the unreachable destinations."""
+        return float(sum(s for s in self.shortfalls_km.values() if np.isfinite(s)))
 
 
 def cluster(points: np.ndarray, weights: np.ndarray, k: int, seed: int, n_init: int) -> np.ndarray:
@@ -107,6 +124,41 @@ def cluster(points: np.ndarray, weights: np.ndarray, k: int, seed: int, n_init: 
     model = KMeans(n_clusters=k, n_init=n_init, random_state=seed)
     model.fit(points, sample_weight=weights)
     return model.cluster_centers_
+
+
+def short_of_centroids(
+    destinations: pd.DataFrame,
+    nearest: np.ndarray,
+    lon: np.ndarray,
+    lat: np.ndarray,
+    reach: pd.DataFrame,
+) -> np.ndarray:
+    """Which destinations (bool per row) are out of reach of their cluster's centroid
+    (``lon``, ``lat`` per cluster, degrees) for every feasible drone plan (``reach``:
+    :func:`reach_table`): MODEL.md section 5's trigger for reweighting the destinations.
+    It only pulls the centroids towards the destinations; the base's one delivery drone
+    judges reach at the placed base. A destination no drone can carry is not counted:
+    moving the centroid cannot help it."""
+    best_radius = reach.groupby("destination")["radius_km"].max()
+    radius = destinations["id"].map(best_radius).to_numpy(float)
+    dist = geodesic_km(lon[nearest], lat[nearest], destinations["lon"], destinations["lat"])
+    return np.isfinite(radius) & ~(dist <= radius)
+
+
+def destination_status(
+    margin_km: float, drone: str | None, any_plan: bool, range_model: str, tight_margin_km: float
+) -> str:
+    """Status text of a destination whose base's delivery ``drone`` has reach margin
+    ``margin_km`` (km; NaN: no plan of that drone) under ``range_model``."""
+    if not any_plan:
+        return "no drone can carry its daily demand"
+    if drone is None or not np.isfinite(margin_km):
+        return f"no plan of drone {drone} for it"
+    if margin_km < 0:
+        return f"out of reach by {-margin_km:.2f} km with drone {drone} ({range_model})"
+    if margin_km < tight_margin_km:
+        return f"reachable (tight: {margin_km:.2f} km margin)"
+    return "reachable"
 
 
 def place_bases(
@@ -122,20 +174,23 @@ def place_bases(
     max_reweights: int,
     seed: int,
     n_init: int = 10,
+    tight_margin_km: float = 1.0,
 ) -> BaseLayout:
     """Bases for ``k`` clusters (MODEL.md section 5).
 
     Destinations are oversampled so that together they weigh ``destination_weight``
     times all road points; k-means runs on projected coordinates; each destination
-    joins its nearest centroid. While some destination is out of reach of its
-    centroid for every feasible plan, the destinations' weight is multiplied by
-    ``weight_growth`` (at most ``max_reweights`` times). Each base then goes to the
-    road cell nearest its centroid among those from which one drone type reaches
-    all the base's destinations, else to the nearest road cell, and the shortfall
-    is recorded.
+    joins its nearest centroid. While some destination is out of reach of its centroid
+    for every feasible plan (:func:`short_of_centroids`), the destinations' weight is
+    multiplied by ``weight_growth`` (at most ``max_reweights`` times). Each base then
+    goes to the road cell nearest its centroid among those from which one drone type
+    reaches all the base's destinations, else to the nearest road cell. The base's
+    delivery drone is chosen at that cell by :func:`dronego.fleet.delivery_choice`, and
+    it alone judges each destination's reach, margin (km, both range models), shortfall
+    and status; a margin below ``tight_margin_km`` (km) is flagged tight.
     """
     reach = reach_table(plans, range_model)
-    best_radius = reach.groupby("destination")["radius_km"].max()
+    planned = set(reach["destination"])
     dest_xy = destinations[["x", "y"]].to_numpy(float)
     road_xy = road_sample[["x", "y"]].to_numpy(float)
     points = np.vstack([road_xy, dest_xy])
@@ -146,16 +201,17 @@ def place_bases(
         weights = np.concatenate([np.ones(len(road_xy)), np.full(len(dest_xy), weight)])
         centroids = cluster(points, weights, k, seed, n_init)
         nearest = np.argmin(((dest_xy[:, None, :] - centroids[None]) ** 2).sum(-1), axis=1)
-        c_lon, c_lat = to_lonlat.transform(centroids[nearest, 0], centroids[nearest, 1])
-        dist = geodesic_km(c_lon, c_lat, destinations["lon"], destinations["lat"])
-        radius = destinations["id"].map(best_radius).to_numpy(float)
-        short = ~(dist <= radius)  # NaN radius (no feasible plan) counts as short
+        c_lon, c_lat = to_lonlat.transform(centroids[:, 0], centroids[:, 1])
+        short = short_of_centroids(
+            destinations, nearest, np.asarray(c_lon), np.asarray(c_lat), reach
+        )
         if not short.any() or rounds >= max_reweights:
             break
         rounds += 1
         weight *= weight_growth
         log.info(
-            "k=%d: %s out of reach of their centroid; destination weight x%g (round %d)",
+            "k=%d: %s out of reach of their centroid for every feasible plan; "
+            "destination weight x%g (round %d)",
             k,
             list(destinations["id"][short]),
             weight_growth,
@@ -165,16 +221,30 @@ def place_bases(
     base_rows, assign_rows, unreachable = [], [], []
     for b in range(k):
         mine = destinations[nearest == b]
+        ids = list(mine["id"])
         d2 = (roads["x"] - centroids[b, 0]) ** 2 + (roads["y"] - centroids[b, 1]) ** 2
-        margins = margins_by_drone(roads["lon"].to_numpy(), roads["lat"].to_numpy(), mine, reach)
+        servable = mine[mine["id"].isin(planned)]  # an unservable destination cannot decide
+        margins = margins_by_drone(
+            roads["lon"].to_numpy(), roads["lat"].to_numpy(), servable, reach
+        )
         best = np.max(np.vstack(list(margins.values())), axis=0) if margins else None
         ok = best >= 0 if best is not None else np.zeros(len(roads), bool)
-        if len(mine) == 0 or not ok.any():
+        if len(servable) == 0 or not ok.any():
             choice = int(np.argmin(d2.to_numpy()))
         else:
             choice = int(np.flatnonzero(ok)[np.argmin(d2.to_numpy()[ok])])
         cell = roads.iloc[choice]
         base_id = b + 1
+        dist = dict(
+            zip(ids, geodesic_km(cell["lon"], cell["lat"], mine["lon"], mine["lat"]), strict=True)
+        )
+        delivery = delivery_choice(ids, dist, plans, range_model)
+        by_model = {
+            model: delivery
+            if model == range_model
+            else drone_margins(delivery.drone, ids, dist, plans, model)
+            for model in RANGE_MODELS
+        }
         base_rows.append(
             {
                 "base": base_id,
@@ -187,31 +257,73 @@ def place_bases(
                 "centroid_x": float(centroids[b, 0]),
                 "centroid_y": float(centroids[b, 1]),
                 "snap_km": float(np.sqrt(d2.iloc[choice])) / 1000,
+                "delivery_drone": delivery.drone or "",
+                "worst_margin_km": delivery.worst_margin_km,
             }
         )
-        for _, d in mine.iterrows():
-            r = float(geodesic_km(cell["lon"], cell["lat"], d["lon"], d["lat"]))
-            row = {"destination": d["id"], "base": base_id, "distance_km": r}
-            options = reach[reach["destination"] == d["id"]]
-            for model in ("round_trip", "paper"):
-                radii = reach_radius_km(options["D_km"], model)
-                margin = float(np.max(radii) - r) if len(options) else np.nan
+        for d in ids:
+            r = float(dist[d])
+            row: dict = {
+                "destination": d,
+                "base": base_id,
+                "distance_km": r,
+                "delivery_drone": delivery.drone or "",
+            }
+            options = reach[reach["destination"] == d]
+            for model in RANGE_MODELS:
+                margin = by_model[model].margins_km[d]
                 row[f"margin_{model}_km"] = margin
-                row[f"reachable_{model}"] = bool(margin >= 0) if len(options) else False
-                reached_by = options["drone"][radii >= r].tolist()
-                row[f"drones_{model}"] = ";".join(reached_by)
+                row[f"reachable_{model}"] = bool(np.isfinite(margin) and margin >= 0)
+                radii = reach_radius_km(options["D_km"], model)
+                row[f"drones_{model}"] = ";".join(options["drone"][radii >= r].astype(str))
             margin = row[f"margin_{range_model}_km"]
-            if not len(options):
-                row["status"] = "no drone can carry its daily demand"
-            elif margin < 0:
-                row["status"] = f"out of reach by {-margin:.2f} km ({range_model})"
-            else:
-                row["status"] = "reachable"
+            reached = row[f"reachable_{range_model}"]
+            row["shortfall_km"] = max(0.0, -margin) if np.isfinite(margin) else np.nan
+            row["tight"] = bool(reached and margin < tight_margin_km)
+            row["status"] = destination_status(
+                margin, delivery.drone, d in planned, range_model, tight_margin_km
+            )
             assign_rows.append(row)
-            if not row[f"reachable_{range_model}"]:
-                unreachable.append(d["id"])
+            if not reached:
+                unreachable.append(d)
     return BaseLayout(
-        k, pd.DataFrame(base_rows), pd.DataFrame(assign_rows), rounds, weight, unreachable
+        k=k,
+        bases=pd.DataFrame(base_rows),
+        assignment=pd.DataFrame(assign_rows),
+        rounds=rounds,
+        destination_weight=weight,
+        range_model=range_model,
+        unreachable=unreachable,
+    )
+
+
+def best_layout(layouts: list[BaseLayout]) -> BaseLayout:
+    """The layout to keep (MODEL.md section 5): the smallest k whose bases reach every
+    destination; if none does, the fewest unreachable destinations, then the smallest
+    total shortfall (km), then the smallest k."""
+    reaching = [lay for lay in layouts if not lay.unreachable]
+    if reaching:
+        return min(reaching, key=lambda lay: lay.k)
+    return min(layouts, key=lambda lay: (len(lay.unreachable), lay.total_shortfall_km, lay.k))
+
+
+def unreachable_text(layout: BaseLayout) -> str:
+    """``"CMC (base 1): out of reach by 4.34 km with drone C (paper)"``, one per unreachable
+    destination, joined by ``"; "``."""
+    rows = layout.assignment.set_index("destination")
+    return "; ".join(
+        f"{d} (base {rows.at[d, 'base']}): {rows.at[d, 'status']}" for d in layout.unreachable
+    )
+
+
+def tight_text(layout: BaseLayout) -> str:
+    """``"HPS (base 3, drone F): 0.07 km"``, one per reached destination whose margin under
+    the layout's range model is tight, joined by ``"; "``."""
+    a = layout.assignment
+    return "; ".join(
+        f"{r['destination']} (base {r['base']}, drone {r['delivery_drone']}): "
+        f"{r[f'margin_{layout.range_model}_km']:.2f} km"
+        for _, r in a[a["tight"].astype(bool)].iterrows()
     )
 
 
@@ -228,13 +340,15 @@ def choose_bases(
     max_reweights: int,
     seed: int,
     n_init: int = 10,
+    tight_margin_km: float = 1.0,
 ) -> tuple[BaseLayout, list[BaseLayout], pd.DataFrame]:
-    """Try k = 1..k_max and keep the smallest k whose bases reach every destination (under
-    ``range_model``); if none does, the k_max layout (the most bases, so the fewest
-    unreachable destinations), whose shortfall the assignment table records.
+    """Try k = 1, 2, ... up to ``k_max`` and keep the first k whose bases (each judged by its
+    delivery drone) reach every destination under ``range_model``; if none does, the
+    layout of :func:`best_layout` (fewest unreachable, then smallest total shortfall in
+    km, then smallest k), whose assignment table records each shortfall.
 
     ``destinations`` must carry x, y (grid CRS, m) and lon, lat. Returns the chosen
-    layout, all layouts, and the sampled road points.
+    layout, all layouts tried, and the sampled road points.
     """
     if k_max > len(destinations):
         raise ConfigError(
@@ -258,17 +372,101 @@ def choose_bases(
             max_reweights=max_reweights,
             seed=seed,
             n_init=n_init,
+            tight_margin_km=tight_margin_km,
         )
         log.info(
-            "k=%d: unreachable %s after %d reweighting round(s)",
+            "k=%d: delivery drones %s, unreachable %s (shortfall km %s) after %d reweighting "
+            "round(s)",
             k,
+            layout.bases["delivery_drone"].tolist(),
             layout.unreachable,
+            {d: round(s, 2) for d, s in layout.shortfalls_km.items()},
             layout.rounds,
         )
         layouts.append(layout)
         if not layout.unreachable:
-            return layout, layouts, sample
-    return layouts[-1], layouts, sample
+            break
+    return best_layout(layouts), layouts, sample
+
+
+def shortfall_text(shortfalls_km: dict[str, float]) -> str:
+    """``"CMC:4.34;T1:no plan"``: destinations with their shortfall (km; no plan when NaN)."""
+    return ";".join(
+        f"{d}:{s:.2f}" if np.isfinite(s) else f"{d}:no plan" for d, s in shortfalls_km.items()
+    )
+
+
+BASE_COLUMNS = (
+    "base",
+    "lat",
+    "lon",
+    "x",
+    "y",
+    "k",
+    "delivery_drone",
+    "worst_margin_km",
+    "destinations",
+    "margins_round_trip_km",
+    "margins_paper_km",
+    "tight_destinations",
+    "unreachable_destinations",
+    "row",
+    "col",
+    "centroid_x",
+    "centroid_y",
+    "snap_km",
+)
+
+
+def bases_table(layout: BaseLayout) -> pd.DataFrame:
+    """bases.csv of a layout: one row per base with its delivery drone, the worst margin (km,
+    the layout's range model) of that drone, per-destination margins of that drone under
+    both models (``"HPS:0.07;PRCH:0.30"``, km), and its tight and unreachable destinations."""
+    a = layout.assignment
+    bases = layout.bases.assign(k=layout.k)
+
+    def joined(rows: pd.DataFrame, value: str | None = None) -> pd.Series:
+        text = {
+            base: ";".join(
+                str(r["destination"]) if value is None else f"{r['destination']}:{r[value]:.2f}"
+                for _, r in group.iterrows()
+            )
+            for base, group in rows.groupby("base")
+        }
+        return bases["base"].map(lambda b: text.get(b, ""))
+
+    bases["destinations"] = joined(a)
+    for model in RANGE_MODELS:
+        bases[f"margins_{model}_km"] = joined(a, f"margin_{model}_km")
+    bases["tight_destinations"] = joined(a[a["tight"].astype(bool)])
+    bases["unreachable_destinations"] = joined(a[a["destination"].isin(layout.unreachable)])
+    return bases[list(BASE_COLUMNS)]
+
+
+def layouts_table(layouts: list[BaseLayout], chosen: BaseLayout) -> pd.DataFrame:
+    """bases_by_k.csv: per k tried, reweighting rounds, final destination weight, delivery
+    drone per base (``"1:B;2:C"``), unreachable destinations, their number, total shortfall
+    (km, finite ones), each shortfall (``"CMC:4.34"``), tight destinations and the bases."""
+    return pd.DataFrame(
+        [
+            {
+                "k": lay.k,
+                "reweight_rounds": lay.rounds,
+                "destination_weight": lay.destination_weight,
+                "delivery_drones": ";".join(
+                    f"{b.base}:{b.delivery_drone}" for b in lay.bases.itertuples()
+                ),
+                "unreachable": ";".join(lay.unreachable),
+                "n_unreachable": len(lay.unreachable),
+                "shortfall_km": lay.total_shortfall_km,
+                "shortfalls": shortfall_text(lay.shortfalls_km),
+                "tight": ";".join(lay.assignment.loc[lay.assignment["tight"], "destination"]),
+                "bases": ";".join(f"({b.lat:.4f}, {b.lon:.4f})" for b in lay.bases.itertuples()),
+                "chosen": lay.k == chosen.k,
+            }
+            for lay in layouts
+        ]
+    )
 
 
 def base_distances(bases: pd.DataFrame) -> pd.DataFrame:

@@ -3,6 +3,8 @@
 MODEL.md section 4: a destination's package plan is its whole daily demand,
 carried in one flight. It is feasible for a drone iff its weight (lb) is within
 the drone's payload and the boxes fit orthogonally into the drone's cargo bay.
+Each plan's ``outcome`` is one of :data:`OUTCOMES`; a packing search stopped at its
+node limit is ``"search limit"``: undecided, not feasible for planning, but listed.
 """
 
 from __future__ import annotations
@@ -13,7 +15,11 @@ import numpy as np
 import pandas as pd
 
 from dronego.fleet import SIZE, Fleet
-from dronego.packing import pack_bin
+from dronego.packing import DOES_NOT_FIT, NODE_LIMIT, PLACED, SEARCH_LIMIT, pack_bin
+
+TOO_HEAVY = "too heavy"
+#: Outcomes of a plan in drone_plans.csv (column ``outcome``).
+OUTCOMES = (PLACED, TOO_HEAVY, DOES_NOT_FIT, SEARCH_LIMIT)
 
 
 def plan_boxes(demand: dict[str, int], packages: pd.DataFrame) -> list[tuple[str, tuple[int, ...]]]:
@@ -26,14 +32,19 @@ def plan_boxes(demand: dict[str, int], packages: pd.DataFrame) -> list[tuple[str
 
 
 def cargo_bay_plans(
-    destinations: pd.DataFrame, fleet: Fleet, ranges: pd.DataFrame
+    destinations: pd.DataFrame,
+    fleet: Fleet,
+    ranges: pd.DataFrame,
+    node_limit: int = NODE_LIMIT,
 ) -> tuple[pd.DataFrame, dict[str, Any]]:
     """Decide every (destination, drone able to carry medical packages) plan.
 
-    ``ranges`` is :func:`dronego.fleet.compute_ranges` output (for D_km).
+    ``ranges`` is :func:`dronego.fleet.compute_ranges` output (for D_km); ``node_limit``
+    bounds each bay-packing search (:func:`dronego.packing.pack_bin`).
     Returns the plan table (destination, drone, bay, package counts, weight_lb,
-    D_km, feasible, reason, rank: 1 = longest D among the destination's
-    feasible plans) and the placements ``{destination: {drone: {...}}}``.
+    payload_lb, D_km, feasible, outcome (one of :data:`OUTCOMES`), reason, rank: 1 =
+    longest D among the destination's feasible plans) and the placements
+    ``{destination: {drone: {...}}}``.
     """
     names = list(fleet.packages.index)
     d_km = ranges.set_index(["destination", "drone"])["D_km"]
@@ -57,12 +68,13 @@ def cargo_bay_plans(
             if weight > d["payload_lb"]:
                 row.update(
                     feasible=False,
+                    outcome=TOO_HEAVY,
                     reason=f"too heavy: {weight:g} lb > payload {d['payload_lb']:g} lb",
                     D_km=np.nan,
                 )
             else:
-                result = pack_bin(bay_dims, boxes)
-                row.update(feasible=result.feasible, reason=result.reason)
+                result = pack_bin(bay_dims, boxes, node_limit=node_limit)
+                row.update(feasible=result.feasible, outcome=result.outcome, reason=result.reason)
                 if result.feasible:
                     placements.setdefault(dest["id"], {})[drone] = {
                         "bay": bay,
@@ -86,3 +98,9 @@ def unserved_destinations(plans: pd.DataFrame) -> list[str]:
     """Destinations that no drone can serve (no feasible plan)."""
     served = set(plans.loc[plans["feasible"], "destination"])
     return [d for d in plans["destination"].unique() if d not in served]
+
+
+def undecided_plans(plans: pd.DataFrame) -> pd.DataFrame:
+    """The plans whose bay packing stopped at the search limit (outcome ``"search limit"``):
+    undecided, counted as not feasible."""
+    return plans[plans["outcome"] == SEARCH_LIMIT]

@@ -5,8 +5,10 @@ heuristic: the free space is kept as disjoint cuboids; drone boxes are placed
 as compact blocks from the front wall; each free cuboid is then cut into slabs
 along its longest axis, one slab per package type, the type whose stock is
 furthest behind its daily demand (in days) getting the next layer; the strips a
-slab leaves are filled the same way until no package fits anywhere. Sizes in
-inches.
+slab leaves are filled the same way. A last pass on a 1-inch occupancy grid then
+places single packages wherever one still fits (across the guillotine cuts), again
+the type furthest behind first, until no package of a demanded type fits anywhere.
+Sizes in inches.
 """
 
 from __future__ import annotations
@@ -159,6 +161,55 @@ def _best_orientation(space: Cuboid, dims: Sequence[int], axis: int):
     return None if best is None else (best[0][0], best[1], best[2], best[3])
 
 
+def _corners_free(free: np.ndarray, dims: Sequence[int]) -> np.ndarray:
+    """Boolean array of the corners (x, y, z) at which a box of edges ``dims`` lies wholly in
+    the ``True`` cells of ``free`` (a 1-inch occupancy grid); empty when it cannot fit."""
+    out = free
+    for axis, n in enumerate(dims):
+        if n > out.shape[axis]:
+            return np.zeros((0, 0, 0), bool)
+        cum = np.cumsum(out, axis=axis, dtype=np.int32)
+        pad = [(0, 0)] * 3
+        pad[axis] = (1, 0)
+        cum = np.pad(cum, pad)
+        hi = [slice(None)] * 3
+        lo = [slice(None)] * 3
+        hi[axis], lo[axis] = slice(n, None), slice(0, -n)
+        out = (cum[tuple(hi)] - cum[tuple(lo)]) == n
+    return out
+
+
+def _fill_gaps(
+    result: ContainerPacking,
+    packages: Mapping[str, Sequence[int]],
+    wanted: Mapping[str, float],
+    stock: dict[str, int],
+) -> None:
+    """Place single packages wherever one still fits in the empty space of ``result`` (any
+    rotation, corner nearest the origin), the type furthest behind its daily demand (in
+    days) first, until none of the ``wanted`` types fits anywhere."""
+    free = np.ones(result.container, bool)
+    for b in result.blocks:
+        sx, sy, sz = b.size
+        free[b.x : b.x + sx, b.y : b.y + sy, b.z : b.z + sz] = False
+    corners = {(n, r): _corners_free(free, r) for n in wanted for r in rotations(packages[n])}
+    while True:
+        fitting = sorted({n for (n, _), c in corners.items() if c.any()})
+        if not fitting:
+            return
+        name = min(fitting, key=lambda n: (stock[n] / wanted[n], n))
+        r, c = next((r, c) for (n, r), c in corners.items() if n == name and c.any())
+        x, y, z = (int(v) for v in np.unravel_index(int(np.argmax(c)), c.shape))
+        result.blocks.append(Block(name, "package", x, y, z, *r))
+        stock[name] += 1
+        for (_, q), other in corners.items():  # corners whose box would overlap the new one
+            other[
+                max(0, x - q[0] + 1) : x + r[0],
+                max(0, y - q[1] + 1) : y + r[1],
+                max(0, z - q[2] + 1) : z + r[2],
+            ] = False
+
+
 def pack_container(
     container: Sequence[int],
     drones: Sequence[tuple[str, Sequence[int], int]],
@@ -169,6 +220,12 @@ def pack_container(
     """Pack ``drones`` (name, box edges, count) and then ``packages`` (name -> edges) in the
     proportion ``demand`` (name -> packages per day; types with 0 are left out) into
     ``container`` (length, width, height in inches) until no package fits.
+
+    Each layer of a slab, and each package of the last pass, goes to the type furthest
+    behind its demand in days (count / daily demand) among those that fit there; so when
+    the package types have the same size, every type's days exceed the lowest by at most
+    one of its layers. When it returns, no package of a demanded type fits anywhere in the
+    empty space.
 
     Raises :class:`InputDataError` when a box cannot pass the ``door`` (width, height).
     """
@@ -260,6 +317,7 @@ def pack_container(
         rest[3 + axis] -= offset
         if rest[3 + axis] > 0:
             heapq.heappush(queue, (-math.prod(rest[3:]), next(tie), tuple(rest)))
+    _fill_gaps(result, packages, wanted, stock)
     return result
 
 

@@ -7,7 +7,7 @@ km/h for speed, minutes for flight time, kilometres for distances.
 from __future__ import annotations
 
 import os
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -257,32 +257,129 @@ def compute_ranges(destinations: pd.DataFrame, fleet: Fleet, k: float) -> pd.Dat
 # --------------------------------------------------------------------------- fleet per base
 
 
-def delivery_choice(
-    destinations: list[str], distances_km: dict[str, float], plans: pd.DataFrame, range_model: str
-) -> tuple[list[str], float]:
-    """Delivery drone(s) of a base serving ``destinations`` at ``distances_km``.
+def plan_margins(
+    destinations: Sequence[str],
+    distances_km: Mapping[str, float],
+    plans: pd.DataFrame,
+    range_model: str,
+) -> pd.DataFrame:
+    """Reach margin (km; reach radius of the plan minus the distance) of every feasible
+    (destination, drone) plan for ``destinations`` at ``distances_km`` from a base.
 
-    The drone type with a feasible plan for every destination and the best
-    worst-case reach margin (km) under ``range_model``; when no type serves them
-    all, each destination's best-margin type. Returns (drone types, worst margin).
+    Rows: ``destinations`` in their order; columns: drone types with at least one feasible
+    plan among them; NaN where the drone has no feasible plan for the destination.
     """
-    feasible = plans[plans["feasible"] & plans["destination"].isin(destinations)].copy()
-    if feasible.empty or not destinations:
-        return [], float("nan")
-    feasible["margin_km"] = reach_radius_km(feasible["D_km"], range_model) - feasible[
-        "destination"
-    ].map(distances_km)
-    complete = feasible.groupby("drone").filter(
-        lambda g: set(g["destination"]) >= set(destinations)
+    ids = list(destinations)
+    feasible = plans[plans["feasible"].astype(bool) & plans["destination"].isin(ids)]
+    if feasible.empty:
+        return pd.DataFrame(index=pd.Index(ids, name="destination"), dtype=float)
+    radius = reach_radius_km(feasible["D_km"], range_model)
+    distance = feasible["destination"].map(distances_km).to_numpy(float)
+    table = pd.DataFrame(
+        {"destination": feasible["destination"], "drone": feasible["drone"].astype(str)}
+    ).assign(margin_km=radius - distance)
+    wide = table.pivot_table(
+        index="destination", columns="drone", values="margin_km", aggfunc="max"
     )
-    if not complete.empty:
-        worst = complete.groupby("drone")["margin_km"].min()
-        best = worst.sort_values(ascending=False, kind="stable")
-        return [str(best.index[0])], float(best.iloc[0])
-    per_destination = (
-        feasible.sort_values("margin_km", ascending=False).groupby("destination").head(1)
+    return wide.reindex(index=ids, columns=sorted(wide.columns)).rename_axis(
+        index="destination", columns="drone"
     )
-    return sorted(set(per_destination["drone"])), float(per_destination["margin_km"].min())
+
+
+@dataclass(frozen=True)
+class DeliveryChoice:
+    """The one delivery drone type of a base and its reach margin (km) at each destination.
+
+    ``drone`` is None when none of the destinations has a feasible plan of any drone;
+    ``margins_km`` maps each destination to the chosen drone's margin (reach radius minus
+    distance, km) under the range model of the choice, NaN where it has no feasible plan;
+    ``complete`` tells whether the drone has a feasible plan for every destination that
+    some drone has a feasible plan for.
+    """
+
+    drone: str | None
+    margins_km: dict[str, float]
+    complete: bool
+
+    @property
+    def worst_margin_km(self) -> float:
+        """Smallest margin (km) over the destinations the drone has a plan for (NaN: none)."""
+        finite = [m for m in self.margins_km.values() if np.isfinite(m)]
+        return float(min(finite)) if finite else float("nan")
+
+    @property
+    def unreached(self) -> dict[str, float]:
+        """Destinations the drone does not reach: shortfall (km, > 0), NaN for no plan."""
+        return {
+            d: (float(-m) if np.isfinite(m) else float("nan"))
+            for d, m in self.margins_km.items()
+            if not (np.isfinite(m) and m >= 0)
+        }
+
+    @property
+    def reaches_all(self) -> bool:
+        """Whether the drone reaches every destination (a plan for each, margins >= 0)."""
+        return self.drone is not None and not self.unreached
+
+
+def delivery_choice(
+    destinations: Sequence[str],
+    distances_km: Mapping[str, float],
+    plans: pd.DataFrame,
+    range_model: str,
+) -> DeliveryChoice:
+    """The delivery drone type of a base serving ``destinations`` at ``distances_km`` (km)
+    (MODEL.md section 5); a base carries one delivery type, which judges its reach.
+
+    Among the types with a feasible plan for every destination (every one that some drone
+    can serve: a destination no drone can carry is unreachable whatever the choice), the
+    one with the best worst-case reach margin under ``range_model``. When no type has plans
+    for all, the type reaching the most destinations, then with the best worst margin over
+    the destinations it has a plan for; the others are unreachable (no plan of that
+    drone). Ties go to the first drone name in sort order.
+    """
+    ids = list(destinations)
+    margins = plan_margins(ids, distances_km, plans, range_model)
+    if not ids or margins.shape[1] == 0:
+        return DeliveryChoice(None, dict.fromkeys(ids, float("nan")), False)
+    servable = margins.notna().any(axis=1)
+    key = pd.DataFrame(
+        {
+            "complete": margins[servable].notna().all(),
+            "reached": (margins >= 0).sum(),
+            "worst": margins.min(),
+            "drone": margins.columns,
+        },
+        index=list(margins.columns),
+    )
+    if key["complete"].any():
+        key = key[key["complete"]].sort_values(["worst", "drone"], ascending=[False, True])
+    else:
+        key = key.sort_values(["reached", "worst", "drone"], ascending=[False, False, True])
+    drone = str(key.index[0])
+    return DeliveryChoice(
+        drone, {d: float(margins.at[d, drone]) for d in ids}, bool(key["complete"].iloc[0])
+    )
+
+
+def drone_margins(
+    drone: str | None,
+    destinations: Sequence[str],
+    distances_km: Mapping[str, float],
+    plans: pd.DataFrame,
+    range_model: str,
+) -> DeliveryChoice:
+    """The margins (km) of a given delivery ``drone`` under ``range_model``, as a
+    :class:`DeliveryChoice` (e.g. the other range model's margins of the chosen drone)."""
+    ids = list(destinations)
+    if drone is None:
+        return DeliveryChoice(None, dict.fromkeys(ids, float("nan")), False)
+    margins = plan_margins(ids, distances_km, plans, range_model)
+    column = margins[drone] if drone in margins.columns else pd.Series(np.nan, index=ids)
+    servable = margins.notna().any(axis=1) if margins.shape[1] else pd.Series(False, index=ids)
+    return DeliveryChoice(
+        drone, {d: float(column[d]) for d in ids}, bool(column[servable].notna().all())
+    )
 
 
 def reconnaissance_drone(fleet: Fleet) -> str:
@@ -294,6 +391,22 @@ def reconnaissance_drone(fleet: Fleet) -> str:
     return str(mfd.idxmax())
 
 
+def recorded_delivery_drone(bases: pd.DataFrame, base) -> str | None:
+    """The delivery drone recorded for ``base`` in column ``delivery_drone`` of the bases
+    table (bases.csv), None when the base has none (empty cell)."""
+    value = bases.loc[bases["base"] == base, "delivery_drone"]
+    if value.empty or pd.isna(value.iloc[0]) or str(value.iloc[0]).strip() == "":
+        return None
+    return str(value.iloc[0]).strip()
+
+
+def unreached_text(choice: DeliveryChoice) -> str:
+    """``"CMC:4.34;T1:no plan"``: the destinations ``choice`` misses with their shortfall (km)."""
+    return ";".join(
+        f"{d}:{s:.2f}" if np.isfinite(s) else f"{d}:no plan" for d, s in choice.unreached.items()
+    )
+
+
 def select_fleet(
     assignment: pd.DataFrame,
     bases: pd.DataFrame,
@@ -302,37 +415,62 @@ def select_fleet(
     range_model: str,
     spares_factor: int,
     tethered_per_base: int,
+    tight_margin_km: float = 1.0,
 ) -> pd.DataFrame:
-    """Drones per base (MODEL.md section 5): delivery drone(s), the reconnaissance drone,
+    """Drones per base (MODEL.md section 5): its delivery drone, the reconnaissance drone,
     counts multiplied by ``spares_factor``, and ``tethered_per_base`` tethered drones.
 
-    Returns rows base, drone, role, count, worst_margin_km, length_in, width_in, height_in.
+    The delivery drone is the one the bases stage chose (``bases["delivery_drone"]``,
+    decided by :func:`delivery_choice`); without that column it is decided here by the
+    same function. Returns rows base, drone, role, count, worst_margin_km (km, under
+    ``range_model``), reaches_all, shortfall_km (km the worst destination falls short, 0
+    when reached), tight (reached with a worst margin below ``tight_margin_km``), unreached
+    (destinations missed, ``"CMC:4.34"`` or ``"T1:no plan"``), length_in, width_in,
+    height_in; the reach columns are empty on the other roles' rows.
     """
     recon = reconnaissance_drone(fleet)
     tethered = fleet.drones.index[fleet.drones["tethered"]]
+    empty = {
+        "worst_margin_km": np.nan,
+        "reaches_all": None,
+        "shortfall_km": np.nan,
+        "tight": None,
+        "unreached": "",
+    }
     rows = []
     for base in bases["base"]:
         mine = assignment[assignment["base"] == base]
-        delivery, margin = delivery_choice(
-            list(mine["destination"]),
-            dict(zip(mine["destination"], mine["distance_km"], strict=True)),
-            plans,
-            range_model,
-        )
+        ids = list(mine["destination"])
+        distances = dict(zip(mine["destination"], mine["distance_km"], strict=True))
+        if "delivery_drone" not in bases.columns:
+            choice = delivery_choice(ids, distances, plans, range_model)
+        else:
+            recorded = recorded_delivery_drone(bases, base)
+            if recorded is not None and recorded not in fleet.drones.index:
+                raise InputDataError(
+                    f"base {base}: delivery drone {recorded!r} of the bases table is not in "
+                    f"the drone table ({sorted(fleet.drones.index)})"
+                )
+            choice = drone_margins(recorded, ids, distances, plans, range_model)
         roles: dict[str, list[str]] = {}
-        for drone in delivery:
-            roles.setdefault(drone, []).append("delivery")
+        if choice.drone is not None:
+            roles[choice.drone] = ["delivery"]
         roles.setdefault(recon, []).append("reconnaissance")
         for drone, role in roles.items():
-            rows.append(
-                {
-                    "base": base,
-                    "drone": drone,
-                    "role": "+".join(role),
-                    "count": len(role) * spares_factor,
-                    "worst_margin_km": margin if "delivery" in role else np.nan,
-                }
-            )
+            row = {"base": base, "drone": drone, "role": "+".join(role)}
+            row["count"] = len(role) * spares_factor
+            if "delivery" in role:
+                worst = choice.worst_margin_km
+                row.update(
+                    worst_margin_km=worst,
+                    reaches_all=choice.reaches_all,
+                    shortfall_km=max(0.0, -worst) if np.isfinite(worst) else np.nan,
+                    tight=bool(choice.reaches_all and worst < tight_margin_km),
+                    unreached=unreached_text(choice),
+                )
+            else:
+                row.update(empty)
+            rows.append(row)
         if tethered_per_base and len(tethered):
             rows.append(
                 {
@@ -340,12 +478,35 @@ def select_fleet(
                     "drone": tethered[0],
                     "role": "tethered",
                     "count": tethered_per_base,
-                    "worst_margin_km": np.nan,
+                    **empty,
                 }
             )
     table = pd.DataFrame(rows)
     dims = fleet.drones[list(SIZE)]
     return table.join(dims, on="drone")
+
+
+def fleet_warnings(table: pd.DataFrame, range_model: str) -> list[str]:
+    """Warnings on a :func:`select_fleet` table: each base whose delivery drone does not
+    reach all its destinations (naming base, drone, destinations and shortfalls in km) and
+    each tight one."""
+    out = []
+    delivery = table[table["role"].str.contains("delivery")]
+    for r in delivery.itertuples():
+        if not r.reaches_all:
+            out.append(
+                f"base {r.base}: delivery drone {r.drone} does not reach {r.unreached} "
+                f"(destination:shortfall km) under the {range_model} model; worst margin "
+                f"{r.worst_margin_km:.2f} km, shortfall {r.shortfall_km:.2f} km"
+            )
+        elif r.tight:
+            out.append(
+                f"base {r.base}: delivery drone {r.drone} reaches all its destinations with "
+                f"a tight worst margin of {r.worst_margin_km:.2f} km ({range_model})"
+            )
+    for base in sorted(set(table["base"]) - set(delivery["base"])):
+        out.append(f"base {base}: no delivery drone (no feasible plan for its destinations)")
+    return out
 
 
 def medicine_transfers(

@@ -8,6 +8,10 @@ exhausted search. The search places boxes at *normal pattern* coordinates
 packing can be pushed towards the origin until each box touches a wall or
 another box on every axis, and then all its coordinates are such sums, so
 searching them is complete. Units are whatever the inputs use (inches here).
+
+A search that would visit more than ``node_limit`` placements stops undecided: its
+outcome is ``"search limit"``, reported as not feasible (no placement to fly), never an
+exception.
 """
 
 from __future__ import annotations
@@ -44,14 +48,40 @@ class Placement:
         }
 
 
+#: Outcomes of a packing decision: a placement found, proved not to fit, or undecided.
+PLACED, DOES_NOT_FIT, SEARCH_LIMIT = "placed", "does not fit", "search limit"
+
+
 @dataclass
 class PackResult:
-    """Outcome of :func:`pack_bin`: ``feasible`` with ``placements``, or a ``reason``."""
+    """Outcome of :func:`pack_bin`: ``feasible`` with ``placements``, or a ``reason``.
+
+    ``outcome`` is :data:`PLACED`, :data:`DOES_NOT_FIT` (proved) or :data:`SEARCH_LIMIT`
+    (undecided: the search stopped at its node limit; ``feasible`` is False).
+    """
 
     feasible: bool
     placements: list[Placement] = field(default_factory=list)
     reason: str = ""
     nodes: int = 0
+    outcome: str = ""
+
+    def __post_init__(self) -> None:
+        if not self.outcome:
+            self.outcome = PLACED if self.feasible else DOES_NOT_FIT
+
+    @property
+    def decided(self) -> bool:
+        """Whether the search decided the instance (False at the node limit)."""
+        return self.outcome != SEARCH_LIMIT
+
+
+class _SearchLimit(Exception):
+    """Raised inside the search when it reaches its node limit."""
+
+
+#: Default node limit of :func:`pack_bin` (cargo-bay instances need a few thousand).
+NODE_LIMIT = 5_000_000
 
 
 def rotations(dims: Sequence[int]) -> list[Dims]:
@@ -81,13 +111,16 @@ def overlaps(a: tuple[int, ...], b: tuple[int, ...]) -> bool:
 
 
 def pack_bin(
-    bin_dims: Sequence[int], boxes: Sequence[tuple[str, Sequence[int]]], node_limit: int = 5_000_000
+    bin_dims: Sequence[int],
+    boxes: Sequence[tuple[str, Sequence[int]]],
+    node_limit: int = NODE_LIMIT,
 ) -> PackResult:
     """Decide whether ``boxes`` (name, edges) fit orthogonally into ``bin_dims`` (integers).
 
-    Returns a :class:`PackResult` with a placement for every box when feasible,
-    or the reason when not. Raises ``RuntimeError`` if the search would take
-    more than ``node_limit`` nodes (never for cargo-bay sized instances).
+    Returns a :class:`PackResult` with a placement for every box when feasible, or the
+    reason when not. A search that would take more than ``node_limit`` nodes stops
+    undecided: outcome ``"search limit"``, ``feasible`` False, reason
+    ``"search limit: N nodes (undecided)"``.
     """
     size = tuple(int(v) for v in bin_dims)
     if not boxes:
@@ -136,7 +169,7 @@ def pack_bin(
                             continue  # identical boxes: keep one order of their placements
                         nodes += 1
                         if nodes > node_limit:
-                            raise RuntimeError(f"packing search exceeded {node_limit} nodes")
+                            raise _SearchLimit
                         if any(overlaps(candidate, other) for other in placed):
                             continue
                         placed.append(candidate)
@@ -145,7 +178,12 @@ def pack_bin(
                         placed.pop()
         return False
 
-    if search(0):
+    try:
+        found = search(0)
+    except _SearchLimit:
+        reason = f"search limit: {node_limit} nodes (undecided)"
+        return PackResult(False, [], reason, node_limit, SEARCH_LIMIT)
+    if found:
         result = [Placement(it[0], *p) for it, p in zip(items, placed, strict=True)]
         return PackResult(True, result, "placement found", nodes)
     return PackResult(False, [], f"exhausted search over normal patterns ({nodes} nodes)", nodes)

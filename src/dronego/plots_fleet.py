@@ -128,6 +128,28 @@ def plot_containers(
     _save(fig, path)
 
 
+def reach_label(row: Mapping[str, Any], range_model: str) -> tuple[str, str] | None:
+    """(kind, label) of a destination row of base_destinations.csv that the map marks:
+    ``("unreachable", "CMC: 4.34 km short (C)")``, ``("tight", "HPS: 0.07 km margin (F)")``,
+    or None when it is reached with room to spare."""
+    drone = row.get("delivery_drone")
+    drone = drone if isinstance(drone, str) and drone else "none"
+    if not bool(row.get(f"reachable_{range_model}", True)):
+        shortfall = row.get("shortfall_km", np.nan)
+        text = f"{shortfall:.2f} km short" if np.isfinite(shortfall) else "no plan"
+        return "unreachable", f"{row['destination']}: {text} ({drone})"
+    if bool(row.get("tight", False)):
+        margin = row[f"margin_{range_model}_km"]
+        return "tight", f"{row['destination']}: {margin:.2f} km margin ({drone})"
+    return None
+
+
+#: Marker colours of the destinations the bases map flags.
+FLAG_COLOURS = {"unreachable": "#d62828", "tight": "#f77f00"}
+#: tab10 colours of the bases, without its orange and red (kept for the flags).
+BASE_COLOURS = [plt.get_cmap("tab10")(i) for i in (0, 2, 4, 5, 6, 7, 8, 9)]
+
+
 def plot_bases(
     field: Field,
     bases: pd.DataFrame,
@@ -137,9 +159,13 @@ def plot_bases(
     path: str | os.PathLike[str],
     title: str = "Bases",
     dpi: int = 130,
+    range_model: str = "round_trip",
 ) -> None:
-    """Map of bases, their destinations, reach circles (round-trip solid, paper dashed) and
-    the sampled road points. Coordinates in km of the grid CRS."""
+    """Map of bases, their destinations, the reach circles of each base's delivery drone
+    around its destinations (round-trip solid, paper dashed) and the sampled road points;
+    destinations out of reach (red cross, dashed link) and tight ones (orange ring) under
+    ``range_model`` are labelled with their shortfall or margin (km). Coordinates in km of
+    the grid CRS."""
     grid = field.grid
     xmin, ymin, xmax, ymax = grid.bounds
     aspect = grid.width / grid.height
@@ -162,15 +188,20 @@ def plot_bases(
         label="road points",
         rasterized=True,
     )
-    palette = plt.get_cmap("tab10")
     where = destinations.set_index("id")
-    for i, b in bases.iterrows():
-        colour = palette(i % 10)
+    flagged = []
+    for i, b in bases.reset_index(drop=True).iterrows():
+        colour = BASE_COLOURS[int(i) % len(BASE_COLOURS)]
         mine = assignment[assignment["base"] == b["base"]]
         for _, a in mine.iterrows():
             d = where.loc[a["destination"]]
+            flag = reach_label(a, range_model)
             ax.plot(
-                [b["x"] / 1e3, d["x"] / 1e3], [b["y"] / 1e3, d["y"] / 1e3], color=colour, lw=0.8
+                [b["x"] / 1e3, d["x"] / 1e3],
+                [b["y"] / 1e3, d["y"] / 1e3],
+                color=FLAG_COLOURS["unreachable"] if flag and flag[0] == "unreachable" else colour,
+                lw=0.8,
+                ls="--" if flag and flag[0] == "unreachable" else "-",
             )
             for model, style in (("round_trip", "-"), ("paper", "--")):
                 radius = a["distance_km"] + a[f"margin_{model}_km"]
@@ -186,16 +217,45 @@ def plot_bases(
                             alpha=0.7,
                         )
                     )
+            if flag:
+                flagged.append((d, *flag))
         draw_base(ax, b, colour, size=90)
     draw_destinations(ax, destinations, zorder=7)
+    for kind in ("unreachable", "tight"):
+        mine = [(d, label) for d, k, label in flagged if k == kind]
+        if not mine:
+            continue
+        ax.scatter(
+            [d["x"] / 1e3 for d, _ in mine],
+            [d["y"] / 1e3 for d, _ in mine],
+            s=260 if kind == "unreachable" else 420,
+            marker="X" if kind == "unreachable" else "o",
+            facecolors="none" if kind == "tight" else FLAG_COLOURS[kind],
+            edgecolors=FLAG_COLOURS[kind],
+            linewidths=2.0,
+            alpha=0.6 if kind == "unreachable" else 0.9,
+            zorder=8,
+            label=f"{kind} ({range_model})",
+        )
+        for d, label in mine:
+            ax.annotate(
+                label,
+                (d["x"] / 1e3, d["y"] / 1e3),
+                xytext=(8, -16),
+                textcoords="offset points",
+                fontsize=8,
+                color=FLAG_COLOURS[kind],
+                weight="bold",
+                zorder=9,
+            )
     ax.set_xlim(xmin / 1e3, xmax / 1e3)
     ax.set_ylim(ymin / 1e3, ymax / 1e3)
     ax.set_aspect("equal")
     ax.set_xlabel("x (km, grid CRS)")
     ax.set_ylabel("y (km, grid CRS)")
     ax.set_title(
-        f"{title}: reach of each destination's best plan around it "
-        "(solid: round trip, dashed: paper model)",
+        f"{title}: reach of each base's delivery drone around its destinations "
+        f"(solid: round trip, dashed: paper model); flags under the {range_model} model",
         fontsize=10,
     )
     ax.legend(loc="lower right", fontsize=8)

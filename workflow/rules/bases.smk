@@ -1,5 +1,6 @@
 # Bases (MODEL.md section 5): weighted k-means over road points and destinations, bases snapped
-# to road cells that reach their destinations.
+# to road cells that reach their destinations; each base's one delivery drone type is chosen
+# here and judges its reach (margins below fleet.tight_margin_km are flagged tight).
 
 
 checkpoint cluster_bases:
@@ -19,6 +20,7 @@ checkpoint cluster_bases:
         name=config["run"]["name"],
         seed=config["seed"],
         range_model=config["fleet"]["range_model"],
+        tight_margin_km=config["fleet"]["tight_margin_km"],
         bases=config["bases"],
     message:
         "Placing up to {params.bases[k_max]} bases ({params.range_model} reach)"

@@ -51,6 +51,7 @@ rule select_fleet:
     params:
         mdc_factor=config["fleet"]["mdc_factor"],
         range_model=config["fleet"]["range_model"],
+        tight_margin_km=config["fleet"]["tight_margin_km"],
         spares_factor=config["fleet"]["spares_factor"],
         tethered_per_base=config["fleet"]["tethered_per_base"],
     message:

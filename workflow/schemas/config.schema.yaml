@@ -74,7 +74,8 @@ properties:
   fleet:
     type: object
     additionalProperties: false
-    required: [drones, bays, packages, container, mdc_factor, range_model, spares_factor, tethered_per_base]
+    required: [drones, bays, packages, container, mdc_factor, range_model, tight_margin_km, spares_factor,
+               tethered_per_base]
     properties:
       drones: {type: string, minLength: 1}
       bays: {type: string, minLength: 1}
@@ -82,6 +83,7 @@ properties:
       container: {type: string, minLength: 1}
       mdc_factor: {type: number, exclusiveMinimum: 1}
       range_model: {type: string, enum: [round_trip, paper]}
+      tight_margin_km: {type: number, minimum: 0}
       spares_factor: {type: integer, minimum: 1}
       tethered_per_base: {type: integer, minimum: 0}
   bases:

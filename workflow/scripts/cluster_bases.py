@@ -5,7 +5,7 @@ import logging
 import geopandas as gpd
 import pandas as pd
 
-from dronego.bases import choose_bases
+from dronego.bases import bases_table, choose_bases, layouts_table, tight_text, unreachable_text
 from dronego.destinations import locate_destinations, read_destinations
 from dronego.field import read_field
 from dronego.files import atomic_path
@@ -33,60 +33,34 @@ chosen, layouts, sample = choose_bases(
     max_reweights=settings["max_reweights"],
     seed=params.seed,
     n_init=settings["kmeans_n_init"],
+    tight_margin_km=params.tight_margin_km,
 )
 if chosen.unreachable:
     log.warning(
-        "k=%d leaves %s out of reach under the %s model",
+        "k=%d leaves %d destination(s) out of reach under the %s model (total shortfall "
+        "%.2f km): %s",
         chosen.k,
-        chosen.unreachable,
+        len(chosen.unreachable),
         params.range_model,
+        chosen.total_shortfall_km,
+        unreachable_text(chosen),
+    )
+if chosen.assignment["tight"].any():
+    log.warning(
+        "k=%d: tight reach margins (below %g km) under the %s model: %s",
+        chosen.k,
+        params.tight_margin_km,
+        params.range_model,
+        tight_text(chosen),
     )
 assignment = chosen.assignment
-bases = chosen.bases.assign(k=chosen.k)
-per_base = assignment.groupby("base")
-bases["destinations"] = bases["base"].map(per_base["destination"].agg(";".join)).fillna("")
-for model in ("round_trip", "paper"):
-    margins = per_base.apply(
-        lambda g, m=model: ";".join(
-            f"{d}:{v:.2f}" for d, v in zip(g["destination"], g[f"margin_{m}_km"], strict=True)
-        )
-    )
-    bases[f"margins_{model}_km"] = bases["base"].map(margins).fillna("")
-by_k = pd.DataFrame(
-    [
-        {
-            "k": lay.k,
-            "reweight_rounds": lay.rounds,
-            "destination_weight": lay.destination_weight,
-            "unreachable": ";".join(lay.unreachable),
-            "n_unreachable": len(lay.unreachable),
-            "bases": ";".join(f"({b.lat:.4f}, {b.lon:.4f})" for b in lay.bases.itertuples()),
-            "chosen": lay.k == chosen.k,
-        }
-        for lay in layouts
-    ]
-)
-columns = [
-    "base",
-    "lat",
-    "lon",
-    "x",
-    "y",
-    "k",
-    "destinations",
-    "margins_round_trip_km",
-    "margins_paper_km",
-    "row",
-    "col",
-    "centroid_x",
-    "centroid_y",
-    "snap_km",
-]
-for name, table in (("bases", bases[columns]), ("assignment", assignment), ("by_k", by_k)):
+bases = bases_table(chosen)
+by_k = layouts_table(layouts, chosen)
+for name, table in (("bases", bases), ("assignment", assignment), ("by_k", by_k)):
     with atomic_path(snakemake.output[name]) as tmp:
         table.round(4).to_csv(tmp, index=False)
 points = gpd.GeoDataFrame(
-    bases[columns], geometry=gpd.points_from_xy(bases["lon"], bases["lat"]), crs="EPSG:4326"
+    bases, geometry=gpd.points_from_xy(bases["lon"], bases["lat"]), crs="EPSG:4326"
 )
 dest_layer = destinations.merge(assignment, left_on="id", right_on="destination", how="left")
 dest_points = gpd.GeoDataFrame(
@@ -105,5 +79,6 @@ plot_bases(
     sample,
     snakemake.output.figure,
     title=f"{params.name}: k = {chosen.k}",
+    range_model=params.range_model,
 )
 log.info("k=%d bases at %s", chosen.k, by_k.loc[by_k["chosen"], "bases"].iloc[0])

@@ -5,7 +5,7 @@ import time
 
 import pandas as pd
 
-from dronego.cargo import cargo_bay_plans, unserved_destinations
+from dronego.cargo import cargo_bay_plans, undecided_plans, unserved_destinations
 from dronego.destinations import read_destinations
 from dronego.files import atomic_path, write_json
 from dronego.fleet import read_fleet
@@ -20,8 +20,21 @@ destinations = read_destinations(inputs.destinations)
 start = time.perf_counter()
 plans, placements = cargo_bay_plans(destinations, fleet, pd.read_csv(inputs.ranges))
 log.info("decided %d plans in %.3f s", len(plans), time.perf_counter() - start)
+for r in undecided_plans(plans).itertuples():
+    log.warning(
+        "%s with drone %s (bay %s): %s; counted as not feasible",
+        r.destination,
+        r.drone,
+        r.bay,
+        r.reason,
+    )
 for dest in unserved_destinations(plans):
-    log.warning("no drone can serve %s: every plan is too heavy or does not fit", dest)
+    mine = plans[plans["destination"] == dest]
+    log.warning(
+        "no drone can serve %s: %s",
+        dest,
+        ", ".join(f"{r.drone} {r.outcome}" for r in mine.itertuples()),
+    )
 with atomic_path(snakemake.output.plans) as tmp:
     plans.round(4).to_csv(tmp, index=False)
 write_json(snakemake.output.placements, placements)

@@ -7,7 +7,7 @@ import pandas as pd
 
 from dronego.bases import base_distances
 from dronego.files import atomic_path
-from dronego.fleet import medicine_transfers, read_fleet, select_fleet
+from dronego.fleet import fleet_warnings, medicine_transfers, read_fleet, select_fleet
 from dronego.logs import setup_logging
 from dronego.plots_fleet import plot_bay_packings
 
@@ -23,6 +23,7 @@ table = select_fleet(
     params.range_model,
     params.spares_factor,
     params.tethered_per_base,
+    params.tight_margin_km,
 )
 transfers = medicine_transfers(bases, table, fleet, params.mdc_factor, base_distances(bases))
 log = logging.getLogger("select_fleet")
@@ -32,6 +33,8 @@ for base, group in table.groupby("base"):
         base,
         ", ".join(f"{r.drone} x {r.count} ({r.role})" for r in group.itertuples()),
     )
+for message in fleet_warnings(table, params.range_model):
+    log.warning(message)
 log.info(
     "%d feasible base-to-base transfers of %d checked",
     int(transfers["feasible"].sum()),
