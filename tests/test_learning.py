@@ -25,7 +25,7 @@ from dronego.learning import (
 from dronego.walk.engine import replay, simulate
 from dronego.walk.kernel import OFFSETS, feature_count
 
-from test_walk import ORIGIN, settings, small_field
+from test_walk import ORIGIN, route_length_m, rugged_field, settings, small_field
 from walk_reference import assert_agrees, mean_gaps, reference_batch, summary
 
 
@@ -117,16 +117,24 @@ def test_network_file_round_trip_and_a_wrong_file(tmp_path):
 
 
 def test_replay_reproduces_the_engine_routes():
-    """Replaying the engine's routes gives their distance, a K move per step that rebuilds
-    the route, the feasible moves of each state and inputs that start at home with no
-    previous move."""
-    field = small_field()
+    """Replaying the engine's routes gives their distance (the 3-D length of the route,
+    computed in the test from the elevation, on steep terrain where a two-cell move's middle
+    cell matters), a K move per step that rebuilds the route, the feasible moves of each state
+    and inputs that start at home with no previous move."""
+    field = rugged_field()
     s = settings(K=12)
     result = simulate(field, ORIGIN, s, np.arange(300), seed=5)
     routes = [result.route(i) for i in range(300)]
     steps = replay(field, ORIGIN, s, routes)
-    np.testing.assert_allclose(steps.distance_m, result.table["distance_m"], rtol=1e-12)
+    length = np.array([route_length_m(field, route) for route in routes])
     width = field.grid.width
+    two_cell = [
+        np.any((np.abs(np.diff(r // width)) == 2) | (np.abs(np.diff(r % width)) == 2))
+        for r in routes
+    ]
+    assert sum(two_cell) > 100  # the routes make two-cell moves
+    np.testing.assert_allclose(result.table["distance_m"], length, rtol=1e-12)
+    np.testing.assert_allclose(steps.distance_m, length, rtol=1e-12)
     for (x, feasible, move), route in zip(steps.sequences(), routes, strict=True):
         assert len(move) == len(route) - 1
         rows, cols = np.divmod(route, width)
@@ -220,22 +228,66 @@ def test_compare_batches_pairs_the_walkers():
     batch = pd.concat(
         [without.assign(learning="without"), with_.iloc[::-1].assign(learning="with")]
     )
-    table = compare_batches(batch, top=2).set_index("learning")
+    table = compare_batches(batch, top=2, resamples=200).set_index("learning")
     assert table.loc["without", "feasible_share"] == 0.75
     assert table.loc["with", "feasible_share"] == 1.0
-    assert table.loc["with", "mean_coverage"] == 3.25
+    assert table.loc["with", "mean_coverage_all"] == 3.25
     assert table.loc["without", "mean_coverage_feasible"] == pytest.approx(8 / 3)
+    assert table.loc["without", "mean_distance_feasible_m"] == pytest.approx(80 / 3)
     assert table.loc["with", "top2_coverage_feasible"] == 4.5
     assert table.loc["with", "best_coverage_feasible"] == 5.0
-    assert table.loc["with", "paired_coverage_difference"] == pytest.approx(0.75)
-    assert table.loc["with", "paired_feasible_difference"] == pytest.approx(0.25)
-    assert table.loc["without", "paired_coverage_difference"] == 0
-    lo, hi = table.loc["with", ["paired_coverage_difference_lo", "paired_coverage_difference_hi"]]
+    # all walkers: (1, 0, 2, 0); walkers feasible in both (1, 3, 4): (1, 2, 0)
+    assert table.loc["with", "paired_coverage_difference_all"] == pytest.approx(0.75)
+    assert table.loc["with", "paired_coverage_difference_feasible"] == pytest.approx(1.0)
+    assert table.loc["with", "paired_feasible_walkers"] == 3
+    assert table.loc["with", "paired_feasible_share_difference"] == pytest.approx(0.25)
+    assert table.loc["with", "best_coverage_feasible_difference"] == 1.0  # 5 - 4
+    assert table.loc["with", "top2_coverage_feasible_difference"] == 1.0  # 4.5 - 3.5
+    assert table.loc["without", "paired_coverage_difference_all"] == 0
+    lo, hi = table.loc[
+        "with", ["paired_coverage_difference_all_lo", "paired_coverage_difference_all_hi"]
+    ]
     assert lo < 0.75 < hi
     other = batch.copy()
     other.loc[other["learning"] == "with", "walker"] += 10
     with pytest.raises(ValueError, match="same walkers"):
         compare_batches(other)
+
+
+def test_best_and_top_intervals_are_bootstrapped_on_the_feasible_routes():
+    # 2000 walkers; the exhausted half has coverage 100 + x, which must never enter the
+    # feasible figures or their intervals.
+    rng = np.random.default_rng(4)
+    n = 2000
+    home = np.arange(n) % 2 == 0
+    coverage = np.where(home, rng.exponential(5.0, n), 100 + rng.exponential(5.0, n))
+    without = pd.DataFrame(
+        {
+            "walker": np.arange(n),
+            "outcome": np.where(home, "home", "exhausted"),
+            "coverage": coverage,
+            "distance_m": 1.0,
+        }
+    )
+    better = without.assign(coverage=np.where(home, 2 * coverage, coverage))
+    batch = pd.concat([without.assign(learning="without"), better.assign(learning="with")])
+    table = compare_batches(batch, top=10, resamples=300, seed=1).set_index("learning")
+    feasible = np.sort(coverage[home])[::-1]
+    for name, factor in (("without", 1.0), ("with", 2.0)):
+        row = table.loc[name]
+        assert row["best_coverage_feasible"] == pytest.approx(factor * feasible[0])
+        assert row["top10_coverage_feasible"] == pytest.approx(factor * feasible[:10].mean())
+        # a percentile interval of resampled feasible routes: below the best feasible route
+        assert row["best_coverage_feasible_lo"] <= row["best_coverage_feasible_hi"]
+        assert row["best_coverage_feasible_hi"] <= factor * feasible[0] + 1e-9
+        assert row["top10_coverage_feasible_lo"] < row["top10_coverage_feasible"]
+        assert row["top10_coverage_feasible"] < row["top10_coverage_feasible_hi"]
+        assert row["top10_coverage_feasible_hi"] < factor * feasible[0]
+    # doubling every feasible coverage doubles the paired differences, walker by walker
+    row = table.loc["with"]
+    assert row["paired_coverage_difference_feasible"] == pytest.approx(feasible.mean())
+    assert row["top10_coverage_feasible_difference_lo"] > 0
+    assert row["paired_coverage_difference_all"] == pytest.approx(coverage[home].sum() / n)
 
 
 def test_experience_batches_walk_the_same_new_walkers_three_times():

@@ -24,6 +24,7 @@ import pandas as pd
 from dronego.errors import InputDataError
 from dronego.field import Field
 from dronego.files import atomic_path
+from dronego.sensitivity import mean_interval
 from dronego.walk.engine import WalkResult, WalkSettings, replay, simulate
 
 log = logging.getLogger(__name__)
@@ -249,53 +250,130 @@ def train(
     return best, history
 
 
-def _mean_interval(values: np.ndarray) -> tuple[float, float, float]:
-    """Mean and its 95 % normal interval."""
-    values = np.asarray(values, dtype=float)
-    if len(values) == 0:
-        return np.nan, np.nan, np.nan
-    mean = float(values.mean())
-    half = 1.96 * float(values.std(ddof=1)) / math.sqrt(len(values)) if len(values) > 1 else 0.0
-    return mean, mean - half, mean + half
+def _top_mean(coverage: np.ndarray, home: np.ndarray, top: int) -> tuple[np.ndarray, np.ndarray]:
+    """Best and mean of the ``top`` best feasible coverages of each row of ``coverage``
+    (walkers in columns, ``home`` marks the feasible ones); NaN where a row has none."""
+    values = np.where(home, coverage, -np.inf)
+    k = min(top, values.shape[1])
+    best_k = -np.partition(-values, k - 1, axis=1)[:, :k]
+    finite = np.isfinite(best_k)
+    count = finite.sum(axis=1)
+    with np.errstate(invalid="ignore"):
+        mean = np.where(finite, best_k, 0.0).sum(axis=1) / count
+        best = np.where(count > 0, best_k.max(axis=1), np.nan)
+    return best, np.where(count > 0, mean, np.nan)
 
 
-def compare_batches(batch: pd.DataFrame, top: int = 10) -> pd.DataFrame:
+def bootstrap_top(
+    coverage: np.ndarray,
+    home: np.ndarray,
+    reference_coverage: np.ndarray,
+    reference_home: np.ndarray,
+    top: int,
+    resamples: int,
+    rng: np.random.Generator,
+    chunk: int = 100,
+) -> dict[str, tuple[float, float]]:
+    """Percentile 95 % bootstrap intervals of the best and the top-``top`` mean feasible
+    coverage of a condition and of their differences to the reference condition. The same
+    walkers (by position) are resampled for both conditions, so the differences are paired.
+    Returns ``{name: (lo, hi)}`` for best, top, best_difference and top_difference."""
+    n = len(coverage)
+    draws: dict[str, list[np.ndarray]] = {k: [] for k in ("best", "top", "best_d", "top_d")}
+    for start in range(0, resamples, chunk):
+        idx = rng.integers(0, n, size=(min(chunk, resamples - start), n))
+        best, mean = _top_mean(coverage[idx], home[idx], top)
+        ref_best, ref_mean = _top_mean(reference_coverage[idx], reference_home[idx], top)
+        draws["best"].append(best)
+        draws["top"].append(mean)
+        draws["best_d"].append(best - ref_best)
+        draws["top_d"].append(mean - ref_mean)
+    out = {}
+    for key, name in (
+        ("best", "best"),
+        ("top", "top"),
+        ("best_d", "best_difference"),
+        ("top_d", "top_difference"),
+    ):
+        values = np.concatenate(draws[key])
+        values = values[np.isfinite(values)]
+        out[name] = (
+            tuple(float(v) for v in np.percentile(values, [2.5, 97.5]))
+            if len(values)
+            else (np.nan, np.nan)
+        )
+    return out
+
+
+def compare_batches(
+    batch: pd.DataFrame, top: int = 10, resamples: int = 1000, seed: int = 0
+) -> pd.DataFrame:
     """Compare the conditions of a second batch (column ``learning``; ``without`` is the
-    reference) walked by the same walkers: per condition the feasible share, mean coverage
-    and mean coverage of the feasible routes (each with a 95 % interval), the best and the
-    mean of the ``top`` best feasible coverages, mean distance (m), and the paired difference
-    (condition - without, walker by walker) of the coverage and of the feasible indicator."""
+    reference) walked by the same walkers (MODEL.md section 7). Every column names its
+    population: ``_all`` is all walkers, ``_feasible`` the feasible routes (outcome home).
+
+    Per condition: the feasible share (of all walkers); mean coverage of all walkers and of
+    the feasible routes; the best and the mean of the ``top`` best feasible coverages, with
+    percentile bootstrap intervals (``resamples`` resamples of the walkers, seeded by
+    ``seed``); mean distance (m) of both populations. Against ``without``, walker by walker:
+    the feasible indicator's difference (of all walkers), the coverage difference of all
+    walkers and of the walkers whose route is feasible in both conditions
+    (``paired_feasible_walkers`` of them), and the paired bootstrap difference of the best
+    and top-``top`` feasible coverage. Intervals are 95 % (t intervals for means)."""
     reference = batch[batch["learning"] == "without"].set_index("walker").sort_index()
     if reference.empty:
         raise ValueError("the batch has no 'without' condition to compare against")
+    ref_home = (reference["outcome"] == "home").to_numpy()
+    ref_coverage = reference["coverage"].to_numpy(float)
+    rng = np.random.default_rng(seed)
     rows = []
     for name, table in batch.groupby("learning", sort=False):
         table = table.set_index("walker").sort_index()
         if not table.index.equals(reference.index):
             raise ValueError(f"condition {name!r} does not hold the same walkers as 'without'")
         home = (table["outcome"] == "home").to_numpy()
-        feasible = np.sort(table.loc[home, "coverage"].to_numpy(float))[::-1]
-        row = {"learning": name, "walkers": len(table)}
+        coverage = table["coverage"].to_numpy(float)
+        distance = table["distance_m"].to_numpy(float)
+        feasible = np.sort(coverage[home])[::-1]
+        row: dict[str, float | int | str] = {
+            "learning": name,
+            "walkers": len(table),
+            "feasible_routes": int(home.sum()),
+        }
         for key, values in (
             ("feasible_share", home.astype(float)),
-            ("mean_coverage", table["coverage"].to_numpy(float)),
+            ("mean_coverage_all", coverage),
             ("mean_coverage_feasible", feasible),
         ):
-            row[key], row[f"{key}_lo"], row[f"{key}_hi"] = _mean_interval(values)
+            row[key], row[f"{key}_lo"], row[f"{key}_hi"] = mean_interval(values)
+        intervals = bootstrap_top(coverage, home, ref_coverage, ref_home, top, resamples, rng)
         row["best_coverage_feasible"] = feasible[0] if len(feasible) else np.nan
-        row[f"top{top}_coverage_feasible"] = feasible[:top].mean() if len(feasible) else np.nan
-        row["mean_distance_m"] = float(table["distance_m"].mean())
+        row["best_coverage_feasible_lo"], row["best_coverage_feasible_hi"] = intervals["best"]
+        key = f"top{top}_coverage_feasible"
+        row[key] = feasible[:top].mean() if len(feasible) else np.nan
+        row[f"{key}_lo"], row[f"{key}_hi"] = intervals["top"]
+        row["mean_distance_all_m"] = float(distance.mean())
+        row["mean_distance_feasible_m"] = float(distance[home].mean()) if home.any() else np.nan
+        both = home & ref_home
+        row["paired_feasible_walkers"] = int(both.sum())
         for key, values in (
-            ("coverage", table["coverage"].to_numpy(float) - reference["coverage"].to_numpy()),
+            ("paired_feasible_share_difference", home.astype(float) - ref_home),
+            ("paired_coverage_difference_all", coverage - ref_coverage),
+            ("paired_coverage_difference_feasible", (coverage - ref_coverage)[both]),
+        ):
+            row[key], row[f"{key}_lo"], row[f"{key}_hi"] = mean_interval(values)
+        reference_feasible = np.sort(ref_coverage[ref_home])[::-1]
+        for key, mine, theirs, interval in (
+            ("best_coverage_feasible_difference", feasible[:1], reference_feasible[:1], "best"),
             (
-                "feasible",
-                home.astype(float) - (reference["outcome"] == "home").to_numpy(float),
+                f"top{top}_coverage_feasible_difference",
+                feasible[:top],
+                reference_feasible[:top],
+                "top",
             ),
         ):
-            mean, lo, hi = _mean_interval(values)
-            row[f"paired_{key}_difference"] = mean
-            row[f"paired_{key}_difference_lo"] = lo
-            row[f"paired_{key}_difference_hi"] = hi
+            row[key] = mine.mean() - theirs.mean() if len(mine) and len(theirs) else np.nan
+            row[f"{key}_lo"], row[f"{key}_hi"] = intervals[f"{interval}_difference"]
         rows.append(row)
     return pd.DataFrame(rows)
 

@@ -39,6 +39,7 @@ rule compare_learning:
         "logs/compare_learning.log",
     params:
         name=config["run"]["name"],
+        seed=config["seed"],
     message:
         "Comparing the second batches with and without experience learning"
     script:
