@@ -315,3 +315,19 @@ def test_puerto_rico_field_matches_the_model(pr_field):
         "secondary",
     }
     assert summary["elevation_m"]["max"] > 1000
+
+
+def test_road_class_counts_name_the_classes_the_roads_carry():
+    import geopandas as gpd
+    from shapely.geometry import LineString
+
+    from dronego.field import road_class_counts
+
+    line = LineString([(0, 0), (1, 1)])
+    roads = gpd.GeoDataFrame(
+        {"highway": ["motorway", "motorway_link", "secondary", "residential"]},
+        geometry=[line] * 4,
+    )
+    weights = {"motorway": 2.0, "trunk": 1.7320508, "primary": 1.4142136, "secondary": 1.0}
+    counts = {r["class"]: r["ways"] for r in road_class_counts(roads, weights)}
+    assert counts == {"motorway": 2, "trunk": 0, "primary": 0, "secondary": 1}

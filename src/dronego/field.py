@@ -266,6 +266,17 @@ def read_field(path: str | os.PathLike[str]) -> Field:
     )
 
 
+def road_class_counts(roads: gpd.GeoDataFrame, weights: Mapping[str, float]) -> list[dict]:
+    """Per class of ``weights``: its weight and how many ways of the roads input carry it
+    (the class itself or its ``*_link``). A class with 0 ways weighs nothing on the field."""
+    parents = roads["highway"].astype(str).str.removesuffix("_link")
+    counts = parents.value_counts()
+    return [
+        {"class": name, "weight": round(float(weight), 6), "ways": int(counts.get(name, 0))}
+        for name, weight in weights.items()
+    ]
+
+
 def field_summary(
     field: Field, weights: Mapping[str, float], diagnostics: Mapping[str, Any] | None = None
 ) -> dict[str, Any]:

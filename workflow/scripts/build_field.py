@@ -5,7 +5,7 @@ import logging
 import geopandas as gpd
 
 from dronego.destinations import locate_destinations, read_destinations
-from dronego.field import build_field, field_summary, write_field
+from dronego.field import build_field, field_summary, road_class_counts, write_field
 from dronego.files import write_json
 from dronego.logs import setup_logging
 from dronego.plots import plot_field
@@ -23,13 +23,14 @@ def read_layer(folder):
 
 
 destinations = read_destinations(inputs.destinations)
+roads = read_layer(inputs.roads)
 field, diagnostics = build_field(
     bbox=snakemake.params.bbox,
     crs=settings["crs"],
     cell_size_m=settings["cell_size_m"],
     margin_m=settings["margin_m"],
     tiles=dataset_files(inputs.elevation),
-    roads=read_layer(inputs.roads),
+    roads=roads,
     weights=settings["importance"],
     road_buffer_m=settings["road_buffer_m"],
     land=read_layer(inputs.land) if "land" in inputs.keys() else None,
@@ -39,6 +40,14 @@ field, diagnostics = build_field(
 )
 located = locate_destinations(destinations, field.grid, field.land, source=inputs.destinations)
 summary = field_summary(field, settings["importance"], diagnostics)
+summary["road_classes"] = road_class_counts(roads, settings["importance"])
+for row in summary["road_classes"]:
+    if row["ways"] == 0:
+        log.warning(
+            "no road of class %s (weight %g) in the roads input: nothing carries its weight",
+            row["class"],
+            row["weight"],
+        )
 summary["destinations"] = located[["id", "lat", "lon", "row", "col"]].to_dict(orient="records")
 summary["provenance"] = [
     read_provenance(inputs[name])
