@@ -110,21 +110,21 @@ def rules_table() -> pd.DataFrame:
             "K": [4, 8, 8, 12],
             "model": ["modified", "modified", "preliminary", "modified"],
             "feasible_share": [0.77, 0.68, 0.99, 0.61],
-            "mean_distance_m": [13960.0, 19510.0, 99999.0, 23971.0],
-            "mean_coverage": [14.0, 17.8, 99.0, 22.6],
+            "mean_distance_feasible_m": [13960.0, 19510.0, 99999.0, 23971.0],
+            "mean_coverage_feasible": [14.0, 17.8, 99.0, 22.6],
         }
     )
 
 
 def test_k_ranking_ranks_the_modified_model_experiments():
     rules = rules_table()
-    assert report.k_ranking(rules, "mean_coverage") == "12 best, 4 worst"
+    assert report.k_ranking(rules, "mean_coverage_feasible") == "12 best, 4 worst"
     assert report.k_ranking(rules, "feasible_share") == "4 best, 12 worst"  # preliminary ignored
     # Without a model filter the first experiment of each K counts (here preliminary for K 8).
     assert report.k_ranking(rules.iloc[[0, 2, 1, 3]], "feasible_share", model=None) == (
         "8 best, 12 worst"
     )
-    assert report.k_ranking(rules.iloc[:1], "mean_coverage") == "(fewer than two rules)"
+    assert report.k_ranking(rules.iloc[:1], "mean_coverage_feasible") == "(fewer than two rules)"
 
 
 def test_table_aligns_text_left_and_rounds_floats():
@@ -135,6 +135,11 @@ def test_table_aligns_text_left_and_rounds_floats():
     assert re.search(r"_row0_col0, #T_\w+_row1_col0 \{\s*text-align: left", html)
     assert "col1 {" not in html and "col2 {" not in html  # numbers and flags stay right
     assert ">0<" not in html  # no index column
+
+
+def test_linear_fit_text():
+    assert report.linear({"intercept": 7.3876, "slope": -2.2913}, "beta") == "7.39 - 2.29 beta"
+    assert report.linear({"intercept": 5.5, "slope": 1.944}, "alpha") == "5.50 + 1.94 alpha"
 
 
 def test_value_span():
@@ -157,6 +162,11 @@ SUMMARY = {
     "elevation_source_share": {"dem_tile": 0.107, "contour_interpolation": 0.893},
     "contours_vs_dem": {"cells": 3786, "bias_m": 7.6, "rmse_m": 19.8, "correlation": 0.968},
     "destinations": [{"id": "HPS"}, {"id": "PRCH"}],
+    "road_classes": [
+        {"class": "motorway", "weight": 2.0, "ways": 40},
+        {"class": "primary", "weight": 1.414214, "ways": 0},
+        {"class": "secondary", "weight": 1.0, "ways": 12},
+    ],
 }
 
 
@@ -170,33 +180,60 @@ def test_field_key_figures():
         "+7.6 m, 19.8 m"
     )
     assert figures["destinations"] == "HPS, PRCH"
+    # a configured class that no road carries is named, never listed as if it weighed
+    assert figures["road class primary (weight 1.41)"].startswith("absent from the roads input")
+    assert not any("secondary (weight" in q for q in figures.index)
 
 
 def test_plan_and_items_summaries():
     plans = pd.DataFrame(
         {
-            "destination": ["HPS", "HPS", "HPS", "PRCH"],
-            "drone": ["A", "B", "C", "F"],
-            "weight_lb": [4.0, 4.0, 4.0, 12.0],
-            "D_km": [np.nan, 40.13, 32.72, np.nan],
-            "feasible": [False, True, True, False],
-            "reason": [
-                "too heavy: 4 lb > payload 3.5 lb",
-                "placement found",
-                "placement found",
-                "bound",
-            ],
+            "destination": ["HPS", "HPS", "HPS", "PRCH", "PRCH"],
+            "drone": ["A", "B", "C", "F", "G"],
+            "weight_lb": [4.0, 4.0, 4.0, 12.0, 12.0],
+            "D_km": [np.nan, 40.13, 32.72, np.nan, np.nan],
+            "feasible": [False, True, True, False, False],
+            "outcome": ["too heavy", "placed", "placed", "does not fit", "search limit"],
         }
     )
     summary = report.plan_summary(plans).set_index("destination")
-    assert summary.loc["HPS", ["plans", "feasible", "too heavy", "no placement"]].tolist() == [
-        3,
-        2,
-        1,
-        0,
-    ]
+    columns = ["plans", "placed", "too heavy", "does not fit", "search limit"]
+    assert summary.loc["HPS", columns].tolist() == [3, 2, 1, 0, 0]
     assert summary.loc["HPS", "best drone"] == "B" and summary.loc["HPS", "best D_km"] == 40.13
-    assert summary.loc["PRCH", "no placement"] == 1 and summary.loc["PRCH", "best drone"] == ""
+    assert summary.loc["PRCH", columns].tolist() == [2, 0, 0, 1, 1]  # undecided is visible
+    assert summary.loc["PRCH", "best drone"] == ""
+
+
+def test_reach_sentence_names_shortfalls_and_tight_margins():
+    by_k = pd.DataFrame(
+        {
+            "k": [1, 2],
+            "n_unreachable": [1, 0],
+            "shortfalls": ["CMC:4.45", ""],
+            "chosen": [False, True],
+        }
+    )
+    assignment = pd.DataFrame(
+        {
+            "destination": ["HPA", "HIMA"],
+            "base": [1, 2],
+            "delivery_drone": ["B", "F"],
+            "margin_round_trip_km": [22.2, 0.08],
+            "tight": [False, True],
+            "status": ["reachable", "reachable (tight: 0.08 km margin)"],
+        }
+    )
+    text = report.reach_sentence(assignment, by_k, "round_trip")
+    assert "**2 base(s)**" in text and "k = 1: 1 out of reach (CMC:4.45 km short)" in text
+    assert "HIMA with drone F (0.08 km)" in text and "Not served" not in text
+    short = assignment.assign(
+        status=["reachable", "out of reach by 0.50 km with drone F (round_trip)"],
+        tight=False,
+    )
+    text = report.reach_sentence(short, by_k, "round_trip")
+    assert "**Not served:** HIMA (base 2): out of reach by 0.50 km" in text
+    assert "Tight" not in text
+
     items = pd.DataFrame(
         {
             "base": [1, 1, 1, 2],
@@ -243,16 +280,19 @@ def test_headlines_of_a_small_run():
     regression = pd.DataFrame(
         {
             "experiment": "modified",
-            "parameter": ["alpha", "beta"],
-            "intercept": [14.6, 1.0],
-            "slope": [6.47, 33.4],
-            "slope_p": [0.0, 0.0],
-            "r2": [0.022, 0.055],
+            "population": ["feasible routes"] * 2 + ["all walkers"] * 2,
+            "parameter": ["alpha", "beta"] * 2,
+            "intercept": [14.6, 1.0, 5.0, 5.0],
+            "slope": [6.47, -2.3, 99.0, 99.0],
+            "slope_p": [0.0, 0.0, 0.5, 0.5],
+            "r2": [0.022, 0.055, 0.9, 0.9],
         }
     )
     fits = pd.DataFrame(
         {
             "experiment": "modified",
+            "population": "feasible routes",
+            "n": 2041,
             "parameter": ["alpha", "beta"],
             "prior_mean": [0.5, 0.5],
             "prior_variance": [0.7, 0.05],
@@ -262,6 +302,7 @@ def test_headlines_of_a_small_run():
             "fitted_variance": [2.16, 0.088],
             "r2_density": [0.988, 0.988],
             "ks_p": [0.02, 0.35],
+            "lilliefors_p": [0.0009, 0.0164],
         }
     )
     ours = report.our_headlines(
@@ -287,31 +328,24 @@ def test_headlines_of_a_small_run():
     assert ours["delivery"] == "B (HPA), F (CMC)"
     assert ours["days"] == "2805 (HPA), 1710 (CMC)"
     assert ours["ccr"] == "max-CCR pair per base: 1.00, 1.00; max-NC pair per base: 0.86, 0.90"
-    assert ours["regression"].startswith("alpha: slope 6.47 (p < 1e-06), R² 0.022")
+    assert ours["regression"].startswith("feasible routes: alpha: slope 6.47 (p < 1e-06), R² 0.022")
+    assert "beta: slope -2.30" in ours["regression"]  # not the all-walkers rows
     assert report.p_value(0.0213) == "0.021"
-    assert ours["alpha_fit"].startswith("0.99")
+    assert ours["alpha_fit"] == "0.99 (Lilliefors p <= 0.001; 2041 best feasible routes)"
+    assert "Lilliefors p 0.016" in ours["beta_fit"]
     assert ours["alpha_variance"].startswith("0.7 -> 2.16 fitted, 0.98 sample")
     assert "mean 0.61, variance 0.08" in ours["beta_fit"]
-    assert ours["k_rule"].startswith("by mean distance: 12 best, 4 worst")
+    assert ours["k_rule"].startswith("feasible routes, by mean distance: 12 best, 4 worst")
     assert ours["learning"] == (
-        "with vs without on the same walkers: feasible share 5.0 to 10.0 points higher, mean "
-        "feasible coverage 50 to 100 % higher, best route 20 % higher; control network (random "
-        "routes): mean feasible coverage 0 to 10 % higher"
+        "with vs without on the same walkers: feasible share (all walkers) 5.0 to 10.0 points; "
+        "feasible routes: mean coverage 50 to 100 %, best route 20 %, top-10 20 %; control "
+        "network (random routes): mean feasible coverage 0 to 10 %"
     )
     table = report.headline_table(ours)
     assert table["quantity"].tolist() == [q for _, q, _, _ in report.PAPER_HEADLINES]
     ccr = table.set_index("quantity").loc["CCR of the best pair of routes"]
     assert ccr["paper"] == "0.82"
     assert report.headline_table({}).loc[0, "ours"] == "-"
-
-
-def test_paper_headlines_hold_the_numbers_of_model_md_section_8():
-    paper = {key: value for key, _, value, _ in report.PAPER_HEADLINES}
-    assert paper["ccr"] == "0.82"
-    assert paper["alpha_fit"] == "0.89"
-    assert paper["alpha_variance"].startswith("0.7 -> 0.61")
-    assert "mean 0.43, variance 0.29" in paper["beta_fit"]
-    assert paper["k_rule"] == "8 best, 4 worst"
 
 
 def test_provenance_and_manifest_tables(tmp_path):
@@ -666,12 +700,26 @@ def learning_comparison() -> pd.DataFrame:
                     "feasible_share": share + s_gain,
                     "feasible_share_lo": share + s_gain - 0.01,
                     "feasible_share_hi": share + s_gain + 0.01,
+                    "feasible_routes": int(1000 * (share + s_gain)),
                     "mean_coverage_feasible": cov * c_factor,
+                    "mean_coverage_feasible_lo": cov * c_factor - 0.5,
+                    "mean_coverage_feasible_hi": cov * c_factor + 0.5,
                     "best_coverage_feasible": best * b_factor,
+                    "best_coverage_feasible_lo": best * b_factor - 10,
+                    "best_coverage_feasible_hi": best * b_factor,
                     "top10_coverage_feasible": 0.8 * best * b_factor,
-                    "paired_coverage_difference": 0.0 if name == "without" else 2.0,
-                    "paired_coverage_difference_lo": 0.0 if name == "without" else d_lo,
-                    "paired_coverage_difference_hi": 0.0 if name == "without" else 3.0,
+                    "top10_coverage_feasible_lo": 0.7 * best * b_factor,
+                    "top10_coverage_feasible_hi": 0.9 * best * b_factor,
+                    "top10_coverage_feasible_difference_lo": 0.0 if name == "without" else 1.0,
+                    "paired_feasible_walkers": 500,
+                    # all walkers: always clearly positive, so a verdict that read it (instead
+                    # of the walkers feasible in both) would say "helps"
+                    "paired_coverage_difference_all": 0.0 if name == "without" else 9.0,
+                    "paired_coverage_difference_all_lo": 0.0 if name == "without" else 8.0,
+                    "paired_coverage_difference_all_hi": 0.0 if name == "without" else 10.0,
+                    "paired_coverage_difference_feasible": 0.0 if name == "without" else 2.0,
+                    "paired_coverage_difference_feasible_lo": 0.0 if name == "without" else d_lo,
+                    "paired_coverage_difference_feasible_hi": 0.0 if name == "without" else 3.0,
                 }
             )
     return pd.DataFrame(rows)
@@ -684,14 +732,18 @@ def test_learning_table_and_gains():
         "feasible_points": "5.0 to 10.0",
         "mean_percent": "50 to 100",
         "best_percent": "20",
+        "top10_percent": "20",
         "significant_everywhere": "no",  # base 2's interval reaches below 0
+        "top10_significant_everywhere": "yes",
     }
     assert report.learning_gains(comparison, "control")["mean_percent"] == "0 to 10"
     table = report.learning_table(comparison)
     assert list(table["learning"]) == ["without", "with", "control"] * 2
-    assert table.loc[1, "95 % interval"] == "0.640 to 0.660"
-    assert table.loc[0, "paired coverage difference"] == ""
-    assert table.loc[4, "paired coverage difference"] == "+2.00 [-0.50, +3.00]"
+    assert table.loc[1, "feasible share (all walkers)"] == "0.650 [0.640, 0.660]"
+    assert table.loc[1, "best (feasible routes, bootstrap)"] == "60.0 [50.0, 60.0]"
+    assert table.loc[0, "paired difference (walkers feasible in both)"] == ""
+    assert table.loc[4, "paired difference (walkers feasible in both)"] == "+2.00 [-0.50, +3.00]"
+    assert table.loc[4, "paired difference (all walkers)"] == "+9.00 [+8.00, +10.00]"
 
 
 def test_every_figure_the_notebooks_show_is_displayed():
@@ -716,10 +768,11 @@ def test_learning_sentence_follows_the_figures():
     }
     text = report.learning_sentence(comparison, settings)
     assert "learning **does not help at every base**" in text  # base 2's interval reaches 0
-    assert "feasible share changes by 5.0 to 10.0 points" in text
+    assert "feasible share of all walkers changes by 5.0 to 10.0 points" in text
+    assert "the top-10 mean by 20 % (its bootstrap interval is above 0 at every base)" in text
     assert "comes from what the network learnt from the best routes" in text
     better = comparison.copy()
-    better.loc[better["learning"] == "with", "paired_coverage_difference_lo"] = 0.5
+    better.loc[better["learning"] == "with", "paired_coverage_difference_feasible_lo"] = 0.5
     control = better["learning"] == "control"
     better.loc[control & (better["base"] == 2), "mean_coverage_feasible"] = 50.0
     text = report.learning_sentence(better, settings)

@@ -22,7 +22,7 @@ from matplotlib.image import imread
 from conftest import ROOT, write_tile
 from test_missions import check_plan
 from test_osm import FIXTURE, STATUS
-from validators import check_placements
+from validators import check_placements, check_route
 
 pytestmark = pytest.mark.e2e
 SNAKEMAKE = Path(sys.executable).parent / "snakemake"
@@ -249,9 +249,22 @@ def test_bases_outputs(test_run):
         "margins_paper_km",
     } <= set(table.columns)
     assignment = pd.read_csv(test_run / "results/bases/base_destinations.csv")
-    assert (assignment["status"] == "reachable").all()
+    assert assignment["status"].str.startswith("reachable").all()
     by_k = pd.read_csv(test_run / "results/bases/bases_by_k.csv")
     assert by_k["chosen"].sum() == 1
+    # Every margin is the one of the drone that delivers there (MODEL.md section 5), from its
+    # plan's D(l): round trip 2 r <= D, paper r <= D; the fleet flies that same drone.
+    plans = pd.read_csv(test_run / "results/fleet/drone_plans.csv").set_index(
+        ["destination", "drone"]
+    )
+    fleet = pd.read_csv(test_run / "results/fleet/fleet.csv")
+    delivery = fleet[fleet["role"].str.contains("delivery")].set_index("base")["drone"]
+    for row in assignment.itertuples():
+        assert row.delivery_drone == delivery.loc[row.base]
+        d_km = plans.loc[(row.destination, row.delivery_drone), "D_km"]
+        assert row.margin_round_trip_km == pytest.approx(d_km / 2 - row.distance_km, abs=2e-4)
+        assert row.margin_paper_km == pytest.approx(d_km - row.distance_km, abs=2e-4)
+        assert bool(row.tight) == (row.margin_round_trip_km < 1.0)  # fleet.tight_margin_km
 
 
 def test_container_outputs(test_run):
@@ -317,6 +330,15 @@ def test_walk_outputs(test_run):
         assert set(walks["outcome"].astype(str)) <= {"home", "exhausted", "trapped", "stalled"}
         summary = pd.read_csv(test_run / f"results/walks/{experiment}/summary.csv")
         assert len(summary) == len(bases) and summary["feasible_share"].between(0, 1).all()
+        for row in summary.itertuples():
+            home = walks[(walks["base"] == row.base) & (walks["outcome"] == "home")]
+            assert row.feasible_routes == len(home)
+            assert row.trivial_share_feasible == pytest.approx(
+                (home["moves"] <= 2).mean(), abs=1e-6
+            )
+            assert row.median_distance_feasible_m == pytest.approx(
+                home["distance_m"].median(), rel=1e-6
+            )
         routes = gpd.read_file(test_run / f"results/routes/{experiment}/best_routes.geojson")
         assert routes.crs.to_epsg() == 4326 and len(routes) > 0
         assert set(routes.geometry.geom_type) == {"LineString"}
@@ -332,6 +354,48 @@ def test_walk_outputs(test_run):
         assert (
             imread(test_run / f"results/routes/{experiment}/best_routes.png")[..., :3].std() > 0.02
         )
+
+
+def test_every_feasible_route_is_a_valid_route_within_mfd(test_run):
+    """Every feasible route the run wrote (every experiment's shards and the learning second
+    batches) goes base to base by K moves over land, with its recorded distance equal to an
+    independent 3-D length and at most MFD (MODEL.md section 6 step 7)."""
+    from dronego.field import read_field
+
+    field = read_field(test_run / "results/field/field.tif")
+    drones = pd.read_csv(ROOT / "config/fleet/drones.csv").set_index("drone")
+    mfd_m = drones.loc["B", "speed_kmh"] * drones.loc["B", "flight_time_min"] / 60 * 1000
+    bases = pd.read_csv(test_run / "results/bases/bases.csv").set_index("base")
+    config = yaml.safe_load((ROOT / "config/config.yaml").read_text())
+    settings = config["walks"]["experiments"]
+    learned_k = settings[config["learning"]["experiment"]]["K"]
+    tables = [
+        (settings[e]["K"], path)
+        for e in EXPERIMENTS
+        for path in (test_run / f"results/walks/{e}").glob("*/shard_*.parquet")
+    ]
+    tables += [
+        (learned_k, p) for p in (test_run / "results/learning").glob("*/second_batch.parquet")
+    ]
+    checked = 0
+    for K, path in tables:
+        walks = pd.read_parquet(path)
+        for walk in walks[walks["outcome"] == "home"].itertuples():
+            base = bases.loc[walk.base]
+            origin = int(base["row"]) * field.grid.width + int(base["col"])
+            check_route(
+                walk.route,
+                origin,
+                field.land,
+                field.elevation,
+                field.grid.cell_size,
+                mfd_m,
+                K,
+                walk.distance_m,
+            )
+            checked += 1
+        assert (walks.loc[walks["outcome"] == "home", "distance_m"] <= mfd_m).all(), path
+    assert checked > 1000
 
 
 def test_same_walks_with_other_shards_and_cores(test_run, tmp_path):
@@ -383,11 +447,25 @@ def test_sensitivity_outputs(test_run):
     regression = pd.read_csv(folder / "regression.csv")
     assert set(regression["experiment"]) == {"modified", "k4", "k12"}  # alpha, beta vary
     assert set(regression["parameter"]) == {"alpha", "beta"}
+    assert set(regression["population"]) == {"feasible routes", "all walkers"}
     fits = pd.read_csv(folder / "lognormal_fits.csv")
-    assert (fits["fitted_mean"] > 0).all() and fits["ks_p"].between(0, 1).all()
-    rules = pd.read_csv(folder / "neighbour_rules.csv")
+    assert (fits["fitted_mean"] > 0).all() and fits["lilliefors_p"].between(0, 1).all()
+    assert set(fits["population"]) == {"feasible routes"}
+    rules = pd.read_csv(folder / "neighbour_rules.csv").set_index("experiment")
     assert sorted(rules["K"]) == [4, 8, 8, 12]
     assert (rules["feasible_share_lo"] <= rules["feasible_share"]).all()
+    # recomputed from the walk tables, feasible routes only
+    for experiment in EXPERIMENTS:
+        walks = pd.read_parquet(test_run / f"results/walks/{experiment}/walks.parquet")
+        home = walks[walks["outcome"] == "home"]
+        row = rules.loc[experiment]
+        assert row["feasible_routes"] == len(home)
+        assert row["mean_coverage_feasible"] == pytest.approx(home["coverage"].mean(), rel=1e-5)
+        assert row["trivial_share_feasible"] == pytest.approx((home["moves"] <= 2).mean(), rel=1e-5)
+        kept = fits[(fits["experiment"] == experiment) & (fits["parameter"] == "beta")]
+        if len(kept):
+            threshold = kept["coverage_threshold"].iloc[0]
+            assert kept["n"].iloc[0] == ((home["coverage"] >= threshold) & (home["beta"] > 0)).sum()
     assert imread(folder / "sensitivity.png")[..., :3].std() > 0.02
 
 
@@ -424,7 +502,12 @@ def test_learning_outputs(test_run):
         assert set(batch["walker"]) == set(range(600, 1200))
         mine = comparison[comparison["base"] == base].set_index("learning")
         without = batch[batch["learning"] == "without"]
-        assert mine.loc["without", "mean_coverage"] == pytest.approx(without["coverage"].mean())
+        assert mine.loc["without", "mean_coverage_all"] == pytest.approx(without["coverage"].mean())
+        feasible = without[without["outcome"] == "home"]
+        assert mine.loc["without", "mean_coverage_feasible"] == pytest.approx(
+            feasible["coverage"].mean()
+        )
+        assert mine.loc["without", "best_coverage_feasible_hi"] <= feasible["coverage"].max()
     assert imread(test_run / "results/learning/learning.png")[..., :3].std() > 0.02
 
 

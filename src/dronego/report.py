@@ -21,6 +21,7 @@ import pandas as pd
 
 from dronego.errors import ReportError
 from dronego.files import atomic_path
+from dronego.sensitivity import FEASIBLE
 
 log = logging.getLogger("dronego.report")
 
@@ -101,7 +102,7 @@ PAPER_HEADLINES: tuple[tuple[str, str, str, str], ...] = (
     ),
     (
         "k_rule",
-        "Neighbour rule K = 4, 8, 12 (mean distance and coverage)",
+        "Neighbour rule K = 4, 8, 12 (mean distance and coverage of the feasible routes)",
         "8 best, 4 worst",
         "paper 6.2; MODEL.md 8",
     ),
@@ -203,6 +204,14 @@ def field_key_figures(summary: Mapping[str, Any]) -> pd.DataFrame:
                 f"{r['cells']:,}",
             )
         )
+    for r in summary.get("road_classes", []):
+        if r["ways"] == 0:
+            rows.append(
+                (
+                    f"road class {r['class']} (weight {r['weight']:.3g})",
+                    "absent from the roads input: no cell carries this weight",
+                )
+            )
     elevation = summary["elevation_m"]
     rows.append(("elevation range (m)", f"{elevation['min']:g} to {elevation['max']:g}"))
     for source, share in summary.get("elevation_source_share", {}).items():
@@ -256,27 +265,69 @@ def range_comparison(ranges: pd.DataFrame, drones: pd.DataFrame, mdc_factor: flo
     return out
 
 
+#: The outcomes of a cargo-bay plan (results/fleet/drone_plans.csv column ``outcome``).
+PLAN_OUTCOMES = ("placed", "too heavy", "does not fit", "search limit")
+
+
 def plan_summary(plans: pd.DataFrame) -> pd.DataFrame:
     """Per destination, the (drone, bay) plans of results/fleet/drone_plans.csv counted by
-    outcome (feasible, too heavy, not fitting the bay) with the longest-range feasible plan."""
+    outcome (placed, too heavy, does not fit the bay, search limit: undecided) with the
+    longest-range feasible plan."""
     rows = []
     for destination, group in plans.groupby("destination", sort=False):
         feasible = group[group["feasible"].astype(bool)]
-        heavy = group["reason"].astype(str).str.startswith("too heavy")
         best = feasible.sort_values("D_km", ascending=False).head(1)
+        counts = group["outcome"].value_counts()
         rows.append(
             {
                 "destination": destination,
                 "plans": len(group),
-                "feasible": len(feasible),
-                "too heavy": int(heavy.sum()),
-                "no placement": int((~group["feasible"].astype(bool) & ~heavy).sum()),
+                **{outcome: int(counts.get(outcome, 0)) for outcome in PLAN_OUTCOMES},
                 "best drone": best["drone"].iloc[0] if len(best) else "",
                 "best D_km": float(best["D_km"].iloc[0]) if len(best) else np.nan,
                 "load_lb": float(group["weight_lb"].iloc[0]),
             }
         )
     return pd.DataFrame(rows)
+
+
+def reach_sentence(assignment: pd.DataFrame, by_k: pd.DataFrame, range_model: str) -> str:
+    """What the bases stage says about reach (markdown), judged with each base's delivery
+    drone: the chosen k and what every k tried left out of reach (with the shortfall in km),
+    then the destinations reached only with a tight margin."""
+    chosen = by_k[by_k["chosen"]].iloc[0]
+    tried = "; ".join(
+        f"k = {r.k}: "
+        + (
+            f"{r.n_unreachable} out of reach ({r.shortfalls} km short)"
+            if r.n_unreachable
+            else "all reached"
+        )
+        for r in by_k.itertuples()
+    )
+    text = (
+        f"**{int(chosen['k'])} base(s)** ({range_model} reach, each destination judged with "
+        f"its base's delivery drone). Tried: {tried}."
+    )
+    short = assignment[~assignment["status"].astype(str).str.startswith("reachable")]
+    if len(short):
+        text += (
+            " **Not served:** "
+            + "; ".join(f"{r.destination} (base {r.base}): {r.status}" for r in short.itertuples())
+            + "."
+        )
+    tight = assignment[assignment["tight"].astype(bool)]
+    if len(tight):
+        margin = f"margin_{range_model}_km"
+        text += (
+            " **Tight** (margin under the configured `fleet.tight_margin_km`): "
+            + ", ".join(
+                f"{r.destination} with drone {r.delivery_drone} ({getattr(r, margin):.2f} km)"
+                for r in tight.itertuples()
+            )
+            + "."
+        )
+    return text
 
 
 def items_summary(items: pd.DataFrame) -> pd.DataFrame:
@@ -298,66 +349,107 @@ def pair_comparison(pairs: pd.DataFrame) -> pd.DataFrame:
     return out.sort_values(["base", "kind"]).reset_index(drop=True)
 
 
+def _with_interval(values, lo, hi, digits: int = 2, sign: bool = False) -> list[str]:
+    """ "v [lo, hi]" strings (``sign``: with a leading + or -); empty where v is NaN."""
+    spec = f"+.{digits}f" if sign else f".{digits}f"
+    return [
+        "" if pd.isna(v) else f"{v:{spec}} [{a:{spec}}, {b:{spec}}]"
+        for v, a, b in zip(values, lo, hi, strict=True)
+    ]
+
+
 def learning_table(comparison: pd.DataFrame) -> pd.DataFrame:
-    """Per base and condition (without, with, control) of results/learning/comparison.csv:
-    feasible share and mean coverage of the feasible routes with their 95 % intervals, best
-    and top-10 feasible coverage, and the paired coverage difference to ``without``."""
-    out = pd.DataFrame(
+    """Per base and condition (without, with, control) of results/learning/comparison.csv,
+    every column with its population and 95 % interval: the feasible share of all walkers;
+    of the feasible routes the mean, best and top-10 coverage (best and top-10 with bootstrap
+    intervals); the paired coverage difference to ``without`` of the walkers feasible in both
+    conditions and of all walkers."""
+    c = comparison
+    others = c["learning"] != "without"
+
+    def paired(column: str) -> list[str]:
+        text = _with_interval(c[column], c[f"{column}_lo"], c[f"{column}_hi"], sign=True)
+        return [t if o else "" for t, o in zip(text, others, strict=True)]
+
+    return pd.DataFrame(
         {
-            "base": comparison["base"],
-            "learning": comparison["learning"],
-            "feasible share": comparison["feasible_share"],
-            "95 % interval": [
-                f"{lo:.3f} to {hi:.3f}"
-                for lo, hi in zip(
-                    comparison["feasible_share_lo"], comparison["feasible_share_hi"], strict=True
-                )
+            "base": c["base"],
+            "learning": c["learning"],
+            "feasible share (all walkers)": _with_interval(
+                c["feasible_share"], c["feasible_share_lo"], c["feasible_share_hi"], 3
+            ),
+            "feasible routes": c["feasible_routes"],
+            "mean coverage (feasible routes)": _with_interval(
+                c["mean_coverage_feasible"],
+                c["mean_coverage_feasible_lo"],
+                c["mean_coverage_feasible_hi"],
+            ),
+            "best (feasible routes, bootstrap)": _with_interval(
+                c["best_coverage_feasible"],
+                c["best_coverage_feasible_lo"],
+                c["best_coverage_feasible_hi"],
+                1,
+            ),
+            "top-10 (feasible routes, bootstrap)": _with_interval(
+                c["top10_coverage_feasible"],
+                c["top10_coverage_feasible_lo"],
+                c["top10_coverage_feasible_hi"],
+                1,
+            ),
+            "paired difference (walkers feasible in both)": paired(
+                "paired_coverage_difference_feasible"
+            ),
+            "walkers feasible in both": [
+                int(n) if o else ""
+                for n, o in zip(c["paired_feasible_walkers"], others, strict=True)
             ],
-            "mean coverage (feasible)": comparison["mean_coverage_feasible"],
-            "best feasible": comparison["best_coverage_feasible"],
-            "top-10 feasible": comparison["top10_coverage_feasible"],
-            "paired coverage difference": [
-                "" if name == "without" else f"{d:+.2f} [{lo:+.2f}, {hi:+.2f}]"
-                for name, d, lo, hi in zip(
-                    comparison["learning"],
-                    comparison["paired_coverage_difference"],
-                    comparison["paired_coverage_difference_lo"],
-                    comparison["paired_coverage_difference_hi"],
-                    strict=True,
-                )
-            ],
+            "paired difference (all walkers)": paired("paired_coverage_difference_all"),
         }
     )
-    return out
 
 
 def learning_gains(comparison: pd.DataFrame, condition: str = "with") -> dict[str, str]:
-    """Ranges over the bases of ``condition`` against ``without``: the feasible share gain
-    (points), the relative gain of the mean and of the best feasible coverage (%), and
-    whether the paired coverage difference's 95 % interval lies above 0 at every base."""
+    """Ranges over the bases of ``condition`` against ``without``, each on one population:
+    the feasible share gain of all walkers (points); the relative gain (%) of the mean, the
+    best and the top-10 coverage of the feasible routes; whether the paired coverage
+    difference of the walkers feasible in both conditions has its 95 % interval above 0 at
+    every base; and whether the top-10 difference's bootstrap interval is above 0 at every
+    base."""
     by = comparison.set_index(["learning", "base"])
     mine, ref = by.loc[condition], by.loc["without"]
     share = 100 * (mine["feasible_share"] - ref["feasible_share"])
     mean = 100 * (mine["mean_coverage_feasible"] / ref["mean_coverage_feasible"] - 1)
     best = 100 * (mine["best_coverage_feasible"] / ref["best_coverage_feasible"] - 1)
-    above = bool((mine["paired_coverage_difference_lo"] > 0).all())
+    top = 100 * (mine["top10_coverage_feasible"] / ref["top10_coverage_feasible"] - 1)
+    above = bool((mine["paired_coverage_difference_feasible_lo"] > 0).all())
+    top_above = bool((mine["top10_coverage_feasible_difference_lo"] > 0).all())
     return {
         "feasible_points": value_span(share, 1),
         "mean_percent": value_span(mean, 0),
         "best_percent": value_span(best, 0),
+        "top10_percent": value_span(top, 0),
         "significant_everywhere": "yes" if above else "no",
+        "top10_significant_everywhere": "yes" if top_above else "no",
     }
 
 
 def learning_sentence(comparison: pd.DataFrame, learning: Mapping[str, Any]) -> str:
-    """What the learning comparison says (markdown): whether learning helped at every base
-    (the paired coverage difference's interval above 0), by how much, and whether the network
-    trained on the best routes beat the control network at every base."""
+    """What the learning comparison says (markdown), from like-with-like figures: learning
+    helps when, at every base, the walkers whose routes are feasible with and without it
+    film more with it (paired difference, 95 % interval above 0); the gains are those of the
+    feasible routes (mean, best, top-10) and of the feasible share of all walkers; and
+    whether the network trained on the best routes beat the control network's mean feasible
+    coverage at every base."""
     gains = learning_gains(comparison)
     control = learning_gains(comparison, "control")
     by = comparison.set_index(["learning", "base"])["mean_coverage_feasible"]
     beyond = bool((by.loc["with"] > by.loc["control"]).all())
     verdict = "helps" if gains["significant_everywhere"] == "yes" else "does not help at every base"
+    top = (
+        "its bootstrap interval is above 0 at every base"
+        if gains["top10_significant_everywhere"] == "yes"
+        else "its bootstrap interval reaches 0 at some base"
+    )
     source = (
         "so the gain beyond it comes from what the network learnt from the best routes"
         if beyond
@@ -368,10 +460,12 @@ def learning_sentence(comparison: pd.DataFrame, learning: Mapping[str, Any]) -> 
         f"Trained on the {learning['train_routes']} best routes of experiment "
         f"*{learning['experiment']}* per base, mixed into the proposal with weight "
         f"{learning['mix']}, on {learning['walkers_per_base']:,} new walkers per base: learning "
-        f"**{verdict}**. The feasible share changes by {gains['feasible_points']} points, the "
-        f"mean coverage of the feasible routes by {gains['mean_percent']} % and the best route's "
-        f"coverage by {gains['best_percent']} %; the control network changes the mean feasible "
-        f"coverage by {control['mean_percent']} %, {source}."
+        f"**{verdict}** (judged on the walkers whose routes are feasible in both conditions, "
+        f"walker by walker). The feasible share of all walkers changes by "
+        f"{gains['feasible_points']} points; of the feasible routes, the mean coverage "
+        f"changes by {gains['mean_percent']} %, the best route's by {gains['best_percent']} % "
+        f"and the top-10 mean by {gains['top10_percent']} % ({top}); the control network "
+        f"changes the mean feasible coverage by {control['mean_percent']} %, {source}."
     )
 
 
@@ -394,6 +488,22 @@ def delivery_drones(fleet: pd.DataFrame, bases: pd.DataFrame) -> str:
         drones = "/".join(sorted(rows["drone"].astype(str).unique()))
         parts.append(f"{drones} ({str(where.get(base, '')).replace(';', ', ')})")
     return ", ".join(parts)
+
+
+def linear(fit: Mapping[str, float], parameter: str) -> str:
+    """An OLS fit (``intercept``, ``slope``) as "a + b parameter" or "a - b parameter"."""
+    sign = "-" if fit["slope"] < 0 else "+"
+    return f"{fit['intercept']:.2f} {sign} {abs(fit['slope']):.2f} {parameter}"
+
+
+def lilliefors_p(p: float) -> str:
+    """A Lilliefors p-value: its table is bounded to [0.001, 0.99], so the bounds are shown
+    as "<= 0.001" and ">= 0.99"."""
+    if p <= 0.001:
+        return "<= 0.001"
+    if p >= 0.99:
+        return ">= 0.99"
+    return f"{p:.2g}"
 
 
 def p_value(p: float) -> str:
@@ -440,17 +550,23 @@ def our_headlines(
         f"max-CCR pair per base: {by_kind.get('max_ccr', '-')}; "
         f"max-NC pair per base: {by_kind.get('max_nc', '-')}"
     )
-    reg = regression[regression["experiment"] == experiment].set_index("parameter")
-    ours["regression"] = "; ".join(
+    reg = regression[
+        (regression["experiment"] == experiment) & (regression["population"] == FEASIBLE)
+    ].set_index("parameter")
+    ours["regression"] = "feasible routes: " + "; ".join(
         f"{p}: slope {reg.loc[p, 'slope']:.2f} (p {p_value(reg.loc[p, 'slope_p'])}), "
         f"R² {reg.loc[p, 'r2']:.3f}"
         for p in ("alpha", "beta")
         if p in reg.index
     )
-    fit = fits[fits["experiment"] == experiment].set_index("parameter")
+    fit = fits[(fits["experiment"] == experiment) & (fits["population"] == FEASIBLE)]
+    fit = fit.set_index("parameter")
     if "alpha" in fit.index:
         a = fit.loc["alpha"]
-        ours["alpha_fit"] = f"{a['r2_density']:.2f} (KS p {a['ks_p']:.2g})"
+        ours["alpha_fit"] = (
+            f"{a['r2_density']:.2f} (Lilliefors p {lilliefors_p(a['lilliefors_p'])}; "
+            f"{int(a['n'])} best feasible routes)"
+        )
         ours["alpha_variance"] = (
             f"{a['prior_variance']:g} -> {a['fitted_variance']:.2f} fitted, {a['variance']:.2f} "
             f"sample (mean {a['prior_mean']:g} -> {a['fitted_mean']:.2f})"
@@ -458,22 +574,24 @@ def our_headlines(
     if "beta" in fit.index:
         b = fit.loc["beta"]
         ours["beta_fit"] = (
-            f"lognormal R² {b['r2_density']:.2f} (KS p {b['ks_p']:.2g}); mean {b['mean']:.2f}, "
+            f"lognormal R² {b['r2_density']:.2f} (Lilliefors p "
+            f"{lilliefors_p(b['lilliefors_p'])}); mean {b['mean']:.2f}, "
             f"variance {b['variance']:.2f}"
         )
     ours["k_rule"] = (
-        f"by mean distance: {k_ranking(rules, 'mean_distance_m')}; "
-        f"by mean coverage: {k_ranking(rules, 'mean_coverage')}; "
-        f"by feasible share: {k_ranking(rules, 'feasible_share')}"
+        f"feasible routes, by mean distance: {k_ranking(rules, 'mean_distance_feasible_m')}; "
+        f"by mean coverage: {k_ranking(rules, 'mean_coverage_feasible')}; "
+        f"by feasible share (of all walkers): {k_ranking(rules, 'feasible_share')}"
     )
     if learning is not None and len(learning):
         gains = learning_gains(learning)
         control = learning_gains(learning, "control")
         ours["learning"] = (
-            f"with vs without on the same walkers: feasible share {gains['feasible_points']} "
-            f"points higher, mean feasible coverage {gains['mean_percent']} % higher, best "
-            f"route {gains['best_percent']} % higher; control network (random routes): mean "
-            f"feasible coverage {control['mean_percent']} % higher"
+            f"with vs without on the same walkers: feasible share (all walkers) "
+            f"{gains['feasible_points']} points; feasible routes: mean coverage "
+            f"{gains['mean_percent']} %, best route {gains['best_percent']} %, top-10 "
+            f"{gains['top10_percent']} %; control network (random routes): mean feasible "
+            f"coverage {control['mean_percent']} %"
         )
     return ours
 
