@@ -1,4 +1,5 @@
-# DroneGo: `make run` runs the workflow, `make test` lints and tests it.
+# DroneGo: `make run` runs the workflow, `make test` lints and runs every test,
+# `make test-fast` lints and runs the unit tests only (no end-to-end run, no data mirror).
 # Both create .venv from environment.lock when it is missing.
 PYTHON ?= python3
 VENV := .venv
@@ -8,7 +9,7 @@ STAMP := $(VENV)/.installed
 # (environment.lock) rather than a per-rule conda environment or container.
 ALLOWED_LINT := Specify a conda environment or container for each rule
 
-.PHONY: run test lint pytest lock clean
+.PHONY: run test test-fast lint pytest pytest-fast lock clean
 
 $(STAMP): environment.lock pyproject.toml
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
@@ -20,6 +21,9 @@ run: $(STAMP)
 	$(BIN)/snakemake --cores all
 
 test: lint pytest
+
+# Under 2 minutes: the tests marked neither e2e nor mirror (pyproject.toml, tests/conftest.py).
+test-fast: lint pytest-fast
 
 lint: $(STAMP)
 	$(BIN)/ruff check .
@@ -34,6 +38,9 @@ lint: $(STAMP)
 
 pytest: $(STAMP)
 	$(BIN)/python -m pytest
+
+pytest-fast: $(STAMP)
+	$(BIN)/python -m pytest -m "not e2e and not mirror"
 
 # Re-resolve every dependency of requirements.in, pinned with hashes, into environment.lock
 # (Python 3.11, Linux x86_64). Uses uv in a throw-away virtual environment.

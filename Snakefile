@@ -1,8 +1,15 @@
 # DroneGo: drone disaster-response design workflow (Puerto Rico 2017 scenario).
-# Thin entry point: configuration, validation, rule modules and the default target.
+# Thin entry point: configuration, validation, rule modules and the default target. The modules
+# are included in the order of the stages, so that each rule names its inputs by reference to
+# the rules before it (rules.<rule>.output.<name>). The heavy rules declare resources (mem_mb;
+# runtime in minutes), sized from the benchmarks/ of a default run with at least 2x headroom,
+# and write a benchmark file there.
 from snakemake.utils import min_version
 
 min_version("9.0")
+
+# Every figure is written to a file: jobs use the non-interactive matplotlib backend.
+os.environ.setdefault("MPLBACKEND", "Agg")
 
 
 configfile: os.path.join(workflow.basedir, "config", "config.yaml")

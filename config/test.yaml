@@ -11,13 +11,10 @@ region:
 
 destinations: config/test/destinations.csv
 
-# Small walk batches, split in 3 shards per experiment, so that sharding is exercised.
+# Small walk batches for every experiment, split in 3 shards per base, so that sharding is
+# exercised.
 walks:
-  experiments:
-    preliminary: {walkers_per_base: 600, walkers_per_shard: 250}
-    modified: {walkers_per_base: 600, walkers_per_shard: 250}
-    k4: {walkers_per_base: 600, walkers_per_shard: 250}
-    k12: {walkers_per_base: 600, walkers_per_shard: 250}
+  defaults: {walkers_per_base: 600, walkers_per_shard: 250}
 
 # A small second batch and a short training for experience learning.
 learning:

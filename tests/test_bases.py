@@ -9,7 +9,11 @@ import pytest
 from affine import Affine
 from pyproj import Transformer
 
-from dronego.bases import (
+from dronego.data.destinations import locate_destinations
+from dronego.data.field import Field
+from dronego.data.grid import Grid
+from dronego.errors import ConfigError
+from dronego.fleet.bases import (
     BaseLayout,
     base_distances,
     bases_table,
@@ -20,14 +24,10 @@ from dronego.bases import (
     road_cells,
     unreachable_text,
 )
-from dronego.cargo import cargo_bay_plans
-from dronego.destinations import locate_destinations
-from dronego.errors import ConfigError
-from dronego.field import Field
-from dronego.fleet import compute_ranges, reach_radius_km
-from dronego.grid import Grid
+from dronego.fleet.cargo import cargo_bay_plans
+from dronego.fleet.ranges import compute_ranges, reach_radius_km
 
-from conftest import ALBERS
+from helpers import ALBERS
 
 SETTINGS = {
     "k_max": 3,
@@ -243,7 +243,8 @@ def test_reach_is_judged_by_the_base_delivery_drone(model):
     )
     # One base: its delivery drone is Y (the only type with plans for both), which misses A.
     assert one.k == 1 and one.unreachable == ["A"]
-    # MODEL.md's reweighting trigger: from the centroid some plan reaches each destination
+    # The reweighting trigger (docs/model.md section 5): from the centroid some plan reaches
+    # each destination
     # (X reaches A), so the weights stay; the base's delivery drone Y still misses A.
     assert one.rounds == 0
     rows = one.assignment.set_index("destination")
@@ -347,7 +348,7 @@ def test_tight_margins_are_flagged(threshold, tight):
 
 
 def test_reweighting_trigger_is_out_of_reach_of_the_centroid_for_every_plan():
-    from dronego.bases import reach_table, short_of_centroids
+    from dronego.fleet.bases import reach_table, short_of_centroids
 
     field = synthetic_field(60, 20)
     dests = synthetic_destinations(field, {"A": (10.5, 10.5), "B": (50.5, 10.5), "T": (55.5, 15.5)})

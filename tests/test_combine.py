@@ -8,7 +8,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from dronego.combine import (
+from dronego.analysis.combine import (
     best_pairs,
     build_route_sets,
     chosen_route_features,
@@ -21,7 +21,7 @@ from dronego.combine import (
 )
 from dronego.walk.engine import simulate
 
-from test_walk import ORIGIN, settings, small_field
+from helpers import ORIGIN, settings, small_field
 
 
 @pytest.fixture(scope="module")

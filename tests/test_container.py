@@ -10,14 +10,14 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from dronego.container import (
+from dronego.errors import InputDataError
+from dronego.fleet.container import (
     days_volume_bound,
     pack_container,
     passes_door,
     rotation_label,
     supporting_days,
 )
-from dronego.errors import InputDataError
 
 from validators import check_placements
 

@@ -5,11 +5,11 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from dronego.destinations import locate_destinations, read_destinations
+from dronego.data.destinations import locate_destinations, read_destinations
+from dronego.data.grid import grid_for_bounds
 from dronego.errors import InputDataError
-from dronego.grid import grid_for_bounds
 
-from conftest import ALBERS
+from helpers import ALBERS
 
 HEADER = "id,name,lat,lon,MED1,MED2,MED3\n"
 

@@ -12,7 +12,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from shapely.geometry import LineString, box
 
-from dronego.elevation import (
+from dronego.data.elevation import (
     SOURCE_CONTOURS,
     SOURCE_DEM,
     SOURCE_NEIGHBOURS,
@@ -20,8 +20,7 @@ from dronego.elevation import (
     interpolate_points,
     raster_path,
 )
-from dronego.errors import InputDataError
-from dronego.field import (
+from dronego.data.field import (
     BANDS,
     build_field,
     field_summary,
@@ -32,9 +31,10 @@ from dronego.field import (
     road_weight,
     write_field,
 )
-from dronego.grid import Grid, grid_for_bounds
+from dronego.data.grid import Grid, grid_for_bounds
+from dronego.errors import InputDataError
 
-from conftest import ALBERS, WEIGHTS, write_tile
+from helpers import ALBERS, WEIGHTS, write_tile
 
 # ---------------------------------------------------------------------------- grid
 
@@ -303,7 +303,10 @@ def test_field_geotiff_round_trip_with_band_names(tmp_path):
 def test_puerto_rico_field_matches_the_model(pr_field):
     field, diagnostics = pr_field
     summary = field_summary(field, WEIGHTS, diagnostics)
-    assert summary["shape"] == {"rows": 693, "columns": 1820}  # MODEL.md: about 693 x 1820
+    assert summary["shape"] == {
+        "rows": 693,
+        "columns": 1820,
+    }  # docs/model.md section 2: about 693 x 1820
     assert 850_000 < summary["land_cells"] < 890_000  # about 870 000
     shares = summary["elevation_source_share"]
     assert 0.6 < shares["contour_interpolation"] < 0.68  # about 64 % from the contours
@@ -321,7 +324,7 @@ def test_road_class_counts_name_the_classes_the_roads_carry():
     import geopandas as gpd
     from shapely.geometry import LineString
 
-    from dronego.field import road_class_counts
+    from dronego.data.field import road_class_counts
 
     line = LineString([(0, 0), (1, 1)])
     roads = gpd.GeoDataFrame(

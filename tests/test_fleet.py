@@ -1,4 +1,4 @@
-"""Fleet tables, flight ranges (MODEL.md section 3) and drones per base."""
+"""Fleet tables, flight ranges (docs/model.md section 3) and drones per base."""
 
 from __future__ import annotations
 
@@ -6,20 +6,18 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from dronego.cargo import cargo_bay_plans
 from dronego.errors import InputDataError
-from dronego.fleet import (
-    compute_ranges,
+from dronego.fleet.cargo import cargo_bay_plans
+from dronego.fleet.ranges import compute_ranges, max_flight_distance_km, round_trip_km
+from dronego.fleet.selection import (
     delivery_choice,
     drone_margins,
     fleet_warnings,
-    max_flight_distance_km,
     medicine_transfers,
-    read_fleet,
     reconnaissance_drone,
-    round_trip_km,
     select_fleet,
 )
+from dronego.fleet.tables import read_fleet
 
 CHECKS = [
     ("B", 5, 36.00),

@@ -9,8 +9,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from dronego.errors import InputDataError
-from dronego.learning import (
+from dronego.analysis.learning import (
     Elman,
     LearningSettings,
     TrainingSettings,
@@ -22,11 +21,12 @@ from dronego.learning import (
     train,
     uniform_loss,
 )
+from dronego.errors import InputDataError
 from dronego.walk.engine import replay, simulate
 from dronego.walk.kernel import OFFSETS, feature_count
+from dronego.walk.reference import assert_agrees, mean_gaps, reference_batch, summary
 
-from test_walk import ORIGIN, route_length_m, rugged_field, settings, small_field
-from walk_reference import assert_agrees, mean_gaps, reference_batch, summary
+from helpers import ORIGIN, route_length_m, rugged_field, settings, small_field
 
 
 def random_sequences(rng, lengths, dim=6, moves=4):

@@ -8,28 +8,10 @@ import xml.etree.ElementTree as ET
 import numpy as np
 import pytest
 
-from dronego.missions import kml_document, qgc_plan, route_waypoints
+from dronego.export.missions import kml_document, qgc_plan, route_waypoints
 from dronego.walk.engine import simulate
 
-from test_walk import ORIGIN, settings, small_field
-
-
-def check_plan(plan: dict, field, cells: np.ndarray, height: float) -> None:
-    """A plan takes off at the route's first cell, visits every later cell centre at the
-    cell's elevation + height (AMSL), then returns to launch."""
-    assert plan["fileType"] == "Plan" and plan["version"] == 1
-    items = plan["mission"]["items"]
-    assert items[0]["command"] == 22 and items[-1]["command"] == 20
-    expected = route_waypoints(field, cells, height)
-    assert items[0]["params"][4:6] == pytest.approx(list(expected[0, :2]))
-    waypoints = items[1:-1]
-    assert len(waypoints) == len(cells) - 1
-    got = np.array([w["params"][4:7] for w in waypoints])
-    assert got == pytest.approx(expected[1:], abs=1e-9)
-    assert all(w["command"] == 16 and w["frame"] == 0 for w in waypoints)
-    rows, cols = np.divmod(cells[1:], field.grid.width)
-    assert got[:, 2] == pytest.approx(field.elevation[rows, cols] + height)
-    assert [w["doJumpId"] for w in items] == list(range(1, len(items) + 1))
+from helpers import ORIGIN, check_plan, settings, small_field
 
 
 def test_plan_and_kml_follow_the_route():

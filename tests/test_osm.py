@@ -3,27 +3,22 @@
 from __future__ import annotations
 
 import json
-from pathlib import Path
 
 import geopandas as gpd
 import pytest
 
+from dronego.data.osm import configure_osmnx, download_roads
 from dronego.errors import DownloadError
-from dronego.osm import configure_osmnx, download_roads
 
-FIXTURE = Path(__file__).parent / "fixtures" / "overpass_roads.json"
+from helpers import OVERPASS_ROADS, OVERPASS_STATUS
+
 CLASSES = ["motorway", "motorway_link", "trunk", "secondary"]
-STATUS = (
-    "Connected as: 1\nCurrent time: 2024-06-01T00:00:00Z\nAnnounced endpoint: none\n"
-    "Rate limit: 2\n2 slots available now.\nCurrently running queries (pid, space limit, "
-    "time limit, start time):\n"
-)
 
 
 @pytest.fixture
 def overpass(httpserver, tmp_path):
     """A local Overpass API: /status and /interpreter answering the fixture."""
-    httpserver.expect_request("/api/status").respond_with_data(STATUS)
+    httpserver.expect_request("/api/status").respond_with_data(OVERPASS_STATUS)
     configure_osmnx(
         httpserver.url_for("/api"),
         timeout_s=10,
@@ -35,7 +30,7 @@ def overpass(httpserver, tmp_path):
 
 def test_download_roads_from_overpass(overpass, tmp_path):
     overpass.expect_request("/api/interpreter", method="POST").respond_with_json(
-        json.loads(FIXTURE.read_text())
+        json.loads(OVERPASS_ROADS.read_text())
     )
     record = download_roads([-66.2, 18.3, -66.0, 18.5], CLASSES, tmp_path / "roads.gpkg")
     roads = gpd.read_file(tmp_path / "roads.gpkg")

@@ -8,9 +8,9 @@ import itertools
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from dronego.cargo import cargo_bay_plans, undecided_plans
-from dronego.fleet import compute_ranges
-from dronego.packing import pack_bin
+from dronego.fleet.cargo import cargo_bay_plans, undecided_plans
+from dronego.fleet.packing import pack_bin
+from dronego.fleet.ranges import compute_ranges
 
 from validators import check_placements
 

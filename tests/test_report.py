@@ -19,11 +19,11 @@ from PIL import Image
 from shapely.geometry import LineString, Point
 
 from dronego import report
+from dronego.data.field import Field
+from dronego.data.grid import Grid
 from dronego.errors import ReportError
-from dronego.field import Field
-from dronego.grid import Grid
 
-from conftest import ALBERS, ROOT
+from helpers import ALBERS, ROOT
 
 NOTEBOOKS = sorted((ROOT / "notebooks").glob("*.ipynb"))
 
@@ -36,7 +36,7 @@ def drones() -> pd.DataFrame:
 
 
 def test_paper_ranges_are_the_model_check_values_and_the_formula_reproduces_them():
-    # MODEL.md section 3, in the paper's table order.
+    # docs/model.md section 3, in the paper's table order.
     assert PAPER_D == [36.00, 31.39, 28.44, 27.19, 40.13, 32.72, 23.21, 18.97, 47.06, 35.16]
     empty = pd.DataFrame(columns=["drone", "load_lb", "D_km"])
     comparison = report.range_comparison(empty, drones(), 1.3)

@@ -9,8 +9,7 @@ import pytest
 import rasterio
 from werkzeug import Response
 
-from dronego.errors import DownloadError, InputDataError
-from dronego.retrieve import (
+from dronego.data.retrieve import (
     copy_from_mirror,
     dataset_files,
     download_elevation_tiles,
@@ -18,8 +17,9 @@ from dronego.retrieve import (
     elevation_tile_names,
     read_manifest,
 )
+from dronego.errors import DownloadError, InputDataError
 
-from conftest import make_mirror, write_tile
+from helpers import make_mirror, write_tile
 
 FAST = {"timeout_s": 5, "retries": 2, "backoff_s": 0.01}
 

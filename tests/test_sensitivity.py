@@ -8,7 +8,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from dronego.sensitivity import (
+from dronego.analysis.sensitivity import (
     ALL_WALKERS,
     FEASIBLE,
     fit_lognormal,

@@ -11,87 +11,22 @@ import pyarrow.parquet as pq
 import pytest
 
 from dronego.errors import ConfigError, InputDataError
-from dronego.field import Field
-from dronego.grid import grid_for_bounds
 from dronego.walk import kernel
 from dronego.walk.batch import shard_walkers
 from dronego.walk.engine import (
-    WalkSettings,
     importance_classes,
     lognormal_moments,
     simulate,
     write_walks,
 )
 from dronego.walk.kernel import OFFSETS
+from dronego.walk.reference import assert_agrees, reference_batch, summary
 
-from conftest import ALBERS
-from walk_reference import assert_agrees, reference_batch, summary
+from helpers import ORIGIN, route_length_m, rugged_field, settings, small_field
 
-
-def small_field(size=31, sea=True):
-    """A size x size field of 100 m cells: a sloping plane, two roads, a sea bay."""
-    grid = grid_for_bounds((0, 0, size * 100.0, size * 100.0), 100.0, 0, ALBERS)
-    rows, cols = np.mgrid[0:size, 0:size]
-    land = np.ones((size, size), np.uint8)
-    if sea:
-        land[:6, :10] = 0
-        land[20:24, 20:] = 0
-    importance = np.zeros((size, size), np.float32)
-    importance[size // 2, :] = 2.0
-    importance[:, 5] = math.sqrt(2)
-    importance[land == 0] = 0
-    elevation = (3.0 * rows + 1.5 * cols).astype(np.float32) * land
-    return Field(grid, elevation, importance, land, np.ones_like(land))
-
-
-def rugged_field(size=31):
-    """:func:`small_field`'s land, roads and sea on steep, rough terrain: a valley along
-    column 12 with flanks rising 60 m per cell and a 200 m checkerboard on top (whole metres,
-    exact in float32). A move's 3-D length is up to 2.8 times its horizontal length, and the
-    middle cell of a two-cell move lies 200 m above or below both its ends, so the 3-D step
-    length and the overflight of the middle cell both decide when walkers are exhausted."""
-    field = small_field(size)
-    rows, cols = np.mgrid[0:size, 0:size]
-    terrain = 200.0 * ((rows + cols) % 2) + 60.0 * np.abs(cols - 12)
-    field.elevation[:] = (terrain * field.land).astype(np.float32)
-    return field
-
-
-def route_length_m(field, cells):
-    """3-D length (m) of a route of flat cell indices, computed here from the field's
-    elevation and cell size: sqrt(dx^2 + dy^2 + dz^2) per move, and a two-cell move as two
-    segments over its middle cell (constant height above ground)."""
-    rows, cols = np.divmod(np.asarray(cells, dtype=np.int64), field.grid.width)
-    z = field.elevation.astype(np.float64)
-    cell = float(field.grid.cell_size)
-    dr, dc = np.diff(rows), np.diff(cols)
-    two = (np.abs(dr) == 2) | (np.abs(dc) == 2)
-    z0, z1 = z[rows[:-1], cols[:-1]], z[rows[1:], cols[1:]]
-    zm = z[rows[:-1] + dr // 2, cols[:-1] + dc // 2]  # the middle cell (= the start if one cell)
-    one_cell = np.sqrt((dr * cell) ** 2 + (dc * cell) ** 2 + (z1 - z0) ** 2)
-    two_cell = np.sqrt(cell**2 + (zm - z0) ** 2) + np.sqrt(cell**2 + (z1 - zm) ** 2)
-    return float(np.where(two, two_cell, one_cell).sum())
-
-
-ORIGIN = (15, 16)
 #: Off the roads: every first move is equally likely, along the rows or the columns.
 OFF_ROAD = (10, 16)
 FIELDS = {"small": small_field, "rugged": rugged_field}
-
-
-def settings(**kw):
-    base = dict(
-        model="modified",
-        alpha=(0.5, 0.7),
-        beta=(0.5, 0.05),
-        K=8,
-        decay=0.5,
-        mfd_m=2500.0,
-        gamma_distance="travelled",
-        max_proposals=2000,
-    )
-    base.update(kw)
-    return WalkSettings(**base)
 
 
 #: Home push: gamma = 8 (s / MFD - 0.5)^3 is -1 at home, so f = clip(p_road - p_home) nearly
@@ -194,7 +129,7 @@ def test_routes_are_walks_on_land_with_consistent_figures(terrain):
 
 @pytest.mark.parametrize("K", [4, 8, 12])
 def test_back_home_beyond_mfd_is_exhausted_not_a_feasible_route(K):
-    """MODEL.md 6 step 7: a walker back on its base with s <= MFD has a feasible route
+    """docs/model.md section 6 step 7: a walker back on its base with s <= MFD has a feasible route
     (``home``); back with s > MFD it ran out of battery on the way (``exhausted``). MFD lies
     just above a round trip along the columns (2 x 100.011 m) and below one along the rows
     (2 x 100.045 m) or over a diagonal (2 x 141.4 m), so both happen often."""
@@ -423,8 +358,7 @@ def test_walk_benchmark_prints_its_figures(capsys, root, mirror, tmp_path):
     # base 1; a small run keeps the test short.
     project = tmp_path / "project"
     project.mkdir()
-    for name in ("config", "tests"):
-        (project / name).symlink_to(root / name)
+    (project / "config").symlink_to(root / "config")
     (tmp_path / "shared" / "data").mkdir(parents=True)
     (tmp_path / "shared" / "data" / "puerto-rico").symlink_to(mirror)
     assert (

@@ -4,9 +4,6 @@ from __future__ import annotations
 
 import json
 import re
-import subprocess
-import sys
-from pathlib import Path
 
 import geopandas as gpd
 import nbformat
@@ -19,13 +16,18 @@ import rasterio
 import yaml
 from matplotlib.image import imread
 
-from conftest import ROOT, write_tile
-from test_missions import check_plan
-from test_osm import FIXTURE, STATUS
+from helpers import (
+    OVERPASS_ROADS,
+    OVERPASS_STATUS,
+    ROOT,
+    check_plan,
+    run_workflow,
+    write_tile,
+    write_yaml,
+)
 from validators import check_placements, check_route
 
 pytestmark = pytest.mark.e2e
-SNAKEMAKE = Path(sys.executable).parent / "snakemake"
 RULES = [
     "retrieve_elevation",
     "retrieve_roads",
@@ -48,29 +50,6 @@ RULES = [
     "render_report",
 ]
 EXPERIMENTS = ["preliminary", "modified", "k4", "k12"]
-
-
-def run_workflow(workdir: Path, *configfiles: Path, extra: tuple[str, ...] = ()):
-    """Run the workflow with config/test.yaml (plus ``configfiles``) in ``workdir``."""
-    command = [
-        str(SNAKEMAKE),
-        "--snakefile",
-        str(ROOT / "Snakefile"),
-        "--directory",
-        str(workdir),
-        "--cores",
-        "2",
-        "--configfile",
-        str(ROOT / "config" / "test.yaml"),
-        *map(str, configfiles),
-        *extra,
-    ]
-    return subprocess.run(command, capture_output=True, text=True, timeout=1200, check=False)
-
-
-def write_yaml(path: Path, data: dict) -> Path:
-    path.write_text(yaml.safe_dump(data))
-    return path
 
 
 @pytest.fixture(scope="module")
@@ -160,9 +139,9 @@ def test_download_mode_against_local_servers(tmp_path, httpserver, mirror):
         httpserver.expect_request(f"/tiles/{name}/USGS_1_{name}.tif").respond_with_data(
             tile.read_bytes()
         )
-    httpserver.expect_request("/api/status").respond_with_data(STATUS)
+    httpserver.expect_request("/api/status").respond_with_data(OVERPASS_STATUS)
     httpserver.expect_request("/api/interpreter", method="POST").respond_with_json(
-        json.loads(FIXTURE.read_text())
+        json.loads(OVERPASS_ROADS.read_text())
     )
     httpserver.expect_request("/land/island.gpkg").respond_with_data(
         (mirror / "land/pr_osm_island.gpkg").read_bytes()
@@ -252,7 +231,7 @@ def test_bases_outputs(test_run):
     assert assignment["status"].str.startswith("reachable").all()
     by_k = pd.read_csv(test_run / "results/bases/bases_by_k.csv")
     assert by_k["chosen"].sum() == 1
-    # Every margin is the one of the drone that delivers there (MODEL.md section 5), from its
+    # Every margin is the one of the drone that delivers there (docs/model.md section 5), from its
     # plan's D(l): round trip 2 r <= D, paper r <= D; the fleet flies that same drone.
     plans = pd.read_csv(test_run / "results/fleet/drone_plans.csv").set_index(
         ["destination", "drone"]
@@ -359,14 +338,15 @@ def test_walk_outputs(test_run):
 def test_every_feasible_route_is_a_valid_route_within_mfd(test_run):
     """Every feasible route the run wrote (every experiment's shards and the learning second
     batches) goes base to base by K moves over land, with its recorded distance equal to an
-    independent 3-D length and at most MFD (MODEL.md section 6 step 7)."""
-    from dronego.field import read_field
+    independent 3-D length and at most MFD (docs/model.md section 6 step 7)."""
+    from dronego.data.field import read_field
 
     field = read_field(test_run / "results/field/field.tif")
     drones = pd.read_csv(ROOT / "config/fleet/drones.csv").set_index("drone")
     mfd_m = drones.loc["B", "speed_kmh"] * drones.loc["B", "flight_time_min"] / 60 * 1000
     bases = pd.read_csv(test_run / "results/bases/bases.csv").set_index("base")
-    config = yaml.safe_load((ROOT / "config/config.yaml").read_text())
+    # the configuration the run used, experiments resolved (walks.defaults + overrides)
+    config = yaml.safe_load((test_run / "results/report/config.yaml").read_text())
     settings = config["walks"]["experiments"]
     learned_k = settings[config["learning"]["experiment"]]["K"]
     tables = [
@@ -480,7 +460,7 @@ def test_geojson_layers_are_named_after_their_files(test_run):
 def test_learning_outputs(test_run):
     """Per base a network, a training history and a second batch walked by new walkers
     (after the first batch's 600) three times; the comparison pairs them."""
-    from dronego.learning import Elman
+    from dronego.analysis.learning import Elman
 
     bases = pd.read_csv(test_run / "results/bases/bases.csv")
     comparison = pd.read_csv(test_run / "results/learning/comparison.csv")
@@ -512,7 +492,7 @@ def test_learning_outputs(test_run):
 
 
 def test_mission_plans_match_their_routes(test_run):
-    from dronego.field import read_field
+    from dronego.data.field import read_field
 
     field = read_field(test_run / "results/field/field.tif")
     for experiment in EXPERIMENTS:
@@ -539,7 +519,7 @@ def test_report_outputs(test_run):
     the executed notebooks beside it."""
     from bs4 import BeautifulSoup
 
-    from dronego.report import SECTIONS
+    from dronego.report.render import SECTIONS
 
     folder = test_run / "results/report"
     path = folder / "report.html"

@@ -1,6 +1,6 @@
 """Independent placement validator, used on every packing the system outputs.
 
-Deliberately shares no code with ``dronego.packing`` or ``dronego.container``.
+Deliberately shares no code with ``dronego.fleet.packing`` or ``dronego.fleet.container``.
 """
 
 from __future__ import annotations
@@ -41,7 +41,7 @@ def check_placements(
 def route_length_m(cells: Sequence[int], elevation: np.ndarray, cell_m: float) -> float:
     """3-D length (m) of a route of flat cell indices (row * width + col) flown at constant
     height above ground: each step is sqrt(horizontal^2 + dz^2); a two-cell step along an axis
-    goes over its middle cell, as two such segments. Written from MODEL.md section 6 alone."""
+    goes over its middle cell, as two such segments. Written from docs/model.md section 6 alone."""
     rows, cols = np.divmod(np.asarray(cells, dtype=np.int64), elevation.shape[1])
     total = 0.0
     for r0, c0, r1, c1 in zip(rows[:-1], cols[:-1], rows[1:], cols[1:], strict=True):

@@ -2,7 +2,7 @@
 
 ``walks``: the walk engine on the Puerto Rico field from base 1 (K = 8, modified model):
 walks and accepted moves per second on 1 thread and on all cores, compile time apart, and
-the plain-Python reference (tests/walk_reference.py) on a small sample, with their ratio.
+the plain-Python reference (:mod:`dronego.walk.reference`) on a small sample, with their ratio.
 Targets: 10 000 walks in at most 1 s on 2 cores, at least 10 million accepted moves per
 second per core, at least 500 times the reference per core.
 
@@ -20,10 +20,12 @@ from pathlib import Path
 
 import pandas as pd
 
-from dronego.cargo import cargo_bay_plans
-from dronego.container import pack_base_containers
-from dronego.destinations import read_destinations
-from dronego.fleet import compute_ranges, read_fleet_folder
+from dronego.config import resolve_experiments
+from dronego.data.destinations import read_destinations
+from dronego.fleet.cargo import cargo_bay_plans
+from dronego.fleet.container import pack_base_containers
+from dronego.fleet.ranges import compute_ranges
+from dronego.fleet.tables import read_fleet_folder
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -92,8 +94,8 @@ def _walk_inputs(root: Path):
     import geopandas as gpd
     import yaml
 
-    from dronego.bases import road_cells
-    from dronego.field import build_field, read_field
+    from dronego.data.field import build_field, read_field
+    from dronego.fleet.bases import road_cells
     from dronego.walk.batch import max_flight_distance_m
     from dronego.walk.engine import WalkSettings
 
@@ -128,7 +130,7 @@ def _walk_inputs(root: Path):
         origin = (int(cells.loc[nearest, "row"]), int(cells.loc[nearest, "col"]))
         base_from = f"the paper's base 1 {PAPER_BASE_1} snapped to a road cell"
     fleet = read_fleet_folder(root / "config" / "fleet")
-    experiment = config["walks"]["experiments"]["modified"]
+    experiment = resolve_experiments(config, run_only=False)["modified"]
     settings = WalkSettings.from_config(
         {**experiment, "K": 8},
         config["walks"],
@@ -146,8 +148,8 @@ def _cold_compile_seconds() -> float:
 
     code = (
         "import time, numpy as np\n"
-        "from dronego.field import Field\n"
-        "from dronego.grid import grid_for_bounds\n"
+        "from dronego.data.field import Field\n"
+        "from dronego.data.grid import grid_for_bounds\n"
         "from dronego.walk.engine import WalkSettings, simulate\n"
         "g = grid_for_bounds((0, 0, 500, 500), 100, 0, 'EPSG:3857')\n"
         "z = np.zeros((5, 5), np.float32)\n"
@@ -200,7 +202,7 @@ def bench_walks(root: Path, walkers: int, reference_walkers: int, repeat: int) -
             f"{walkers / best:,.0f} walks/s, {moves / best / 1e6:.2f} M accepted moves/s "
             f"({moves / best / threads / 1e6:.2f} M per core; best of {repeat})"
         )
-    from dronego.learning import Elman
+    from dronego.analysis.learning import Elman
     from dronego.walk.kernel import feature_count
 
     network = Elman.initial(
@@ -220,12 +222,7 @@ def bench_walks(root: Path, walkers: int, reference_walkers: int, repeat: int) -
         f"{walkers} walks in {best:.3f} s = {walkers / best:,.0f} walks/s, "
         f"{moves / best / 1e6:.2f} M accepted moves/s (best of {repeat})"
     )
-    tests = root / "tests"
-    if not (tests / "walk_reference.py").is_file():
-        print("reference: tests/walk_reference.py not found (not a source checkout); skipped")
-        return
-    sys.path.insert(0, str(tests))
-    from walk_reference import reference_batch
+    from dronego.walk.reference import reference_batch
 
     sample = simulate(field, origin, settings, np.arange(reference_walkers), seed).table
     start = time.perf_counter()

@@ -1,7 +1,9 @@
-"""Validate the workflow configuration against its JSON schema, naming the key at fault."""
+"""Validate the workflow configuration against its JSON schema, naming the key at fault, and
+resolve the walk experiments (``walks.defaults`` with each experiment's own keys)."""
 
 from __future__ import annotations
 
+import copy
 import os
 from collections.abc import Mapping
 from pathlib import Path
@@ -49,6 +51,13 @@ def validate_config(config: Mapping[str, Any], schema_path: str | os.PathLike[st
             )
         if not (-90 <= south <= 90 and -90 <= north <= 90):
             problems.append("config key region.bbox: latitudes must lie in [-90, 90]")
+        defined = config["walks"]["experiments"]
+        for i, name in enumerate(config["walks"]["run"]):
+            if name not in defined:
+                problems.append(
+                    f"config key walks.run[{i}]: {name!r} is not an experiment of "
+                    f"walks.experiments ({', '.join(defined)})"
+                )
     if problems:
         raise ConfigError("invalid configuration:\n  " + "\n  ".join(problems))
 
@@ -68,17 +77,17 @@ def data_source(config: Mapping[str, Any], root: str | os.PathLike[str]) -> str:
 
 
 def check_consistency(config: Mapping[str, Any], root: str | os.PathLike[str]) -> None:
-    """Cross-key and cross-file rules: ``learning.experiment`` names an experiment of
-    ``walks.experiments``; ``bases.k_max`` may exceed neither the number of destinations nor
+    """Cross-key and cross-file rules: ``learning.experiment`` names an experiment that runs
+    (one of ``walks.run``); ``bases.k_max`` may exceed neither the number of destinations nor
     the number of containers available (``max_count`` of the container table)."""
-    from dronego.destinations import read_destinations
-    from dronego.fleet import read_container
+    from dronego.data.destinations import read_destinations
+    from dronego.fleet.tables import read_container
 
     experiment = config["learning"]["experiment"]
-    if experiment not in config["walks"]["experiments"]:
+    if experiment not in config["walks"]["run"]:
         raise ConfigError(
-            f"config key learning.experiment: {experiment!r} is not one of walks.experiments "
-            f"({', '.join(config['walks']['experiments'])})"
+            f"config key learning.experiment: {experiment!r} is not one of the experiments that "
+            f"run (walks.run: {', '.join(config['walks']['run'])})"
         )
     k_max = config["bases"]["k_max"]
     dest_path = Path(root) / config["destinations"]
@@ -95,3 +104,57 @@ def check_consistency(config: Mapping[str, Any], root: str | os.PathLike[str]) -
             f"config key bases.k_max: {k_max} bases but {container_path} allows "
             f"{available} container(s) (max_count)"
         )
+
+
+#: The settings of a walk experiment, in the order its resolved settings list them.
+#: ``walks.defaults`` gives every one; ``walks.experiments.<name>`` only those that differ.
+EXPERIMENT_KEYS = ("model", "alpha", "beta", "K", "decay", "walkers_per_base", "walkers_per_shard")
+
+
+def resolve_experiments(config: Mapping[str, Any], run_only: bool = True) -> dict[str, dict]:
+    """The resolved settings of the walk experiments: ``{name: {key: value}}`` with the keys of
+    :data:`EXPERIMENT_KEYS`, each taken from ``walks.experiments.<name>`` when the experiment
+    gives it and from ``walks.defaults`` otherwise (a value replaces the default whole: a
+    number replaces a ``{mean, variance}`` mapping and vice versa).
+
+    ``run_only``: the experiments of ``walks.run``, in its order (what the workflow runs);
+    else every experiment of ``walks.experiments``, in their order. Every experiment returned
+    is checked: the ``preliminary`` model needs numbers for ``alpha`` and ``beta``, the
+    ``modified`` model ``{mean, variance}``; :class:`ConfigError` names the key at fault and
+    where its value came from. The config is not changed.
+    """
+    walks = config["walks"]
+    defaults, experiments = walks["defaults"], walks["experiments"]
+    names = list(walks["run"]) if run_only else list(experiments)
+    resolved = {}
+    for name in names:
+        if name not in experiments:
+            raise ConfigError(
+                f"config key walks.run: {name!r} is not an experiment of walks.experiments "
+                f"({', '.join(experiments)})"
+            )
+        own = experiments[name] or {}
+        settings, origin = {}, {}
+        for key in EXPERIMENT_KEYS:
+            mine = key in own
+            settings[key] = copy.deepcopy(own[key] if mine else defaults[key])
+            origin[key] = f"walks.experiments.{name}.{key}" if mine else f"walks.defaults.{key}"
+        lognormal = settings["model"] == "modified"
+        for key in ("alpha", "beta"):
+            if isinstance(settings[key], Mapping) != lognormal:
+                need = "{mean, variance}" if lognormal else "a number"
+                raise ConfigError(
+                    f"config key {origin[key]}: experiment {name!r} uses the "
+                    f"{settings['model']} model ({origin['model']}), whose {key} is {need}; "
+                    f"got {settings[key]!r}"
+                )
+        resolved[name] = settings
+    return resolved
+
+
+def resolved_config(config: Mapping[str, Any]) -> dict[str, Any]:
+    """A copy of ``config`` whose ``walks.experiments`` holds the resolved settings of every
+    experiment (:func:`resolve_experiments`), for readers of a run's configuration."""
+    out = copy.deepcopy(dict(config))
+    out["walks"] = {**out["walks"], "experiments": resolve_experiments(config, run_only=False)}
+    return out

@@ -1,4 +1,4 @@
-# Analyses (MODEL.md section 8): combining routes and sensitivity.
+# Analyses (docs/model.md section 8): combining routes and sensitivity.
 
 
 rule combine_routes:
@@ -6,7 +6,7 @@ rule combine_routes:
         unpack(fleet_inputs),
         shards=experiment_shards,
         field=rules.build_field.output.field,
-        bases="results/bases/bases.csv",
+        bases=rules.cluster_bases.output.bases,
         fleet=rules.select_fleet.output.fleet,
     output:
         pairs="results/combine/{experiment}/pairs.csv",
@@ -15,9 +15,15 @@ rule combine_routes:
         geojson="results/combine/{experiment}/chosen_routes.geojson",
     log:
         "logs/combine_routes/{experiment}.log",
+    benchmark:
+        "benchmarks/combine_routes/{experiment}.tsv"
+    resources:
+        mem_mb=800,
+        runtime=5,
     params:
-        walks=config["walks"],
-        analysis=config["analysis"],
+        mfd_km=config["walks"]["mfd_km"],
+        top_routes=config["analysis"]["top_routes"],
+        fleet_routes=config["analysis"]["fleet_routes"],
     message:
         "Combining the routes of experiment {wildcards.experiment}"
     script:
@@ -26,7 +32,7 @@ rule combine_routes:
 
 rule fit_sensitivity:
     input:
-        expand("results/walks/{experiment}/walks.parquet", experiment=EXPERIMENTS),
+        expand(rules.collect_walks.output.walks, experiment=EXPERIMENTS),
     output:
         regression="results/sensitivity/regression.csv",
         lognormal="results/sensitivity/lognormal_fits.csv",
@@ -34,8 +40,17 @@ rule fit_sensitivity:
         figure="results/sensitivity/sensitivity.png",
     log:
         "logs/fit_sensitivity.log",
+    benchmark:
+        "benchmarks/fit_sensitivity.tsv"
+    resources:
+        mem_mb=900,
+        runtime=5,
     params:
-        experiments=config["walks"]["experiments"],
+        # Per experiment what the analyses read: the model, its alpha and beta laws and K.
+        experiments={
+            name: {key: settings[key] for key in ("model", "K", "alpha", "beta")}
+            for name, settings in EXPERIMENT_SETTINGS.items()
+        },
         quantile=config["analysis"]["coverage_quantile"],
     message:
         "Fitting coverage regressions, lognormal laws and comparing neighbour rules"
@@ -53,6 +68,11 @@ rule export_missions:
         directory("results/missions/{experiment}"),
     log:
         "logs/export_missions/{experiment}.log",
+    benchmark:
+        "benchmarks/export_missions/{experiment}.tsv"
+    resources:
+        mem_mb=700,
+        runtime=5,
     params:
         height_m=config["missions"]["height_m"],
     message:

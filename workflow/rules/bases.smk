@@ -1,6 +1,7 @@
-# Bases (MODEL.md section 5): weighted k-means over road points and destinations, bases snapped
-# to road cells that reach their destinations; each base's one delivery drone type is chosen
-# here and judges its reach (margins below fleet.tight_margin_km are flagged tight).
+# Bases (docs/model.md section 5): weighted k-means over road points and destinations, bases
+# snapped to road cells that reach their destinations; each base's one delivery drone type is
+# chosen here and judges its reach (margins below fleet.tight_margin_km are flagged tight).
+# Then the drones of each base and the container that carries them and the medicine.
 
 
 checkpoint cluster_bases:
@@ -16,6 +17,11 @@ checkpoint cluster_bases:
         figure="results/bases/bases.png",
     log:
         "logs/cluster_bases.log",
+    benchmark:
+        "benchmarks/cluster_bases.tsv"
+    resources:
+        mem_mb=1000,
+        runtime=5,
     params:
         name=config["run"]["name"],
         seed=config["seed"],
@@ -26,3 +32,51 @@ checkpoint cluster_bases:
         "Placing up to {params.bases[k_max]} bases ({params.range_model} reach)"
     script:
         "../scripts/cluster_bases.py"
+
+
+rule select_fleet:
+    input:
+        unpack(fleet_inputs),
+        plans=rules.pack_cargo_bays.output.plans,
+        placements=rules.pack_cargo_bays.output.placements,
+        bases=rules.cluster_bases.output.bases,
+        assignment=rules.cluster_bases.output.assignment,
+    output:
+        fleet="results/fleet/fleet.csv",
+        transfers="results/fleet/transfers.csv",
+        figure="results/fleet/delivery_packings.png",
+    log:
+        "logs/select_fleet.log",
+    params:
+        mdc_factor=config["fleet"]["mdc_factor"],
+        range_model=config["fleet"]["range_model"],
+        tight_margin_km=config["fleet"]["tight_margin_km"],
+        spares_factor=config["fleet"]["spares_factor"],
+        tethered_per_base=config["fleet"]["tethered_per_base"],
+    message:
+        "Selecting the drones of each base"
+    script:
+        "../scripts/select_fleet.py"
+
+
+rule pack_containers:
+    input:
+        unpack(fleet_inputs),
+        destinations=project_path(config["destinations"]),
+        fleet=rules.select_fleet.output.fleet,
+        assignment=rules.cluster_bases.output.assignment,
+    output:
+        summary="results/containers/containers.csv",
+        packed_items="results/containers/items.csv",
+        figure="results/containers/containers.png",
+    log:
+        "logs/pack_containers.log",
+    benchmark:
+        "benchmarks/pack_containers.tsv"
+    resources:
+        mem_mb=600,
+        runtime=5,
+    message:
+        "Packing one container per base"
+    script:
+        "../scripts/pack_containers.py"

@@ -1,6 +1,12 @@
-# Helpers shared by the workflow modules: config validation and path resolution.
-from dronego.config import check_consistency, data_source, validate_config
-from dronego.retrieve import manifest_entries
+# Helpers shared by the workflow modules: config validation, the resolved walk experiments,
+# wildcard constraints, path resolution and the input and params functions of several rules.
+# Rules pass each job only the config keys its script reads, so that editing another key does
+# not rerun it (Snakemake's params rerun trigger).
+import re
+
+from dronego.config import check_consistency, data_source, resolve_experiments, validate_config
+from dronego.data.retrieve import manifest_entries
+from dronego.walk.batch import shard_walkers
 
 ROOT = workflow.basedir
 
@@ -8,6 +14,18 @@ validate_config(config, os.path.join(ROOT, "workflow", "schemas", "config.schema
 
 check_consistency(config, ROOT)
 DATA_SOURCE = data_source(config, ROOT)
+
+# The settings of every experiment that runs (walks.run, in its order): walks.defaults with the
+# experiment's own keys. Every rule and script reads experiment settings from here.
+EXPERIMENT_SETTINGS = resolve_experiments(config)
+EXPERIMENTS = list(EXPERIMENT_SETTINGS)
+
+
+wildcard_constraints:
+    experiment="|".join(re.escape(e) for e in EXPERIMENTS),
+    base=r"\d+",
+    shard=r"\d+",
+    layer="land|contours",
 
 
 def project_path(path):
@@ -27,6 +45,11 @@ def dataset_available(role):
     return config["data"]["download"][role] is not None
 
 
+def optional_layers():
+    """The optional layers (land, contours) this source provides."""
+    return [layer for layer in ("land", "contours") if dataset_available(layer)]
+
+
 def field_inputs(wildcards):
     """Inputs of build_field: the datasets this source provides."""
     inputs = {
@@ -34,10 +57,8 @@ def field_inputs(wildcards):
         "roads": rules.retrieve_roads.output[0],
         "destinations": project_path(config["destinations"]),
     }
-    if dataset_available("land"):
-        inputs["land"] = "resources/data/land"
-    if dataset_available("contours"):
-        inputs["contours"] = "resources/data/contours"
+    for layer in optional_layers():
+        inputs[layer] = expand(rules.retrieve_layer.output[0], layer=layer)[0]
     return inputs
 
 
@@ -49,13 +70,33 @@ def fleet_inputs(wildcards):
     }
 
 
-EXPERIMENTS = list(config["walks"]["experiments"])
+# The walk keys shared by every experiment that a walk reads: the max flight distance, the
+# distance in gamma and the stall limit.
+SHARED_WALK_SETTINGS = {
+    key: config["walks"][key] for key in ("mfd_km", "gamma_distance", "max_proposals")
+}
+
+
+def walk_settings(experiment):
+    """What a walk of ``experiment`` depends on: its model, alpha, beta, K and decay (its batch
+    and shard sizes only decide which walkers a job walks)."""
+    settings = EXPERIMENT_SETTINGS[experiment]
+    return {key: settings[key] for key in ("model", "alpha", "beta", "K", "decay")}
 
 
 def shard_count(experiment):
     """Shards of one experiment per base: walkers_per_base split into walkers_per_shard."""
-    settings = config["walks"]["experiments"][experiment]
+    settings = EXPERIMENT_SETTINGS[experiment]
     return -(-settings["walkers_per_base"] // settings["walkers_per_shard"])
+
+
+def shard_range(wildcards):
+    """[first, last + 1] of the walker indices of one shard of an experiment."""
+    settings = EXPERIMENT_SETTINGS[wildcards.experiment]
+    walkers = shard_walkers(
+        int(wildcards.shard), settings["walkers_per_base"], settings["walkers_per_shard"]
+    )
+    return [int(walkers[0]), int(walkers[-1]) + 1]
 
 
 def base_ids():
@@ -66,30 +107,42 @@ def base_ids():
     return [int(b) for b in table["base"]]
 
 
+def shards_of(experiment, bases):
+    """The walk shards of ``experiment`` from ``bases``."""
+    return [
+        path
+        for base in bases
+        for path in expand(
+            rules.simulate_walks.output.shard,
+            experiment=experiment,
+            base=base,
+            shard=range(shard_count(experiment)),
+        )
+    ]
+
+
 def experiment_shards(wildcards):
     """Every walk shard of an experiment, all bases."""
-    return [
-        f"results/walks/{wildcards.experiment}/{base}/shard_{shard}.parquet"
-        for base in base_ids()
-        for shard in range(shard_count(wildcards.experiment))
-    ]
+    return shards_of(wildcards.experiment, base_ids())
+
+
+def first_batch(wildcards):
+    """The walk shards of the learning experiment from one base."""
+    return shards_of(config["learning"]["experiment"], [wildcards.base])
+
+
+def per_experiment(name):
+    """The report input ``name`` of REPORT_PER_EXPERIMENT (report.smk): that rule output of
+    every experiment that runs, in walks.run order."""
+    return expand(REPORT_PER_EXPERIMENT[name], experiment=EXPERIMENTS)
 
 
 def report_data(wildcards):
     """The raw-input folders whose provenance.json the report lists."""
-    folders = ["resources/data/elevation", "resources/data/roads"]
-    return folders + [f"resources/data/{r}" for r in ("land", "contours") if dataset_available(r)]
+    folders = [rules.retrieve_elevation.output[0], rules.retrieve_roads.output[0]]
+    return folders + expand(rules.retrieve_layer.output[0], layer=optional_layers())
 
 
 def report_manifest(wildcards):
     """The mirror's MANIFEST.csv when the data come from the mirror."""
     return [os.path.join(MIRROR, "MANIFEST.csv")] if DATA_SOURCE == "mirror" else []
-
-
-def first_batch(wildcards):
-    """The walk shards of the learning experiment from one base."""
-    experiment = config["learning"]["experiment"]
-    return [
-        f"results/walks/{experiment}/{wildcards.base}/shard_{shard}.parquet"
-        for shard in range(shard_count(experiment))
-    ]

@@ -47,8 +47,6 @@ rule retrieve_layer:
         directory("resources/data/{layer}"),
     log:
         "logs/retrieve_{layer}.log",
-    wildcard_constraints:
-        layer="land|contours",
     params:
         source=DATA_SOURCE,
         mirror=MIRROR,

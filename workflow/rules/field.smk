@@ -1,4 +1,4 @@
-# The field (MODEL.md section 2): elevation, road importance and land on the equal-area grid.
+# The field (docs/model.md section 2): elevation, road importance and land on the equal-area grid.
 
 
 rule build_field:
@@ -10,6 +10,11 @@ rule build_field:
         summary="results/field/summary.json",
     log:
         "logs/build_field.log",
+    benchmark:
+        "benchmarks/build_field.tsv"
+    resources:
+        mem_mb=1200,
+        runtime=5,
     params:
         name=config["run"]["name"],
         bbox=config["region"]["bbox"],

@@ -1,6 +1,7 @@
-# Experience learning (MODEL.md section 7): a recurrent network learns the moves of the best
-# routes of a first batch (the walks of config learning.experiment) and proposes the moves of
-# a second batch, compared on the same seeds with the same batch without learning.
+# Experience learning (docs/model.md section 7): a recurrent network learns the moves of the best
+# routes of a first batch (the walks of config learning.experiment, one of walks.run) and
+# proposes the moves of a second batch, compared on the same seeds with the same batch without
+# learning.
 
 
 rule learn_experience:
@@ -8,7 +9,7 @@ rule learn_experience:
         unpack(fleet_inputs),
         shards=first_batch,
         field=rules.build_field.output.field,
-        bases="results/bases/bases.csv",
+        bases=rules.cluster_bases.output.bases,
     output:
         network="results/learning/{base}/network.npz",
         control="results/learning/{base}/control_network.npz",
@@ -16,12 +17,17 @@ rule learn_experience:
         walks="results/learning/{base}/second_batch.parquet",
     log:
         "logs/learn_experience/{base}.log",
+    benchmark:
+        "benchmarks/learn_experience/{base}.tsv"
     threads: 2
+    resources:
+        mem_mb=1000,
+        runtime=10,
     params:
         seed=config["seed"],
-        walks=config["walks"],
+        walks=SHARED_WALK_SETTINGS,
+        settings=walk_settings(config["learning"]["experiment"]),
         learning=config["learning"],
-        experiment=config["walks"]["experiments"][config["learning"]["experiment"]],
     message:
         "Learning from the best routes of base {wildcards.base} and walking a second batch"
     script:
@@ -37,6 +43,11 @@ rule compare_learning:
         figure="results/learning/learning.png",
     log:
         "logs/compare_learning.log",
+    benchmark:
+        "benchmarks/compare_learning.tsv"
+    resources:
+        mem_mb=900,
+        runtime=5,
     params:
         name=config["run"]["name"],
         seed=config["seed"],

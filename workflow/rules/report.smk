@@ -1,11 +1,24 @@
 # The report: the parameterised notebooks in notebooks/, executed with papermill on the results
 # of this run and rendered into one self-contained HTML file (images and plotly.js inlined).
-# Every named input is passed to the notebooks as the parameter of the same name (per-experiment
-# inputs as {experiment: path}); each notebook takes the ones its parameters cell declares.
-# The raw-input folders and the mirror's manifest come from report_data and report_manifest
-# (common.smk).
+# Every named input is passed to the notebooks as the parameter of the same name; each notebook
+# takes the ones its parameters cell declares; the per-experiment inputs (REPORT_PER_EXPERIMENT)
+# as {experiment: path}. The raw-input folders and the mirror's manifest come from report_data
+# and report_manifest (common.smk).
 
 REPORT_NOTEBOOKS = ["01_field_and_fleet", "02_routes", "03_analyses"]
+
+# The report's per-experiment inputs, defined once: notebook parameter -> the rule output it
+# collects for every experiment that runs. render_report takes each as the named input of the
+# same name (per_experiment, common.smk) and hands the names to its script
+# (params.per_experiment).
+REPORT_PER_EXPERIMENT = {
+    "routes_png": rules.export_best_routes.output.figure,
+    "walk_summary_csv": rules.collect_walks.output.summary,
+    "pairs_csv": rules.combine_routes.output.pairs,
+    "fleet_routes_csv": rules.combine_routes.output.fleet_routes,
+    "island_csv": rules.combine_routes.output.island,
+    "chosen_routes_geojson": rules.combine_routes.output.geojson,
+}
 
 
 rule render_report:
@@ -18,22 +31,22 @@ rule render_report:
         ranges_csv=rules.compute_ranges.output.ranges,
         drone_plans_csv=rules.pack_cargo_bays.output.plans,
         bay_packings_png=rules.pack_cargo_bays.output.figure,
-        bases_png="results/bases/bases.png",
-        bases_csv="results/bases/bases.csv",
-        bases_gpkg="results/bases/bases.gpkg",
-        base_destinations_csv="results/bases/base_destinations.csv",
-        bases_by_k_csv="results/bases/bases_by_k.csv",
+        bases_png=rules.cluster_bases.output.figure,
+        bases_csv=rules.cluster_bases.output.bases,
+        bases_gpkg=rules.cluster_bases.output.gpkg,
+        base_destinations_csv=rules.cluster_bases.output.assignment,
+        bases_by_k_csv=rules.cluster_bases.output.by_k,
         fleet_csv=rules.select_fleet.output.fleet,
         transfers_csv=rules.select_fleet.output.transfers,
         containers_csv=rules.pack_containers.output.summary,
         items_csv=rules.pack_containers.output.packed_items,
         containers_png=rules.pack_containers.output.figure,
-        routes_png=expand(rules.export_best_routes.output.figure, experiment=EXPERIMENTS),
-        walk_summary_csv=expand(rules.collect_walks.output.summary, experiment=EXPERIMENTS),
-        pairs_csv=expand(rules.combine_routes.output.pairs, experiment=EXPERIMENTS),
-        fleet_routes_csv=expand(rules.combine_routes.output.fleet_routes, experiment=EXPERIMENTS),
-        island_csv=expand(rules.combine_routes.output.island, experiment=EXPERIMENTS),
-        chosen_routes_geojson=expand(rules.combine_routes.output.geojson, experiment=EXPERIMENTS),
+        routes_png=per_experiment("routes_png"),
+        walk_summary_csv=per_experiment("walk_summary_csv"),
+        pairs_csv=per_experiment("pairs_csv"),
+        fleet_routes_csv=per_experiment("fleet_routes_csv"),
+        island_csv=per_experiment("island_csv"),
+        chosen_routes_geojson=per_experiment("chosen_routes_geojson"),
         sensitivity_png=rules.fit_sensitivity.output.figure,
         regression_csv=rules.fit_sensitivity.output.regression,
         lognormal_csv=rules.fit_sensitivity.output.lognormal,
@@ -48,9 +61,15 @@ rule render_report:
         notebooks=expand("results/report/{name}.ipynb", name=REPORT_NOTEBOOKS),
     log:
         "logs/render_report.log",
+    benchmark:
+        "benchmarks/render_report.tsv"
+    resources:
+        mem_mb=1600,
+        runtime=10,
     params:
         run_name=config["run"]["name"],
         experiments=EXPERIMENTS,
+        per_experiment=list(REPORT_PER_EXPERIMENT),
         kernel_name="python3",
     message:
         "Rendering the report of {params.run_name} into {output.html}"

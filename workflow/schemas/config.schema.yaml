@@ -1,166 +1,531 @@
 $schema: "https://json-schema.org/draft/2020-12/schema"
-description: DroneGo workflow configuration (see config/config.yaml for the meaning of each key)
+description: >-
+  DroneGo workflow configuration. This schema is the one documentation of every key: its
+  meaning, unit, allowed values and default (config/config.yaml holds the Puerto Rico defaults,
+  equal to docs/model.md). It validates the merged configuration (config/config.yaml and every
+  --configfile) when the workflow starts; unknown keys and out-of-range values stop the run,
+  naming the key. Relative paths are relative to the project root (the folder that holds the
+  Snakefile); absolute paths and http(s) URLs are used as they are.
 type: object
 additionalProperties: false
 required: [run, seed, region, destinations, data, field, fleet, bases, walks, analysis, learning,
            missions]
 properties:
-  seed: {type: integer, minimum: 0, maximum: 4294967295}
+  seed:
+    description: >-
+      The one random seed: road-point sampling, the k-means initialisation, every walker's
+      random stream and the experience learning derive from it. Default 2019.
+    type: integer
+    minimum: 0
+    maximum: 4294967295
   run:
+    description: The run's identity.
     type: object
     additionalProperties: false
     required: [name]
     properties:
-      name: {type: string, minLength: 1}
+      name:
+        description: >-
+          Label of this scenario in figures and the report (default "Puerto Rico").
+        type: string
+        minLength: 1
   region:
+    description: The area of interest.
     type: object
     additionalProperties: false
     required: [bbox]
     properties:
       bbox:
-        description: "[west, south, east, north] in degrees"
+        description: >-
+          Area of interest [west, south, east, north] in lon/lat degrees (EPSG:4326), with
+          west < east and south < north. The field covers the land inside it plus
+          field.margin_m; download mode fetches the elevation tiles and roads that cover it.
+          Default [-67.40, 17.85, -65.50, 18.60] (Puerto Rico's main island).
         type: array
         minItems: 4
         maxItems: 4
-        items: {type: number, minimum: -180, maximum: 180}
-  destinations: {type: string, minLength: 1}
+        items:
+          description: A longitude or latitude in degrees.
+          type: number
+          minimum: -180
+          maximum: 180
+  destinations:
+    description: >-
+      CSV of the delivery locations and their daily demand (docs/model.md section 1): columns
+      id, name, lat, lon, MED1, MED2, MED3 (whole packages per day); every destination must lie
+      on a land cell of the field. Default config/destinations.csv.
+    type: string
+    minLength: 1
   data:
+    description: Where the raw inputs (elevation, roads, land outline, contours) come from.
     type: object
     additionalProperties: false
     required: [source, mirror, http, download, highway_classes]
     properties:
-      source: {type: string, enum: [auto, mirror, download]}
-      mirror: {type: string, minLength: 1}
+      source:
+        description: >-
+          "mirror": a local folder with a MANIFEST.csv (data.mirror), every file verified by
+          sha256 before it is copied; "download": the internet (Overpass for roads, USGS 3DEP
+          for elevation, data.download.land and contours as given); "auto" (default): mirror
+          when data.mirror holds a MANIFEST.csv, else download.
+        type: string
+        enum: [auto, mirror, download]
+      mirror:
+        description: >-
+          Offline copy of the raw inputs, a folder with MANIFEST.csv (default
+          ../shared/data/puerto-rico, the shared Puerto Rico mirror).
+        type: string
+        minLength: 1
       http:
+        description: HTTP settings of every download.
         type: object
         additionalProperties: false
         required: [timeout_s, retries, backoff_s]
         properties:
-          timeout_s: {type: number, exclusiveMinimum: 0}
-          retries: {type: integer, minimum: 0, maximum: 20}
-          backoff_s: {type: number, minimum: 0}
+          timeout_s:
+            description: Seconds per request (default 60).
+            type: number
+            exclusiveMinimum: 0
+          retries:
+            description: >-
+              Extra attempts after a failure (connection error, timeout, HTTP 5xx or 429);
+              default 3.
+            type: integer
+            minimum: 0
+            maximum: 20
+          backoff_s:
+            description: >-
+              Pause (seconds) before the first retry, doubled for each further one (default 2).
+            type: number
+            minimum: 0
       download:
+        description: Sources of data.source = download.
         type: object
         additionalProperties: false
-        required: [elevation_url, land, contours, overpass_url, overpass_timeout_s, use_cache, cache_folder]
+        required: [elevation_url, land, contours, overpass_url, overpass_timeout_s, use_cache,
+                   cache_folder]
         properties:
-          elevation_url: {type: string, pattern: "\\{tile\\}"}
-          land: {type: [string, "null"], minLength: 1}
-          contours: {type: [string, "null"], minLength: 1}
-          overpass_url: {type: string, pattern: "^https?://"}
-          overpass_timeout_s: {type: number, exclusiveMinimum: 0}
-          use_cache: {type: boolean}
-          cache_folder: {type: string, minLength: 1}
+          elevation_url:
+            description: >-
+              URL template of the elevation tiles, with {tile} for the tile's north-west corner
+              (e.g. n19w067); default the USGS 3DEP 1-arc-second GeoTIFF tiles.
+            type: string
+            pattern: "\\{tile\\}"
+          land:
+            description: >-
+              Land outline: path or http(s) URL of a single-file vector layer (GeoPackage,
+              GeoJSON, ...). null (default): land is the cells above 0 m connected to the
+              region's largest landmass.
+            type: [string, "null"]
+            minLength: 1
+          contours:
+            description: >-
+              Contour lines (path or URL of a vector layer) used to fill land cells without a DEM
+              value; their elevation attribute is field.contour_attribute. null (default): fill
+              from the surrounding elevation values.
+            type: [string, "null"]
+            minLength: 1
+          overpass_url:
+            description: >-
+              Overpass API used by osmnx for the roads (default https://overpass-api.de/api).
+            type: string
+            pattern: "^https?://"
+          overpass_timeout_s:
+            description: Seconds per Overpass request (osmnx requests_timeout; default 180).
+            type: number
+            exclusiveMinimum: 0
+          use_cache:
+            description: >-
+              Keep Overpass answers in cache_folder (osmnx use_cache; default true).
+            type: boolean
+          cache_folder:
+            description: Folder of the osmnx cache (default resources/cache/osmnx).
+            type: string
+            minLength: 1
       highway_classes:
+        description: >-
+          OpenStreetMap highway classes retrieved ("*_link" ways take their parent's weight in
+          field.importance). Default: motorway, trunk, primary and secondary with their links.
         type: array
         minItems: 1
         uniqueItems: true
-        items: {type: string, pattern: "^[a-z_]+$"}
+        items:
+          description: An OpenStreetMap highway value (lower case, e.g. motorway_link).
+          type: string
+          pattern: "^[a-z_]+$"
   field:
+    description: >-
+      The field (docs/model.md section 2): elevation, road importance and land on an equal-area
+      grid.
     type: object
     additionalProperties: false
-    required: [crs, cell_size_m, margin_m, road_buffer_m, importance, contour_attribute, fill_max_distance_m]
+    required: [crs, cell_size_m, margin_m, road_buffer_m, importance, contour_attribute,
+               fill_max_distance_m]
     properties:
-      crs: {type: string, minLength: 1}
-      cell_size_m: {type: number, minimum: 1, maximum: 10000}
-      margin_m: {type: number, minimum: 0}
-      road_buffer_m: {type: number, minimum: 0}
+      crs:
+        description: >-
+          Equal-area projection of the grid (PROJ string or EPSG code). Default the Albers
+          projection for Puerto Rico and the Virgin Islands (the National Atlas CRS).
+        type: string
+        minLength: 1
+      cell_size_m:
+        description: Cell edge (m); cell edges snap to multiples of it (default 100).
+        type: number
+        minimum: 1
+        maximum: 10000
+      margin_m:
+        description: Sea margin (m) around the land (default 2000).
+        type: number
+        minimum: 0
+      road_buffer_m:
+        description: The camera films roads within this distance (m) of a cell (default 50).
+        type: number
+        minimum: 0
       importance:
+        description: >-
+          Importance weight per road class; classes not listed weigh 0 and where roads overlap
+          the highest weight counts. Default motorway 2, trunk sqrt(3), primary sqrt(2),
+          secondary 1.
         type: object
         minProperties: 1
-        additionalProperties: {type: number, minimum: 0}
-      contour_attribute: {type: string, minLength: 1}
-      fill_max_distance_m: {type: number, minimum: 0}
+        additionalProperties:
+          description: The weight of a road class (>= 0).
+          type: number
+          minimum: 0
+      contour_attribute:
+        description: >-
+          Attribute of the contour layer that holds the elevation in m (default Contour).
+        type: string
+        minLength: 1
+      fill_max_distance_m:
+        description: >-
+          Without a land outline, DEM voids up to this distance (m) from valid cells are filled
+          before land is derived from elevation (default 1000).
+        type: number
+        minimum: 0
   fleet:
+    description: >-
+      The fleet (docs/model.md sections 1 and 3-5): the problem's tables (sizes in inches,
+      weights in lb, speeds in km/h, times in minutes; columns in config/README.md) and the
+      reach and count rules.
     type: object
     additionalProperties: false
-    required: [drones, bays, packages, container, mdc_factor, range_model, tight_margin_km, spares_factor,
-               tethered_per_base]
+    required: [drones, bays, packages, container, mdc_factor, range_model, tight_margin_km,
+               spares_factor, tethered_per_base]
     properties:
-      drones: {type: string, minLength: 1}
-      bays: {type: string, minLength: 1}
-      packages: {type: string, minLength: 1}
-      container: {type: string, minLength: 1}
-      mdc_factor: {type: number, exclusiveMinimum: 1}
-      range_model: {type: string, enum: [round_trip, paper]}
-      tight_margin_km: {type: number, minimum: 0}
-      spares_factor: {type: integer, minimum: 1}
-      tethered_per_base: {type: integer, minimum: 0}
+      drones:
+        description: CSV of the drone types (default config/fleet/drones.csv).
+        type: string
+        minLength: 1
+      bays:
+        description: CSV of the cargo-bay types (default config/fleet/bays.csv).
+        type: string
+        minLength: 1
+      packages:
+        description: CSV of the medical package types (default config/fleet/packages.csv).
+        type: string
+        minLength: 1
+      container:
+        description: >-
+          CSV of the shipping container (first row read; its max_count bounds bases.k_max).
+          Default config/fleet/container.csv.
+        type: string
+        minLength: 1
+      mdc_factor:
+        description: >-
+          k in MDC = k * max payload, the load at which a drone could no longer fly (> 1;
+          default 1.3, the paper's).
+        type: number
+        exclusiveMinimum: 1
+      range_model:
+        description: >-
+          Reach of a destination: "round_trip" (default; 2 r <= D(l): out loaded and back
+          empty) or "paper" (r <= D(l), what the paper's base placement implicitly uses).
+        type: string
+        enum: [round_trip, paper]
+      tight_margin_km:
+        description: >-
+          A destination whose reach margin (km: reach radius of the base's delivery drone
+          minus the distance) is below this is flagged "tight" in the tables, the bases map
+          and the report (default 1.0).
+        type: number
+        minimum: 0
+      spares_factor:
+        description: >-
+          Fleet counts per base are multiplied by this for spares (default 2, the paper's
+          doubling).
+        type: integer
+        minimum: 1
+      tethered_per_base:
+        description: Tethered communications drones (H) per base (default 2).
+        type: integer
+        minimum: 0
   bases:
+    description: >-
+      Base placement (docs/model.md section 5): weighted k-means over road points and
+      destinations, for k = 1..k_max; the smallest k that reaches every destination wins.
     type: object
     additionalProperties: false
-    required: [k_max, road_points, destination_weight, weight_growth, max_reweights, kmeans_n_init]
+    required: [k_max, road_points, destination_weight, weight_growth, max_reweights,
+               kmeans_n_init]
     properties:
-      k_max: {type: integer, minimum: 1}
-      road_points: {type: integer, minimum: 1}
-      destination_weight: {type: number, exclusiveMinimum: 0}
-      weight_growth: {type: number, exclusiveMinimum: 1}
-      max_reweights: {type: integer, minimum: 0, maximum: 60}
-      kmeans_n_init: {type: integer, minimum: 1}
+      k_max:
+        description: >-
+          Largest number of bases (containers) tried (default 3). Must not exceed the number
+          of destinations nor the containers available (max_count of fleet.container).
+        type: integer
+        minimum: 1
+      road_points:
+        description: >-
+          Road cells sampled as k-means points (all of them when there are fewer; default
+          2000).
+        type: integer
+        minimum: 1
+      destination_weight:
+        description: >-
+          The destinations together weigh this many times all road points (default 1.0, the
+          paper's 1:1).
+        type: number
+        exclusiveMinimum: 0
+      weight_growth:
+        description: >-
+          While a destination is out of reach of its centroid, the destinations' weight is
+          multiplied by this (> 1; default 2.0) ...
+        type: number
+        exclusiveMinimum: 1
+      max_reweights:
+        description: >-
+          ... at most this many times (default 8).
+        type: integer
+        minimum: 0
+        maximum: 60
+      kmeans_n_init:
+        description: k-means restarts (scikit-learn n_init; default 10).
+        type: integer
+        minimum: 1
   walks:
+    description: >-
+      The biased random walks (docs/model.md section 6). Settings shared by every experiment
+      (mfd_km, gamma_distance, max_proposals, best_routes) stay here; the walk settings of the
+      experiments are composed from defaults and each experiment's own keys, and run lists
+      the experiments to run.
     type: object
     additionalProperties: false
-    required: [mfd_km, gamma_distance, max_proposals, best_routes, experiments]
+    required: [mfd_km, gamma_distance, max_proposals, best_routes, defaults, experiments, run]
     properties:
-      mfd_km: {type: [number, "null"], exclusiveMinimum: 0}
-      gamma_distance: {type: string, enum: [travelled, radial]}
-      max_proposals: {type: integer, minimum: 1}
-      best_routes: {type: integer, minimum: 1}
+      mfd_km:
+        description: >-
+          Max flight distance (km) of the reconnaissance drone; null (default): that drone's
+          MFD from the drone table (B: 79 km/h * 40 min / 60 = 52.67 km).
+        type: [number, "null"]
+        exclusiveMinimum: 0
+      gamma_distance:
+        description: >-
+          The d of gamma = alpha * (d / MFD - beta)^3: "travelled" (default; the distance s
+          flown so far) or "radial" (the straight distance from the walker to its base).
+        type: string
+        enum: [travelled, radial]
+      max_proposals:
+        description: >-
+          A walker that has made this many proposals without getting home or exhausted is
+          "stalled" (default 100000).
+        type: integer
+        minimum: 1
+      best_routes:
+        description: >-
+          Feasible routes exported per base and experiment, highest coverage first (default
+          10).
+        type: integer
+        minimum: 1
+      defaults:
+        description: >-
+          The walk settings every experiment shares; each experiment of walks.experiments
+          replaces only the keys it gives. All keys are required. Default: the modified model
+          with alpha lognormal (mean 0.5, variance 0.7) and beta (0.5, 0.05), K 8, decay 0.5,
+          10000 walkers per base in shards of 5000.
+        $ref: "#/$defs/experiment"
+        required: [model, alpha, beta, K, decay, walkers_per_base, walkers_per_shard]
       experiments:
+        description: >-
+          Named walk experiments, each giving only the walk settings in which it differs from
+          walks.defaults (e.g. k4: {K: 4}); a name is letters, digits, "_" and "-". Defaults:
+          preliminary (the preliminary model, alpha 0.2, beta 0.3), modified (the defaults:
+          the paper's headline run), k4 and k12 (the modified model with K 4 and 12); each
+          states its K.
         type: object
         minProperties: 1
         propertyNames: {pattern: "^[A-Za-z0-9_-]+$"}
         additionalProperties:
-          type: object
-          additionalProperties: false
-          required: [model, alpha, beta, K, decay, walkers_per_base, walkers_per_shard]
-          properties:
-            model: {type: string, enum: [preliminary, modified]}
-            alpha: {$ref: "#/$defs/parameter"}
-            beta: {$ref: "#/$defs/parameter"}
-            K: {type: integer, enum: [4, 8, 12]}
-            decay: {type: number, exclusiveMinimum: 0, maximum: 1}
-            walkers_per_base: {type: integer, minimum: 1}
-            walkers_per_shard: {type: integer, minimum: 1}
-          if: {properties: {model: {const: preliminary}}}
-          then: {properties: {alpha: {type: number}, beta: {type: number}}}
-          else: {properties: {alpha: {type: object}, beta: {type: object}}}
+          description: An experiment's own walk settings (a subset of walks.defaults' keys).
+          $ref: "#/$defs/experiment"
+      run:
+        description: >-
+          The experiments to run, in this order (figures and tables follow it); each must be
+          an experiment of walks.experiments, and learning.experiment one of them. A list, so
+          that an override file replaces it whole (default [preliminary, modified, k4, k12]).
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items:
+          description: The name of an experiment of walks.experiments.
+          type: string
   analysis:
+    description: Route combination and sensitivity (docs/model.md section 8).
     type: object
     additionalProperties: false
     required: [top_routes, fleet_routes, coverage_quantile]
     properties:
-      top_routes: {type: integer, minimum: 2}
-      fleet_routes: {type: [integer, "null"], minimum: 1}
-      coverage_quantile: {type: number, minimum: 0, exclusiveMaximum: 1}
+      top_routes:
+        description: >-
+          Route pairs are searched among this many feasible routes of highest coverage per base
+          (default 300).
+        type: integer
+        minimum: 2
+      fleet_routes:
+        description: >-
+          Routes in each base's fleet set (greedy on union coverage); null (default): the number
+          of the base's reconnaissance drones in results/fleet/fleet.csv.
+        type: [integer, "null"]
+        minimum: 1
+      coverage_quantile:
+        description: >-
+          The lognormal fits of alpha and beta use the feasible routes whose coverage is at or
+          above this quantile of the feasible coverage (in [0, 1); default 0.9).
+        type: number
+        minimum: 0
+        exclusiveMaximum: 1
   learning:
+    description: >-
+      Experience learning (docs/model.md section 7): an Elman network learns the moves of the
+      best routes of a first batch (the walks of experiment); a second batch of new walkers is
+      then walked on the same seeds without learning, with the network and with a control
+      network trained on as many feasible routes drawn at random.
     type: object
     additionalProperties: false
     required: [experiment, train_routes, mix, walkers_per_base, hidden, epochs, batch_routes,
                learning_rate, validation_share]
     properties:
-      experiment: {type: string}
-      train_routes: {type: integer, minimum: 2}
-      mix: {type: number, exclusiveMinimum: 0, maximum: 1}
-      walkers_per_base: {type: integer, minimum: 1}
-      hidden: {type: integer, minimum: 1, maximum: 256}
-      epochs: {type: integer, minimum: 1}
-      batch_routes: {type: integer, minimum: 1}
-      learning_rate: {type: number, exclusiveMinimum: 0, maximum: 1}
-      validation_share: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
+      experiment:
+        description: >-
+          The first batch: this experiment's walks (one of walks.run); its settings walk the
+          second batch (default modified).
+        type: string
+      train_routes:
+        description: >-
+          Best feasible routes per base the network learns from (default 300).
+        type: integer
+        minimum: 2
+      mix:
+        description: >-
+          Proposal = (1 - mix) uniform + mix network, 0 < mix <= 1 (default 0.5).
+        type: number
+        exclusiveMinimum: 0
+        maximum: 1
+      walkers_per_base:
+        description: >-
+          Walkers of the second batch per base, walked once per condition (default 10000).
+        type: integer
+        minimum: 1
+      hidden:
+        description: Hidden units of the Elman cell (default 16).
+        type: integer
+        minimum: 1
+        maximum: 256
+      epochs:
+        description: Passes over the training routes (default 20).
+        type: integer
+        minimum: 1
+      batch_routes:
+        description: >-
+          Routes per gradient step (backpropagation through time; default 32).
+        type: integer
+        minimum: 1
+      learning_rate:
+        description: Adam step size (default 0.01).
+        type: number
+        exclusiveMinimum: 0
+        maximum: 1
+      validation_share:
+        description: >-
+          Share of the routes held out; the epoch with the lowest validation loss is kept (in
+          (0, 1); default 0.2).
+        type: number
+        exclusiveMinimum: 0
+        exclusiveMaximum: 1
   missions:
+    description: The exported flight plans (GeoJSON, KML, QGroundControl).
     type: object
     additionalProperties: false
     required: [height_m]
     properties:
-      height_m: {type: number, exclusiveMinimum: 0, maximum: 500}
+      height_m:
+        description: >-
+          Height above ground (m) at which the exported missions fly every waypoint (default
+          50).
+        type: number
+        exclusiveMinimum: 0
+        maximum: 500
 $defs:
+  experiment:
+    description: >-
+      Walk settings of an experiment (docs/model.md section 6). The preliminary model needs
+      numbers for alpha and beta, the modified model {mean, variance}; this is checked on the
+      resolved settings (walks.defaults with the experiment's own keys).
+    type: object
+    additionalProperties: false
+    properties:
+      model:
+        description: >-
+          "preliminary": alpha and beta are fixed numbers; "modified": alpha and beta are
+          drawn for each walker from lognormal laws given by the mean and variance of the
+          variable.
+        type: string
+        enum: [preliminary, modified]
+      alpha:
+        description: >-
+          alpha of gamma = alpha * (d / MFD - beta)^3: a number (preliminary model) or
+          {mean, variance} (modified model).
+        $ref: "#/$defs/parameter"
+      beta:
+        description: >-
+          beta of gamma (a share of MFD): a number (preliminary model) or {mean, variance}
+          (modified model).
+        $ref: "#/$defs/parameter"
+      K:
+        description: >-
+          Neighbour rule: 4, 8 or 12 neighbouring cells.
+        type: integer
+        enum: [4, 8, 12]
+      decay:
+        description: >-
+          lambda, the factor on a walker's importance of a cell it moves into, in (0, 1].
+        type: number
+        exclusiveMinimum: 0
+        maximum: 1
+      walkers_per_base:
+        description: >-
+          Walkers per base (walker indices 0 .. walkers_per_base - 1 at every base).
+        type: integer
+        minimum: 1
+      walkers_per_shard:
+        description: >-
+          Walkers per shard job: each base's walkers are split into
+          ceil(walkers_per_base / walkers_per_shard) jobs; the routes do not depend on it.
+        type: integer
+        minimum: 1
   parameter:
+    description: A walk parameter, fixed (a number > 0) or lognormal ({mean, variance}).
     oneOf:
       - {type: number, exclusiveMinimum: 0}
       - type: object
         additionalProperties: false
         required: [mean, variance]
         properties:
-          mean: {type: number, exclusiveMinimum: 0}
-          variance: {type: number, minimum: 0}
+          mean:
+            description: Mean of the lognormal variable (> 0).
+            type: number
+            exclusiveMinimum: 0
+          variance:
+            description: Variance of the lognormal variable (>= 0).
+            type: number
+            minimum: 0

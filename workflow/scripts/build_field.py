@@ -2,61 +2,60 @@
 
 import logging
 
-import geopandas as gpd
-
-from dronego.destinations import locate_destinations, read_destinations
-from dronego.field import build_field, field_summary, road_class_counts, write_field
+from dronego.data.destinations import locate_destinations, read_destinations
+from dronego.data.field import build_field, field_summary, road_class_counts, write_field
+from dronego.data.retrieve import dataset_files, read_dataset_layer, read_provenance
 from dronego.files import write_json
 from dronego.logs import setup_logging
-from dronego.plots import plot_field
-from dronego.retrieve import dataset_files, read_provenance
-
-setup_logging(snakemake.log[0])
-log = logging.getLogger("build_field")
-settings = snakemake.params.field
-inputs = snakemake.input
+from dronego.plots.field import plot_field
 
 
-def read_layer(folder):
-    """The one vector file of a retrieved dataset folder."""
-    return gpd.read_file(dataset_files(folder)[0])
+def main(snakemake) -> None:
+    setup_logging(snakemake.log[0])
+    log = logging.getLogger("build_field")
+    settings = snakemake.params.field
+    inputs = snakemake.input
+    layers = {name: name in inputs.keys() for name in ("land", "contours")}
+    destinations = read_destinations(inputs.destinations)
+    roads = read_dataset_layer(inputs.roads)
+    field, diagnostics = build_field(
+        bbox=snakemake.params.bbox,
+        crs=settings["crs"],
+        cell_size_m=settings["cell_size_m"],
+        margin_m=settings["margin_m"],
+        tiles=dataset_files(inputs.elevation),
+        roads=roads,
+        weights=settings["importance"],
+        road_buffer_m=settings["road_buffer_m"],
+        land=read_dataset_layer(inputs.land) if layers["land"] else None,
+        contours=read_dataset_layer(inputs.contours) if layers["contours"] else None,
+        contour_attribute=settings["contour_attribute"],
+        fill_max_distance_m=settings["fill_max_distance_m"],
+    )
+    located = locate_destinations(destinations, field.grid, field.land, source=inputs.destinations)
+    summary = field_summary(field, settings["importance"], diagnostics)
+    summary["road_classes"] = road_class_counts(roads, settings["importance"])
+    for row in summary["road_classes"]:
+        if row["ways"] == 0:
+            log.warning(
+                "no road of class %s (weight %g) in the roads input: nothing carries its weight",
+                row["class"],
+                row["weight"],
+            )
+    summary["destinations"] = located[["id", "lat", "lon", "row", "col"]].to_dict(orient="records")
+    summary["provenance"] = [
+        read_provenance(inputs[name])
+        for name in ("elevation", "roads", "land", "contours")
+        if name in inputs.keys()
+    ]
+    write_field(field, snakemake.output.field)
+    plot_field(
+        field, located, snakemake.output.quicklook, title=f"DroneGo field: {snakemake.params.name}"
+    )
+    write_json(snakemake.output.summary, summary)
+    log.info(
+        "field %d x %d, %d land cells", field.grid.height, field.grid.width, summary["land_cells"]
+    )
 
 
-destinations = read_destinations(inputs.destinations)
-roads = read_layer(inputs.roads)
-field, diagnostics = build_field(
-    bbox=snakemake.params.bbox,
-    crs=settings["crs"],
-    cell_size_m=settings["cell_size_m"],
-    margin_m=settings["margin_m"],
-    tiles=dataset_files(inputs.elevation),
-    roads=roads,
-    weights=settings["importance"],
-    road_buffer_m=settings["road_buffer_m"],
-    land=read_layer(inputs.land) if "land" in inputs.keys() else None,
-    contours=read_layer(inputs.contours) if "contours" in inputs.keys() else None,
-    contour_attribute=settings["contour_attribute"],
-    fill_max_distance_m=settings["fill_max_distance_m"],
-)
-located = locate_destinations(destinations, field.grid, field.land, source=inputs.destinations)
-summary = field_summary(field, settings["importance"], diagnostics)
-summary["road_classes"] = road_class_counts(roads, settings["importance"])
-for row in summary["road_classes"]:
-    if row["ways"] == 0:
-        log.warning(
-            "no road of class %s (weight %g) in the roads input: nothing carries its weight",
-            row["class"],
-            row["weight"],
-        )
-summary["destinations"] = located[["id", "lat", "lon", "row", "col"]].to_dict(orient="records")
-summary["provenance"] = [
-    read_provenance(inputs[name])
-    for name in ("elevation", "roads", "land", "contours")
-    if name in inputs.keys()
-]
-write_field(field, snakemake.output.field)
-plot_field(
-    field, located, snakemake.output.quicklook, title=f"DroneGo field: {snakemake.params.name}"
-)
-write_json(snakemake.output.summary, summary)
-log.info("field %d x %d, %d land cells", field.grid.height, field.grid.width, summary["land_cells"])
+main(snakemake)

@@ -1,84 +1,86 @@
-"""Place the bases: weighted k-means over road points and destinations (MODEL.md section 5)."""
+"""Place the bases: weighted k-means over road points and destinations (docs/model.md section 5)."""
 
 import logging
 
-import geopandas as gpd
 import pandas as pd
 
-from dronego.bases import bases_table, choose_bases, layouts_table, tight_text, unreachable_text
-from dronego.destinations import locate_destinations, read_destinations
-from dronego.field import read_field
+from dronego.data.destinations import locate_destinations, read_destinations
+from dronego.data.field import read_field
 from dronego.files import atomic_path
+from dronego.fleet.bases import (
+    bases_layers,
+    bases_table,
+    choose_bases,
+    layouts_table,
+    tight_text,
+    unreachable_text,
+)
 from dronego.logs import setup_logging
-from dronego.plots_fleet import plot_bases
+from dronego.plots.fleet import plot_bases
 
-setup_logging(snakemake.log[0])
-log = logging.getLogger("cluster_bases")
-inputs, params = snakemake.input, snakemake.params
-settings = params.bases
-field = read_field(inputs.field)
-destinations = locate_destinations(
-    read_destinations(inputs.destinations), field.grid, field.land, source=inputs.destinations
-)
-plans = pd.read_csv(inputs.plans)
-chosen, layouts, sample = choose_bases(
-    field=field,
-    destinations=destinations,
-    plans=plans,
-    range_model=params.range_model,
-    k_max=settings["k_max"],
-    road_points=settings["road_points"],
-    destination_weight=settings["destination_weight"],
-    weight_growth=settings["weight_growth"],
-    max_reweights=settings["max_reweights"],
-    seed=params.seed,
-    n_init=settings["kmeans_n_init"],
-    tight_margin_km=params.tight_margin_km,
-)
-if chosen.unreachable:
-    log.warning(
-        "k=%d leaves %d destination(s) out of reach under the %s model (total shortfall "
-        "%.2f km): %s",
-        chosen.k,
-        len(chosen.unreachable),
-        params.range_model,
-        chosen.total_shortfall_km,
-        unreachable_text(chosen),
+
+def main(snakemake) -> None:
+    setup_logging(snakemake.log[0])
+    log = logging.getLogger("cluster_bases")
+    inputs, params = snakemake.input, snakemake.params
+    settings = params.bases
+    field = read_field(inputs.field)
+    destinations = locate_destinations(
+        read_destinations(inputs.destinations), field.grid, field.land, source=inputs.destinations
     )
-if chosen.assignment["tight"].any():
-    log.warning(
-        "k=%d: tight reach margins (below %g km) under the %s model: %s",
-        chosen.k,
-        params.tight_margin_km,
-        params.range_model,
-        tight_text(chosen),
+    chosen, layouts, sample = choose_bases(
+        field=field,
+        destinations=destinations,
+        plans=pd.read_csv(inputs.plans),
+        range_model=params.range_model,
+        k_max=settings["k_max"],
+        road_points=settings["road_points"],
+        destination_weight=settings["destination_weight"],
+        weight_growth=settings["weight_growth"],
+        max_reweights=settings["max_reweights"],
+        seed=params.seed,
+        n_init=settings["kmeans_n_init"],
+        tight_margin_km=params.tight_margin_km,
     )
-assignment = chosen.assignment
-bases = bases_table(chosen)
-by_k = layouts_table(layouts, chosen)
-for name, table in (("bases", bases), ("assignment", assignment), ("by_k", by_k)):
-    with atomic_path(snakemake.output[name]) as tmp:
-        table.round(4).to_csv(tmp, index=False)
-points = gpd.GeoDataFrame(
-    bases, geometry=gpd.points_from_xy(bases["lon"], bases["lat"]), crs="EPSG:4326"
-)
-dest_layer = destinations.merge(assignment, left_on="id", right_on="destination", how="left")
-dest_points = gpd.GeoDataFrame(
-    dest_layer.drop(columns=["destination"]),
-    geometry=gpd.points_from_xy(dest_layer["lon"], dest_layer["lat"]),
-    crs="EPSG:4326",
-)
-with atomic_path(snakemake.output.gpkg) as tmp:
-    points.to_file(tmp, layer="bases", driver="GPKG")
-    dest_points.to_file(tmp, layer="destinations", driver="GPKG")
-plot_bases(
-    field,
-    bases,
-    destinations,
-    assignment,
-    sample,
-    snakemake.output.figure,
-    title=f"{params.name}: k = {chosen.k}",
-    range_model=params.range_model,
-)
-log.info("k=%d bases at %s", chosen.k, by_k.loc[by_k["chosen"], "bases"].iloc[0])
+    if chosen.unreachable:
+        log.warning(
+            "k=%d leaves %d destination(s) out of reach under the %s model (total shortfall "
+            "%.2f km): %s",
+            chosen.k,
+            len(chosen.unreachable),
+            params.range_model,
+            chosen.total_shortfall_km,
+            unreachable_text(chosen),
+        )
+    if chosen.assignment["tight"].any():
+        log.warning(
+            "k=%d: tight reach margins (below %g km) under the %s model: %s",
+            chosen.k,
+            params.tight_margin_km,
+            params.range_model,
+            tight_text(chosen),
+        )
+    assignment = chosen.assignment
+    bases = bases_table(chosen)
+    by_k = layouts_table(layouts, chosen)
+    for name, table in (("bases", bases), ("assignment", assignment), ("by_k", by_k)):
+        with atomic_path(snakemake.output[name]) as tmp:
+            table.round(4).to_csv(tmp, index=False)
+    points, dest_points = bases_layers(bases, destinations, assignment)
+    with atomic_path(snakemake.output.gpkg) as tmp:
+        points.to_file(tmp, layer="bases", driver="GPKG")
+        dest_points.to_file(tmp, layer="destinations", driver="GPKG")
+    plot_bases(
+        field,
+        bases,
+        destinations,
+        assignment,
+        sample,
+        snakemake.output.figure,
+        title=f"{params.name}: k = {chosen.k}",
+        range_model=params.range_model,
+    )
+    log.info("k=%d bases at %s", chosen.k, by_k.loc[by_k["chosen"], "bases"].iloc[0])
+
+
+main(snakemake)

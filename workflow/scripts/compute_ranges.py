@@ -1,21 +1,29 @@
-"""D(l), MFD and reach radii for every (destination, drone) pair (MODEL.md section 3)."""
+"""D(l), MFD and reach radii for every (destination, drone) pair (docs/model.md section 3)."""
 
 import logging
 
-from dronego.destinations import read_destinations
+from dronego.data.destinations import read_destinations
 from dronego.files import atomic_path
-from dronego.fleet import compute_ranges, read_fleet
+from dronego.fleet.ranges import compute_ranges
+from dronego.fleet.tables import read_fleet
 from dronego.logs import setup_logging
 
-setup_logging(snakemake.log[0])
-inputs = snakemake.input
-fleet = read_fleet(inputs.drones, inputs.bays, inputs.packages, inputs.container)
-ranges = compute_ranges(read_destinations(inputs.destinations), fleet, snakemake.params.mdc_factor)
-logging.getLogger("compute_ranges").info(
-    "%d (destination, drone) pairs, %d within payload; MFD per drone (km): %s",
-    len(ranges),
-    int(ranges["within_payload"].sum()),
-    ranges.groupby("drone")["MFD_km"].first().round(2).to_dict(),
-)
-with atomic_path(snakemake.output.ranges) as tmp:
-    ranges.round(4).to_csv(tmp, index=False)
+
+def main(snakemake) -> None:
+    setup_logging(snakemake.log[0])
+    inputs = snakemake.input
+    fleet = read_fleet(inputs.drones, inputs.bays, inputs.packages, inputs.container)
+    ranges = compute_ranges(
+        read_destinations(inputs.destinations), fleet, snakemake.params.mdc_factor
+    )
+    logging.getLogger("compute_ranges").info(
+        "%d (destination, drone) pairs, %d within payload; MFD per drone (km): %s",
+        len(ranges),
+        int(ranges["within_payload"].sum()),
+        ranges.groupby("drone")["MFD_km"].first().round(2).to_dict(),
+    )
+    with atomic_path(snakemake.output.ranges) as tmp:
+        ranges.round(4).to_csv(tmp, index=False)
+
+
+main(snakemake)

@@ -1,14 +1,11 @@
 """Regressions of coverage on alpha and beta, lognormal fits of the best routes' parameters,
-and the neighbour-rule comparison (MODEL.md section 8), on the feasible routes."""
+and the neighbour-rule comparison (docs/model.md section 8), on the feasible routes."""
 
 import logging
 
 import pandas as pd
 
-from dronego.files import atomic_path
-from dronego.logs import setup_logging
-from dronego.plots_sensitivity import plot_sensitivity
-from dronego.sensitivity import (
+from dronego.analysis.sensitivity import (
     FEASIBLE,
     kept_routes,
     lognormal_fits,
@@ -16,6 +13,9 @@ from dronego.sensitivity import (
     population,
     regressions,
 )
+from dronego.files import atomic_path
+from dronego.logs import setup_logging
+from dronego.plots.sensitivity import plot_sensitivity
 
 
 def main(snakemake) -> None:

@@ -1,4 +1,4 @@
-"""Experience learning for one base (MODEL.md section 7): train the network on the first
+"""Experience learning for one base (docs/model.md section 7): train the network on the first
 batch's best routes, walk the second batch without, with and with a control network."""
 
 import logging
@@ -6,49 +6,43 @@ import logging
 import numba
 import pandas as pd
 
-from dronego.field import read_field
+from dronego.analysis.learning import experience_batches, learning_settings
+from dronego.data.field import read_field
 from dronego.files import atomic_path
-from dronego.fleet import read_fleet
-from dronego.learning import LearningSettings, TrainingSettings, experience_batches
+from dronego.fleet.tables import read_fleet
 from dronego.logs import setup_logging
 from dronego.walk.batch import max_flight_distance_m, read_walks
 from dronego.walk.engine import WalkSettings, write_walks
 
-setup_logging(snakemake.log[0])
-log = logging.getLogger("learn_experience")
-inputs, params, output = snakemake.input, snakemake.params, snakemake.output
-numba.set_num_threads(max(1, min(snakemake.threads, numba.config.NUMBA_NUM_THREADS)))
-fleet = read_fleet(inputs.drones, inputs.bays, inputs.packages, inputs.container)
-learning = params.learning
-walk_settings = WalkSettings.from_config(
-    params.experiment,
-    params.walks,
-    max_flight_distance_m(params.walks, fleet),
-    name=learning["experiment"],
-)
-settings = LearningSettings(
-    train_routes=learning["train_routes"],
-    mix=learning["mix"],
-    walkers_per_base=learning["walkers_per_base"],
-    training=TrainingSettings(
-        hidden=learning["hidden"],
-        epochs=learning["epochs"],
-        batch_routes=learning["batch_routes"],
-        learning_rate=learning["learning_rate"],
-        validation_share=learning["validation_share"],
-    ),
-)
-base = int(snakemake.wildcards.base)
-bases = pd.read_csv(inputs.bases).set_index("base")
-origin = (int(bases.loc[base, "row"]), int(bases.loc[base, "col"]))
-field = read_field(inputs.field)
-first = read_walks(inputs.shards, routes=True)
-log.info("first batch: %d walkers of experiment %s", len(first), learning["experiment"])
-networks, history, second = experience_batches(
-    field, origin, walk_settings, first, settings, params.seed, base, progress=log.info
-)
-for name, path in (("learned", output.network), ("control", output.control)):
-    networks[name].save(path, base=base, mix=settings.mix, K=walk_settings.K)
-with atomic_path(output.training) as tmp:
-    history.assign(base=base).to_csv(tmp, index=False)
-write_walks(second, output.walks, base=base, experiment=learning["experiment"])
+
+def main(snakemake) -> None:
+    setup_logging(snakemake.log[0])
+    log = logging.getLogger("learn_experience")
+    inputs, params, output = snakemake.input, snakemake.params, snakemake.output
+    numba.set_num_threads(max(1, min(snakemake.threads, numba.config.NUMBA_NUM_THREADS)))
+    fleet = read_fleet(inputs.drones, inputs.bays, inputs.packages, inputs.container)
+    experiment = params.learning["experiment"]
+    walk_settings = WalkSettings.from_config(
+        params.settings,
+        params.walks,
+        max_flight_distance_m(params.walks, fleet),
+        name=experiment,
+    )
+    settings = learning_settings(params.learning)
+    base = int(snakemake.wildcards.base)
+    bases = pd.read_csv(inputs.bases).set_index("base")
+    origin = (int(bases.loc[base, "row"]), int(bases.loc[base, "col"]))
+    field = read_field(inputs.field)
+    first = read_walks(inputs.shards, routes=True)
+    log.info("first batch: %d walkers of experiment %s", len(first), experiment)
+    networks, history, second = experience_batches(
+        field, origin, walk_settings, first, settings, params.seed, base, progress=log.info
+    )
+    for name, path in (("learned", output.network), ("control", output.control)):
+        networks[name].save(path, base=base, mix=settings.mix, K=walk_settings.K)
+    with atomic_path(output.training) as tmp:
+        history.assign(base=base).to_csv(tmp, index=False)
+    write_walks(second, output.walks, base=base, experiment=experiment)
+
+
+main(snakemake)

@@ -5,55 +5,40 @@ import time
 
 import pandas as pd
 
-from dronego.container import pack_base_containers
-from dronego.destinations import read_destinations
+from dronego.data.destinations import read_destinations
 from dronego.files import atomic_path
-from dronego.fleet import read_fleet
+from dronego.fleet.container import pack_base_containers
+from dronego.fleet.tables import read_fleet
 from dronego.logs import setup_logging
-from dronego.plots_fleet import plot_containers
+from dronego.plots.fleet import container_panels, plot_containers
 
-setup_logging(snakemake.log[0])
-log = logging.getLogger("pack_containers")
-inputs = snakemake.input
-fleet = read_fleet(inputs.drones, inputs.bays, inputs.packages, inputs.container)
-start = time.perf_counter()
-summary, items, packings = pack_base_containers(
-    pd.read_csv(inputs.fleet),
-    pd.read_csv(inputs.assignment),
-    read_destinations(inputs.destinations),
-    fleet,
-)
-log.info("packed %d container(s) in %.2f s", len(packings), time.perf_counter() - start)
-for _, row in summary.iterrows():
-    log.info(
-        "base %d: fill ratio %.3f, %d supporting days (volume bound %d)",
-        row["base"],
-        row["fill_ratio"],
-        row["supporting_days"],
-        row["supporting_days_volume_bound"],
+
+def main(snakemake) -> None:
+    setup_logging(snakemake.log[0])
+    log = logging.getLogger("pack_containers")
+    inputs = snakemake.input
+    fleet = read_fleet(inputs.drones, inputs.bays, inputs.packages, inputs.container)
+    start = time.perf_counter()
+    summary, items, packings = pack_base_containers(
+        pd.read_csv(inputs.fleet),
+        pd.read_csv(inputs.assignment),
+        read_destinations(inputs.destinations),
+        fleet,
     )
-with atomic_path(snakemake.output.summary) as tmp:
-    summary.to_csv(tmp, index=False)
-with atomic_path(snakemake.output.packed_items) as tmp:
-    items.to_csv(tmp, index=False)
-panels = [
-    (
-        f"base {b}: fill ratio {p.fill_ratio():.3f} (drones opaque, packages translucent)",
-        p.container,
-        [
-            {
-                "name": k.name,
-                "x": k.x,
-                "y": k.y,
-                "z": k.z,
-                "dx": k.size[0],
-                "dy": k.size[1],
-                "dz": k.size[2],
-                "alpha": 0.95 if k.kind == "drone" else 0.2,
-            }
-            for k in p.blocks
-        ],
-    )
-    for b, p in packings.items()
-]
-plot_containers(panels, snakemake.output.figure)
+    log.info("packed %d container(s) in %.2f s", len(packings), time.perf_counter() - start)
+    for _, row in summary.iterrows():
+        log.info(
+            "base %d: fill ratio %.3f, %d supporting days (volume bound %d)",
+            row["base"],
+            row["fill_ratio"],
+            row["supporting_days"],
+            row["supporting_days_volume_bound"],
+        )
+    with atomic_path(snakemake.output.summary) as tmp:
+        summary.to_csv(tmp, index=False)
+    with atomic_path(snakemake.output.packed_items) as tmp:
+        items.to_csv(tmp, index=False)
+    plot_containers(container_panels(packings), snakemake.output.figure)
+
+
+main(snakemake)

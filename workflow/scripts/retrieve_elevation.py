@@ -2,17 +2,26 @@
 
 from pathlib import Path
 
+from dronego.data.retrieve import (
+    copy_from_mirror,
+    download_elevation_tiles,
+    mirror_destination_names,
+)
 from dronego.files import write_json
 from dronego.logs import setup_logging
-from dronego.retrieve import copy_from_mirror, download_elevation_tiles, mirror_destination_names
 
-setup_logging(snakemake.log[0])
-params = snakemake.params
-out = Path(snakemake.output[0])
-out.mkdir(parents=True, exist_ok=True)
-if params.source == "mirror":
-    names = mirror_destination_names(params.mirror, "elevation_tile")
-    record = copy_from_mirror(params.mirror, "elevation_tile", [out / n for n in names])
-else:
-    record = download_elevation_tiles(params.bbox, params.url, out, **params.http)
-write_json(out / "provenance.json", record)
+
+def main(snakemake) -> None:
+    setup_logging(snakemake.log[0])
+    params = snakemake.params
+    out = Path(snakemake.output[0])
+    out.mkdir(parents=True, exist_ok=True)
+    if params.source == "mirror":
+        names = mirror_destination_names(params.mirror, "elevation_tile")
+        record = copy_from_mirror(params.mirror, "elevation_tile", [out / n for n in names])
+    else:
+        record = download_elevation_tiles(params.bbox, params.url, out, **params.http)
+    write_json(out / "provenance.json", record)
+
+
+main(snakemake)

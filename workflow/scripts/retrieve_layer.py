@@ -4,19 +4,24 @@ path or URL given in the config."""
 from pathlib import Path
 from urllib.parse import urlparse
 
+from dronego.data.retrieve import copy_from_mirror, fetch_file, mirror_destination_names
 from dronego.files import write_json
 from dronego.logs import setup_logging
-from dronego.retrieve import copy_from_mirror, fetch_file, mirror_destination_names
 
-setup_logging(snakemake.log[0])
-params = snakemake.params
-layer = snakemake.wildcards.layer
-out = Path(snakemake.output[0])
-out.mkdir(parents=True, exist_ok=True)
-if params.source == "mirror":
-    names = mirror_destination_names(params.mirror, layer)
-    record = copy_from_mirror(params.mirror, layer, [out / n for n in names])
-else:
-    name = Path(urlparse(params.location).path).name or f"{layer}.gpkg"
-    record = fetch_file(params.location, out / name, layer, **params.http)
-write_json(out / "provenance.json", record)
+
+def main(snakemake) -> None:
+    setup_logging(snakemake.log[0])
+    params = snakemake.params
+    layer = snakemake.wildcards.layer
+    out = Path(snakemake.output[0])
+    out.mkdir(parents=True, exist_ok=True)
+    if params.source == "mirror":
+        names = mirror_destination_names(params.mirror, layer)
+        record = copy_from_mirror(params.mirror, layer, [out / n for n in names])
+    else:
+        name = Path(urlparse(params.location).path).name or f"{layer}.gpkg"
+        record = fetch_file(params.location, out / name, layer, **params.http)
+    write_json(out / "provenance.json", record)
+
+
+main(snakemake)

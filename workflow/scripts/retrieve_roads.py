@@ -2,21 +2,26 @@
 
 from pathlib import Path
 
+from dronego.data.osm import configure_osmnx, download_roads
+from dronego.data.retrieve import copy_from_mirror, mirror_destination_names
 from dronego.files import write_json
 from dronego.logs import setup_logging
-from dronego.osm import configure_osmnx, download_roads
-from dronego.retrieve import copy_from_mirror, mirror_destination_names
 
-setup_logging(snakemake.log[0])
-params = snakemake.params
-out = Path(snakemake.output[0])
-out.mkdir(parents=True, exist_ok=True)
-if params.source == "mirror":
-    names = mirror_destination_names(params.mirror, "roads")
-    record = copy_from_mirror(params.mirror, "roads", [out / n for n in names])
-else:
-    configure_osmnx(
-        params.overpass_url, params.overpass_timeout_s, params.use_cache, params.cache_folder
-    )
-    record = download_roads(params.bbox, params.highway_classes, out / "roads.gpkg")
-write_json(out / "provenance.json", record)
+
+def main(snakemake) -> None:
+    setup_logging(snakemake.log[0])
+    params = snakemake.params
+    out = Path(snakemake.output[0])
+    out.mkdir(parents=True, exist_ok=True)
+    if params.source == "mirror":
+        names = mirror_destination_names(params.mirror, "roads")
+        record = copy_from_mirror(params.mirror, "roads", [out / n for n in names])
+    else:
+        configure_osmnx(
+            params.overpass_url, params.overpass_timeout_s, params.use_cache, params.cache_folder
+        )
+        record = download_roads(params.bbox, params.highway_classes, out / "roads.gpkg")
+    write_json(out / "provenance.json", record)
+
+
+main(snakemake)

@@ -13,9 +13,11 @@ import pyarrow.parquet as pq
 from pyproj import Transformer
 from shapely.geometry import LineString
 
+from dronego.data.grid import Grid
 from dronego.errors import ConfigError
-from dronego.fleet import Fleet, max_flight_distance_km, reconnaissance_drone
-from dronego.grid import Grid
+from dronego.fleet.ranges import max_flight_distance_km
+from dronego.fleet.selection import reconnaissance_drone
+from dronego.fleet.tables import Fleet
 
 
 def shard_walkers(shard: int, walkers_per_base: int, walkers_per_shard: int) -> np.ndarray:
@@ -47,7 +49,7 @@ def read_walks(paths: Sequence[str | os.PathLike[str]], routes: bool = False) ->
 
 
 #: A feasible route with at most this many moves is trivial: it barely leaves the base
-#: (MODEL.md section 8 reports their share beside the feasible share).
+#: (docs/model.md section 8 reports their share beside the feasible share).
 TRIVIAL_MOVES = 2
 
 

@@ -12,8 +12,8 @@ import numba
 import numpy as np
 import pandas as pd
 
+from dronego.data.field import Field
 from dronego.errors import ConfigError, InputDataError
-from dronego.field import Field
 from dronego.walk import kernel
 
 NEIGHBOUR_RULES = (4, 8, 12)
@@ -189,7 +189,7 @@ def simulate(
     Results depend only on (seed, walker index), not on how walkers are grouped or on
     ``threads`` (default: numba's default thread count). With a ``network`` and ``mix``
     in (0, 1], moves are proposed from (1 - mix) uniform + mix the network's distribution
-    (MODEL.md section 7); its inputs are those of :func:`replay`.
+    (docs/model.md section 7); its inputs are those of :func:`replay`.
     """
     settings.validate()
     check_origin(field, *origin, name=origin_name)
@@ -221,18 +221,17 @@ def simulate(
         )
     finally:
         numba.set_num_threads(previous)
-    outcome, moves, proposals, distance, coverage, length, routes = out
-    offsets, cells = kernel.compact_routes(routes, length)
+    offsets, cells = kernel.compact_routes(out.routes, out.length)
     table = pd.DataFrame(
         {
             "walker": walkers,
             "alpha": alphas,
             "beta": betas,
-            "outcome": pd.Categorical.from_codes(outcome, categories=list(kernel.OUTCOMES)),
-            "moves": moves,
-            "proposals": proposals,
-            "distance_m": distance,
-            "coverage": coverage,
+            "outcome": pd.Categorical.from_codes(out.outcome, categories=list(kernel.OUTCOMES)),
+            "moves": out.moves,
+            "proposals": out.proposals,
+            "distance_m": out.distance,
+            "coverage": out.coverage,
         }
     )
     return WalkResult(table, offsets, cells)

@@ -1,4 +1,4 @@
-"""Numba kernel of the biased random walk (MODEL.md section 6), in the direct-sampling form.
+"""Numba kernel of the biased random walk (docs/model.md section 6), in the direct-sampling form.
 
 At a state (cell c, travelled distance s), let f_j be the clipped acceptance of each
 feasible candidate j and F their sum over n candidates. A uniform proposal followed
@@ -12,13 +12,15 @@ Each walker draws from its own xoshiro256** stream seeded by splitmix64 from
 (seed, walker index), so a walker's route depends on nothing else: not the shard,
 the thread or the order in which walkers run.
 
-Learned proposals (MODEL.md section 7): with a network and a mixing weight m > 0, the
+Learned proposals (docs/model.md section 7): with a network and a mixing weight m > 0, the
 proposal is q_j = (1 - m) / n + m * net_j instead of 1 / n. A proposal is then accepted
 with probability sum_j q_j f_j and the accepted move is j with probability proportional to
 q_j f_j; the acceptance step itself is unchanged.
 """
 
 from __future__ import annotations
+
+from typing import NamedTuple
 
 import numpy as np
 from numba import njit, prange
@@ -117,6 +119,87 @@ COUNT = np.uint8(127)
 SEEN = np.uint8(128)
 
 
+# The kernel's arguments come in named bundles. numba compiles a namedtuple as a tuple, so a
+# bundle costs nothing: its fields reach a jitted callee as separate values, as positional
+# arguments would (run_walkers with bundles against the former 38 positional arguments of
+# _walk, interleaved on the base 1 benchmark: within 1 % on 1 and 2 threads, uniform and
+# learned proposals).
+
+
+class FieldTables(NamedTuple):
+    """The padded, flattened field and its lookup tables (from :func:`_prepare`).
+
+    ``cell_class`` is 0 on infeasible cells and 1 + the index of the cell's importance in
+    ``class_values`` otherwise; ``value_table[class * 128 + visits]`` = importance *
+    decay^visits and ``road_table`` its exp; ``home_table[cell]`` = exp(-distance to home in
+    cells) on feasible cells within reach, else 0. Per offset k (of :data:`OFFSETS`):
+    ``step_offsets[k]`` (flat), ``mid_offsets[k]`` (to the middle cell of a two-cell move),
+    ``d_row[k]``, ``d_col[k]`` and ``horizontal[k]`` (m). ``origin`` is the padded flat home
+    cell and ``width`` the padded width. The fields keep the order of the plain tuple
+    :func:`_prepare` returned before (callers may still index it).
+    """
+
+    cell_class: np.ndarray
+    elevation: np.ndarray
+    road_table: np.ndarray
+    value_table: np.ndarray
+    home_table: np.ndarray
+    step_offsets: np.ndarray
+    mid_offsets: np.ndarray
+    d_row: np.ndarray
+    d_col: np.ndarray
+    horizontal: np.ndarray
+    origin: int
+    width: int
+    class_values: np.ndarray
+
+
+class WalkParams(NamedTuple):
+    """Settings shared by all walkers of a run (alpha and beta are per walker)."""
+
+    seed: int
+    n_offsets: int
+    cell: float
+    mfd: float
+    radial: bool
+    max_proposals: int
+
+
+class NetworkWeights(NamedTuple):
+    """The Elman network (h = tanh(U x + W h + b), softmax(V h + c)) and its weight ``mix``
+    in the proposal; with ``mix`` = 0 the network is not used and may have zero size."""
+
+    U: np.ndarray
+    W: np.ndarray
+    b: np.ndarray
+    V: np.ndarray
+    c: np.ndarray
+    mix: float
+
+
+class WorkArrays(NamedTuple):
+    """Work arrays of one chunk of walkers: ``marks`` (per padded cell, see :func:`_walk`),
+    ``scratch`` (network inputs + 2 hidden + 12 floats) and ``feasible`` (12 bools)."""
+
+    marks: np.ndarray
+    scratch: np.ndarray
+    feasible: np.ndarray
+
+
+class WalkOutputs(NamedTuple):
+    """Per walker: outcome (int8 codes of :data:`OUTCOMES`), accepted moves, proposals,
+    distance (m), coverage, route length and the route (row of ``routes``, padded flat
+    indices in the kernel, row * width + col once :func:`run_walkers` returns)."""
+
+    outcome: np.ndarray
+    moves: np.ndarray
+    proposals: np.ndarray
+    distance: np.ndarray
+    coverage: np.ndarray
+    length: np.ndarray
+    routes: np.ndarray
+
+
 @njit(cache=True)
 def feature_count(n_offsets):
     """Inputs of the network per step: the walker's importance of each candidate, the
@@ -126,11 +209,12 @@ def feature_count(n_offsets):
 
 
 @njit(cache=True, inline="always")
-def _features(
-    x, q, marks, cell_class, value_table, step_offsets, n_offsets, prev, dr, dc, s, mfd, reach
-):
+def _features(x, q, marks, tables, n_offsets, prev, dr, dc, s, mfd, reach):
     """Fill ``x`` with the network inputs of the state (cell ``q``, previous move ``prev``
     or -1, offset (``dr``, ``dc``) cells from home, travelled distance ``s`` m)."""
+    cell_class = tables.cell_class
+    value_table = tables.value_table
+    step_offsets = tables.step_offsets
     for k in range(n_offsets):
         qq = np.uint64(q + step_offsets[k])
         x[k] = value_table[
@@ -144,9 +228,10 @@ def _features(
 
 
 @njit(cache=True, inline="always")
-def _network_step(x, h, h_new, U, W, b, V, c, feasible, n_offsets, out):
+def _network_step(x, h, h_new, network, feasible, n_offsets, out):
     """One Elman step: h_new = tanh(U x + W h + b) and ``out`` = softmax(V h_new + c) over
     the feasible moves (0 elsewhere)."""
+    U, W, b, V, c = network.U, network.W, network.b, network.V, network.c
     hidden = U.shape[0]
     inputs = U.shape[1]
     for i in range(hidden):
@@ -193,58 +278,42 @@ def _step_length(k, q, nq, elevation, mid_offsets, horizontal, cell):
 
 
 @njit(cache=True, fastmath=True)
-def _walk(
-    w,
-    walker,
-    seed,
-    cell_class,
-    class_values,
-    road_table,
-    home_table,
-    elevation,
-    origin,
-    step_offsets,
-    mid_offsets,
-    d_row,
-    d_col,
-    horizontal,
-    n_offsets,
-    cell,
-    alpha,
-    beta,
-    mfd,
-    radial,
-    max_proposals,
-    value_table,
-    net_U,
-    net_W,
-    net_b,
-    net_V,
-    net_c,
-    mix,
-    scratch,
-    feasible,
-    route,
-    marks,
-    out_outcome,
-    out_moves,
-    out_proposals,
-    out_distance,
-    out_coverage,
-    out_length,
-):
-    """One walker on the padded, flattened field (see :func:`run_walkers`).
+def _walk(w, walker, alpha, beta, tables, params, network, work, out):
+    """Walker ``walker`` (global index) with parameters ``alpha``, ``beta`` on the padded,
+    flattened field ``tables`` (:class:`FieldTables`), its result written to row ``w`` of
+    ``out`` (:class:`WalkOutputs`); see :func:`run_walkers`.
 
-    ``cell_class`` is 0 for infeasible cells and 1 + the index of the cell's importance in
-    ``class_values`` otherwise. ``marks`` holds, per cell, this walker's visit count (low
-    7 bits, saturating at 127) and whether the cell counts in its coverage (bit 7); it is
-    all zero on entry and is left so.
+    ``work.marks`` holds, per cell, this walker's visit count (low 7 bits, saturating at
+    127) and whether the cell counts in its coverage (bit 7); it is all zero on entry and is
+    left so.
 
-    With ``mix`` > 0 the proposal mixes uniform and the Elman network (``net_*``) whose
-    inputs are :func:`_features` (``value_table[class * 128 + visits]`` = the walker's
-    importance of a cell); ``scratch`` (inputs + 2 hidden + 12 floats) and ``feasible``
-    (12 bools) are work arrays.
+    With ``network.mix`` > 0 the proposal mixes uniform and the Elman network whose inputs
+    are :func:`_features` (``value_table[class * 128 + visits]`` = the walker's importance of
+    a cell); ``work.scratch`` and ``work.feasible`` are its work arrays.
     """
+    cell_class = tables.cell_class
+    class_values = tables.class_values
+    road_table = tables.road_table
+    home_table = tables.home_table
+    elevation = tables.elevation
+    origin = tables.origin
+    step_offsets = tables.step_offsets
+    mid_offsets = tables.mid_offsets
+    d_row = tables.d_row
+    d_col = tables.d_col
+    horizontal = tables.horizontal
+    seed = params.seed
+    n_offsets = params.n_offsets
+    cell = params.cell
+    mfd = params.mfd
+    radial = params.radial
+    max_proposals = params.max_proposals
+    net_U = network.U
+    mix = network.mix
+    scratch = work.scratch
+    feasible = work.feasible
+    marks = work.marks
+    route = out.routes[w]
     state = np.empty(4, dtype=np.uint64)
     seed_state(seed, walker, state)
     next_normal(state)  # the two draws that set alpha and beta (walker_parameters)
@@ -318,26 +387,10 @@ def _walk(
             outcome = STALLED
             break
         if learned:
-            _features(
-                net_x,
-                q,
-                marks,
-                cell_class,
-                value_table,
-                step_offsets,
-                n_offsets,
-                prev,
-                dr_home,
-                dc_home,
-                s,
-                mfd,
-                reach,
-            )
+            _features(net_x, q, marks, tables, n_offsets, prev, dr_home, dc_home, s, mfd, reach)
             for j in range(n_offsets):
                 feasible[j] = p_road[j] > 0.0
-            _network_step(
-                net_x, h, h_new, net_U, net_W, net_b, net_V, net_c, feasible, n_offsets, proposal
-            )
+            _network_step(net_x, h, h_new, network, feasible, n_offsets, proposal)
             # P(accept j) = q_j f_j with q_j = (1 - mix) / n + mix net_j.
             total = 0.0
             for j in range(n_offsets):
@@ -399,9 +452,9 @@ def _walk(
         marks[uq] = mark | SEEN
         route[np.uint64(length)] = q
         length += 1
-        # MODEL.md 6 step 7: home with s <= mfd is a feasible route; back home with s > mfd
-        # the battery ran out on the way, so that walker is exhausted like one at s >= mfd
-        # anywhere else (it meets the test below).
+        # docs/model.md section 6 step 7: home with s <= mfd is a feasible route; back home
+        # with s > mfd the battery ran out on the way, so that walker is exhausted like one
+        # at s >= mfd anywhere else (it meets the test below).
         if q == origin and s <= mfd:
             outcome = HOME
             break
@@ -416,21 +469,18 @@ def _walk(
             for k in range(8, n_offsets):  # the cell overflown by a two-cell move
                 if jump == step_offsets[k]:
                     marks[np.uint64(route[i - 1] + mid_offsets[k])] = 0
-    out_outcome[w] = outcome
-    out_moves[w] = moves
-    out_proposals[w] = proposals
-    out_distance[w] = s
-    out_coverage[w] = coverage
-    out_length[w] = length
+    out.outcome[w] = outcome
+    out.moves[w] = moves
+    out.proposals[w] = proposals
+    out.distance[w] = s
+    out.coverage[w] = coverage
+    out.length[w] = length
 
 
 @njit(cache=True, parallel=True)
 def _prepare(land, road_class, class_values, elevation, cell, origin_row, origin_col, mfd, decay):
-    """The padded, flattened field and the lookup tables of the kernel.
-
-    Returns (cell_class, elevation, road_table, value_table, home_table, step_offsets,
-    mid_offsets, d_row, d_col, horizontal, origin, padded width).
-    """
+    """The padded, flattened field and the lookup tables of the kernel, as
+    :class:`FieldTables`."""
     height, width = land.shape
     wp = width + 2 * PAD
     cells = (height + 2 * PAD) * wp
@@ -476,20 +526,45 @@ def _prepare(land, road_class, class_values, elevation, cell, origin_row, origin
         mid_offsets[k] = (d_row[k] // 2) * wp + d_col[k] // 2
         horizontal[k] = cell * np.sqrt(float(d_row[k] * d_row[k] + d_col[k] * d_col[k]))
     origin = (origin_row + PAD) * wp + origin_col + PAD
-    return (
-        class_p,
-        elev_p,
-        road_table,
-        value_table,
-        home_table,
-        step_offsets,
-        mid_offsets,
-        d_row,
-        d_col,
-        horizontal,
-        origin,
-        wp,
+    return FieldTables(
+        cell_class=class_p,
+        elevation=elev_p,
+        road_table=road_table,
+        value_table=value_table,
+        home_table=home_table,
+        step_offsets=step_offsets,
+        mid_offsets=mid_offsets,
+        d_row=d_row,
+        d_col=d_col,
+        horizontal=horizontal,
+        origin=origin,
+        width=wp,
+        class_values=class_values,
     )
+
+
+@njit(cache=True, parallel=True)
+def _run_chunks(walkers, alphas, betas, tables, params, network, out, n_chunks):
+    """Walk ``walkers`` in ``n_chunks`` parallel chunks, each with its own work arrays.
+
+    The bundles are arguments here, not results of a call: numba's parallel loops rebuild a
+    namedtuple from its fields and find its class only through an argument or a constructor
+    call (a namedtuple returned by :func:`_prepare` fails to compile in a ``prange`` body).
+    """
+    n = walkers.shape[0]
+    cells = tables.cell_class.shape[0]
+    scratch_size = network.U.shape[1] + 2 * network.U.shape[0] + 12
+    chunk = (n + n_chunks - 1) // n_chunks
+    for b in prange(n_chunks):
+        work = WorkArrays(
+            marks=np.zeros(cells, dtype=np.uint8),
+            scratch=np.empty(scratch_size),
+            feasible=np.empty(12, dtype=np.bool_),
+        )
+        start = b * chunk
+        stop = min(n, start + chunk)
+        for w in range(start, stop):
+            _walk(w, walkers[w], alphas[w], betas[w], tables, params, network, work, out)
 
 
 @njit(cache=True, parallel=True)
@@ -527,88 +602,41 @@ def run_walkers(
     the network is then not used and may have zero size). Returns outcome (int8 codes of
     :data:`OUTCOMES`), accepted moves, proposals, distance (m), coverage, route lengths and
     the routes: an (n, max_length) int32 array of flat cell indices (row * width + col), of
-    which the first ``length`` entries count.
+    which the first ``length`` entries count; as :class:`WalkOutputs`.
     """
     width = land.shape[1]
-    (
-        class_p,
-        elev_p,
-        road_table,
-        value_table,
-        home_table,
-        step_offsets,
-        mid_offsets,
-        d_row,
-        d_col,
-        horizontal,
-        origin,
-        wp,
-    ) = _prepare(
+    tables = _prepare(
         land, road_class, class_values, elevation, cell, origin_row, origin_col, mfd, decay
     )
-    cells = class_p.shape[0]
+    params = WalkParams(
+        seed=seed,
+        n_offsets=n_offsets,
+        cell=cell,
+        mfd=mfd,
+        radial=radial,
+        max_proposals=max_proposals,
+    )
+    network = NetworkWeights(U=net_U, W=net_W, b=net_b, V=net_V, c=net_c, mix=mix)
     n = walkers.shape[0]
-    out_outcome = np.empty(n, dtype=np.int8)
-    out_moves = np.empty(n, dtype=np.int32)
-    out_proposals = np.empty(n, dtype=np.int64)
-    out_distance = np.empty(n, dtype=np.float64)
-    out_coverage = np.empty(n, dtype=np.float64)
-    out_length = np.empty(n, dtype=np.int32)
-    routes = np.empty((n, max_length), dtype=np.int32)
-    chunk = (n + n_chunks - 1) // n_chunks
-    for b in prange(n_chunks):
-        marks = np.zeros(cells, dtype=np.uint8)
-        scratch = np.empty(net_U.shape[1] + 2 * net_U.shape[0] + 12)
-        feasible = np.empty(12, dtype=np.bool_)
-        start = b * chunk
-        stop = min(n, start + chunk)
-        for w in range(start, stop):
-            _walk(
-                w,
-                walkers[w],
-                seed,
-                class_p,
-                class_values,
-                road_table,
-                home_table,
-                elev_p,
-                origin,
-                step_offsets,
-                mid_offsets,
-                d_row,
-                d_col,
-                horizontal,
-                n_offsets,
-                cell,
-                alphas[w],
-                betas[w],
-                mfd,
-                radial,
-                max_proposals,
-                value_table,
-                net_U,
-                net_W,
-                net_b,
-                net_V,
-                net_c,
-                mix,
-                scratch,
-                feasible,
-                routes[w],
-                marks,
-                out_outcome,
-                out_moves,
-                out_proposals,
-                out_distance,
-                out_coverage,
-                out_length,
-            )
+    out = WalkOutputs(
+        outcome=np.empty(n, dtype=np.int8),
+        moves=np.empty(n, dtype=np.int32),
+        proposals=np.empty(n, dtype=np.int64),
+        distance=np.empty(n, dtype=np.float64),
+        coverage=np.empty(n, dtype=np.float64),
+        length=np.empty(n, dtype=np.int32),
+        routes=np.empty((n, max_length), dtype=np.int32),
+    )
+    _run_chunks(walkers, alphas, betas, tables, params, network, out, n_chunks)
     # Padded flat indices back to row * width + col.
+    routes = out.routes
+    length = out.length
+    wp = tables.width
     for i in prange(n):
-        for j in range(out_length[i]):
+        for j in range(length[i]):
             qq = routes[i, j]
             routes[i, j] = (qq // wp - PAD) * width + (qq % wp - PAD)
-    return out_outcome, out_moves, out_proposals, out_distance, out_coverage, out_length, routes
+    return out
 
 
 @njit(cache=True)
@@ -638,9 +666,10 @@ def replay_routes(
     tables = _prepare(
         land, road_class, class_values, elevation, cell, origin_row, origin_col, mfd, decay
     )
-    class_p, elev_p, value_table = tables[0], tables[1], tables[3]
-    step_offsets, mid_offsets, d_row, d_col, horizontal = tables[5:10]
-    origin, wp = tables[10], tables[11]
+    class_p, elev_p = tables.cell_class, tables.elevation
+    step_offsets, mid_offsets = tables.step_offsets, tables.mid_offsets
+    d_row, d_col, horizontal = tables.d_row, tables.d_col, tables.horizontal
+    origin, wp = tables.origin, tables.width
     n_routes = offsets.shape[0] - 1
     steps = 0
     for i in range(n_routes):
@@ -673,21 +702,7 @@ def replay_routes(
                     k = m
             if k < 0 or class_p[padded[j + 1]] == 0:
                 raise ValueError("a route makes a move that is not one of the K moves")
-            _features(
-                inputs[t],
-                q,
-                marks,
-                class_p,
-                value_table,
-                step_offsets,
-                n_offsets,
-                prev,
-                dr,
-                dc,
-                s,
-                mfd,
-                reach,
-            )
+            _features(inputs[t], q, marks, tables, n_offsets, prev, dr, dc, s, mfd, reach)
             for m in range(n_offsets):
                 feasible[t, m] = class_p[q + step_offsets[m]] != 0
             moves[t] = k

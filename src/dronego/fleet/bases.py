@@ -1,10 +1,10 @@
-"""Base placement: weighted k-means over road points and destinations (MODEL.md section 5).
+"""Base placement: weighted k-means over road points and destinations (docs/model.md section 5).
 
 Distances between bases and destinations are geodesic (WGS 84 ellipsoid), in km.
 A destination is reached from a base by a drone type when the distance is within
 that type's reach radius for the destination's plan (see
-:func:`dronego.fleet.reach_radius_km`). Each base carries one delivery drone type,
-chosen by :func:`dronego.fleet.delivery_choice` (the same function the fleet stage
+:func:`dronego.fleet.ranges.reach_radius_km`). Each base carries one delivery drone type,
+chosen by :func:`dronego.fleet.selection.delivery_choice` (the same function the fleet stage
 uses), and reach is always judged with that type: the k search, each destination's
 status, margin and shortfall, never "any drone".
 """
@@ -19,9 +19,11 @@ import pandas as pd
 from pyproj import Geod, Transformer
 from sklearn.cluster import KMeans
 
+from dronego.data.field import Field
 from dronego.errors import ConfigError, InputDataError
-from dronego.field import Field
-from dronego.fleet import RANGE_MODELS, delivery_choice, drone_margins, reach_radius_km
+from dronego.fleet.ranges import reach_radius_km
+from dronego.fleet.selection import delivery_choice, drone_margins
+from dronego.fleet.tables import RANGE_MODELS
 
 log = logging.getLogger(__name__)
 GEOD = Geod(ellps="WGS84")
@@ -135,7 +137,7 @@ def short_of_centroids(
 ) -> np.ndarray:
     """Which destinations (bool per row) are out of reach of their cluster's centroid
     (``lon``, ``lat`` per cluster, degrees) for every feasible drone plan (``reach``:
-    :func:`reach_table`): MODEL.md section 5's trigger for reweighting the destinations.
+    :func:`reach_table`): docs/model.md section 5's trigger for reweighting the destinations.
     It only pulls the centroids towards the destinations; the base's one delivery drone
     judges reach at the placed base. A destination no drone can carry is not counted:
     moving the centroid cannot help it."""
@@ -176,7 +178,7 @@ def place_bases(
     n_init: int = 10,
     tight_margin_km: float = 1.0,
 ) -> BaseLayout:
-    """Bases for ``k`` clusters (MODEL.md section 5).
+    """Bases for ``k`` clusters (docs/model.md section 5).
 
     Destinations are oversampled so that together they weigh ``destination_weight``
     times all road points; k-means runs on projected coordinates; each destination
@@ -185,7 +187,7 @@ def place_bases(
     multiplied by ``weight_growth`` (at most ``max_reweights`` times). Each base then
     goes to the road cell nearest its centroid among those from which one drone type
     reaches all the base's destinations, else to the nearest road cell. The base's
-    delivery drone is chosen at that cell by :func:`dronego.fleet.delivery_choice`, and
+    delivery drone is chosen at that cell by :func:`dronego.fleet.selection.delivery_choice`, and
     it alone judges each destination's reach, margin (km, both range models), shortfall
     and status; a margin below ``tight_margin_km`` (km) is flagged tight.
     """
@@ -298,7 +300,7 @@ def place_bases(
 
 
 def best_layout(layouts: list[BaseLayout]) -> BaseLayout:
-    """The layout to keep (MODEL.md section 5): the smallest k whose bases reach every
+    """The layout to keep (docs/model.md section 5): the smallest k whose bases reach every
     destination; if none does, the fewest unreachable destinations, then the smallest
     total shortfall (km), then the smallest k."""
     reaching = [lay for lay in layouts if not lay.unreachable]
@@ -483,3 +485,22 @@ def base_distances(bases: pd.DataFrame) -> pd.DataFrame:
                     }
                 )
     return pd.DataFrame(rows, columns=["from_base", "to_base", "distance_km"])
+
+
+def bases_layers(
+    bases: pd.DataFrame, destinations: pd.DataFrame, assignment: pd.DataFrame
+) -> tuple[object, object]:
+    """The two EPSG:4326 point layers of ``results/bases/bases.gpkg``: the bases (the rows of
+    :func:`bases_table`) and the destinations with their assignment (base, margins, status)."""
+    import geopandas as gpd
+
+    points = gpd.GeoDataFrame(
+        bases, geometry=gpd.points_from_xy(bases["lon"], bases["lat"]), crs="EPSG:4326"
+    )
+    layer = destinations.merge(assignment, left_on="id", right_on="destination", how="left")
+    dest_points = gpd.GeoDataFrame(
+        layer.drop(columns=["destination"]),
+        geometry=gpd.points_from_xy(layer["lon"], layer["lat"]),
+        crs="EPSG:4326",
+    )
+    return points, dest_points

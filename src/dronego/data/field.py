@@ -1,6 +1,6 @@
 """Build the field: the raster of elevation, road importance and land the drones walk on.
 
-MODEL.md section 2. Everything is on one :class:`~dronego.grid.Grid` in an
+docs/model.md section 2. Everything is on one :class:`~dronego.data.grid.Grid` in an
 equal-area projection with square cells (metres).
 """
 
@@ -21,10 +21,10 @@ import shapely
 from scipy import ndimage
 from shapely.geometry import box
 
-from dronego import elevation as elev
+from dronego.data import elevation as elev
+from dronego.data.grid import Grid, grid_for_bounds
 from dronego.errors import InputDataError
 from dronego.files import atomic_path
-from dronego.grid import Grid, grid_for_bounds
 
 log = logging.getLogger(__name__)
 
@@ -40,7 +40,7 @@ class Field:
     elevation: metres above sea level (float32; 0 on sea);
     importance: road importance weight of the cell (float32; 0 off road and on sea);
     land: 1 where a drone may fly (uint8); elevation_source: codes of
-    :data:`dronego.elevation.SOURCE_NAMES` (uint8).
+    :data:`dronego.data.elevation.SOURCE_NAMES` (uint8).
     """
 
     grid: Grid
@@ -142,7 +142,7 @@ def build_field(
     contour_attribute: str = "Contour",
     fill_max_distance_m: float = 1000.0,
 ) -> tuple[Field, dict[str, Any]]:
-    """Build the field of MODEL.md section 2.
+    """Build the field of docs/model.md section 2.
 
     Land is the outline ``land`` clipped to ``bbox`` when given, otherwise the
     cells above 0 m that connect to the largest landmass. Elevation is the DEM

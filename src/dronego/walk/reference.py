@@ -1,6 +1,11 @@
-"""Plain-Python reference of the biased random walk, written from MODEL.md section 6 literally:
+"""Plain-Python reference of the biased random walk, written from docs/model.md section 6 literally:
 one uniform proposal at a time, accepted with probability clip(f), a dict as the walker's own
-importance copy. Shares no code with ``dronego.walk``; slow by design."""
+importance copy. Slow by design: it is what the compiled engine is checked against (the tests)
+and timed against (``python -m dronego.bench walks``).
+
+It shares no code with the engine it checks (:mod:`dronego.walk.kernel`,
+:mod:`dronego.walk.engine`): it reads only the ``land``, ``importance``, ``elevation`` arrays
+and ``grid.cell_size`` of a field, and an engine walker table's columns."""
 
 from __future__ import annotations
 
@@ -35,7 +40,7 @@ def reference_walk(
 ):
     """One walker; returns (outcome, moves, proposals, distance_m, coverage, route).
 
-    With a ``network`` (an object with U, W, b, V, c) and ``mix`` > 0, MODEL.md section 7:
+    With a ``network`` (an object with U, W, b, V, c) and ``mix`` > 0, docs/model.md section 7:
     each proposal is candidate i with probability (1 - mix) / n + mix * net_i, where net is
     the Elman network's softmax over the feasible moves; its inputs per offset of the K rule
     are the walker's importance of the cell (0 if infeasible) and the previous move
@@ -246,5 +251,7 @@ def assert_agrees(table, ref):
     z = agreement_z(table, ref)
     worst = max(z, key=lambda key: abs(z[key]))
     figures = ", ".join(f"{key} z = {value:+.1f}" for key, value in z.items())
-    message = f"engine and reference differ: {worst} z = {z[worst]:+.1f} ({figures})"
-    assert abs(z[worst]) <= 4, message
+    if abs(z[worst]) > 4:  # raised, not asserted: it holds under ``python -O`` too
+        raise AssertionError(
+            f"engine and reference differ: {worst} z = {z[worst]:+.1f} ({figures})"
+        )

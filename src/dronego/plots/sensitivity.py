@@ -1,21 +1,17 @@
-"""Figure of the sensitivity analyses (MODEL.md section 8): regressions, lognormal fits and
+"""Figure of the sensitivity analyses (docs/model.md section 8): regressions, lognormal fits and
 the neighbour rules, each on the population it names."""
 
 from __future__ import annotations
 
 import os
 
-import matplotlib
-
-matplotlib.use("Agg")
-
 import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
 from scipy import stats
 
-from dronego.plots import save_figure
-from dronego.sensitivity import FEASIBLE
+from dronego.analysis.sensitivity import FEASIBLE
+from dronego.plots.common import save_figure
 from dronego.walk.engine import lognormal_moments
 
 

@@ -1,18 +1,14 @@
-"""Figure of the experience-learning comparison (MODEL.md section 7)."""
+"""Figure of the experience-learning comparison (docs/model.md section 7)."""
 
 from __future__ import annotations
 
 import os
 
-import matplotlib
-
-matplotlib.use("Agg")
-
 import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
 
-from dronego.plots import save_figure
+from dronego.plots.common import save_figure
 
 #: Line colour of each second-batch condition.
 CONDITION_COLOURS = {"without": "#555555", "with": "#d62728", "control": "#1f77b4"}

@@ -1,19 +1,16 @@
-"""Figures of the field (matplotlib, non-interactive backend)."""
+"""Shared drawing helpers of the figures: the field background, bases, destinations and
+saving a figure."""
 
 from __future__ import annotations
 
 import os
-
-import matplotlib
-
-matplotlib.use("Agg")
 
 import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
 from matplotlib.colors import LightSource, ListedColormap
 
-from dronego.field import Field
+from dronego.data.field import Field
 from dronego.files import atomic_path
 
 #: Colour of sea cells and of the axes behind the field.
@@ -112,52 +109,3 @@ def draw_destinations(ax, destinations: pd.DataFrame, zorder: int = 5) -> None:
             color="#0b1f66",
             weight="bold",
         )
-
-
-def plot_field(
-    field: Field,
-    destinations: pd.DataFrame,
-    path: str | os.PathLike[str],
-    title: str = "DroneGo field",
-    dpi: int = 150,
-) -> None:
-    """Quick-look map: hillshaded elevation, roads coloured by importance, destinations.
-
-    ``destinations`` needs columns id, x, y (metres, grid CRS).
-    """
-    fig, ax, image = field_axes(field, dpi)
-    fig.colorbar(image, ax=ax, shrink=0.7, pad=0.01, label="road importance")
-    if len(destinations):
-        draw_destinations(ax, destinations)
-        ax.legend(loc="lower right", fontsize=8)
-    ax.set_title(title)
-    save_figure(fig, path)
-
-
-def plot_routes(
-    field: Field,
-    routes,
-    bases: pd.DataFrame,
-    path: str | os.PathLike[str],
-    title: str = "Best routes",
-    dpi: int = 150,
-) -> None:
-    """Routes (GeoDataFrame of LineStrings with base and rank) over the field, one colour per
-    base, the best route of each base drawn thickest; ``bases`` has base, x, y (m)."""
-    fig, ax, _ = field_axes(field, dpi, road_alpha=0.45)
-    palette = plt.get_cmap("tab10")
-    projected = routes.to_crs(field.grid.crs) if len(routes) else routes
-    for _, r in projected.sort_values("rank", ascending=False).iterrows():
-        xy = np.asarray(r.geometry.coords) / 1000
-        colour = palette((int(r["base"]) - 1) % 10)
-        ax.plot(
-            xy[:, 0],
-            xy[:, 1],
-            color=colour,
-            lw=2.2 if r["rank"] == 1 else 0.8,
-            alpha=1.0 if r["rank"] == 1 else 0.6,
-        )
-    for _, b in bases.iterrows():
-        draw_base(ax, b, palette((int(b["base"]) - 1) % 10), size=80)
-    ax.set_title(f"{title} (thick: highest coverage per base)")
-    save_figure(fig, path)

@@ -1,4 +1,4 @@
-"""Sensitivity analyses (MODEL.md section 8): regressions, lognormal fits, neighbour rules."""
+"""Sensitivity analyses (docs/model.md section 8): regressions, lognormal fits, neighbour rules."""
 
 from __future__ import annotations
 
@@ -96,7 +96,7 @@ def fit_lognormal(values: np.ndarray, bins: int = 30) -> dict[str, float]:
     }
 
 
-#: The populations of the sensitivity tables (MODEL.md section 8): the paper's "routes" are
+#: The populations of the sensitivity tables (docs/model.md section 8): the paper's "routes" are
 #: flights that come home; all walkers is only ever a second, labelled population.
 FEASIBLE = "feasible routes"
 ALL_WALKERS = "all walkers"
@@ -114,7 +114,7 @@ def population(walks: pd.DataFrame, name: str) -> pd.DataFrame:
 
 def kept_routes(walks: pd.DataFrame, quantile: float) -> pd.DataFrame:
     """Feasible routes (outcome home) whose coverage is at or above the ``quantile`` of the
-    feasible routes' coverage (MODEL.md section 8)."""
+    feasible routes' coverage (docs/model.md section 8)."""
     feasible = population(walks, FEASIBLE)
     if feasible.empty:
         return feasible
@@ -146,7 +146,7 @@ def share_interval(hits: int, n: int) -> tuple[float, float, float]:
 
 
 def neighbour_rules(walks: pd.DataFrame, k_of: dict[str, int]) -> pd.DataFrame:
-    """Per experiment (with its K), MODEL.md section 8: the feasible share of all walkers; of
+    """Per experiment (with its K), docs/model.md section 8: the feasible share of all walkers; of
     the feasible routes (outcome home) the mean distance (m) and mean coverage, each with a
     95 % interval, the share of trivial routes (at most :data:`TRIVIAL_MOVES` moves) with its
     interval and the median distance (m); and, as a second, labelled population, the mean

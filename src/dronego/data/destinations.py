@@ -1,4 +1,4 @@
-"""Delivery destinations: the table of MODEL.md section 1, validated against the field."""
+"""Delivery destinations: the table of docs/model.md section 1, validated against the field."""
 
 from __future__ import annotations
 
@@ -7,8 +7,8 @@ import os
 import numpy as np
 import pandas as pd
 
+from dronego.data.grid import Grid
 from dronego.errors import InputDataError
-from dronego.grid import Grid
 
 #: Package types, in the order of the demand columns (packages per day).
 PACKAGES = ("MED1", "MED2", "MED3")

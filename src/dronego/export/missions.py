@@ -14,7 +14,7 @@ from xml.sax.saxutils import escape
 import numpy as np
 from pyproj import Transformer
 
-from dronego.field import Field
+from dronego.data.field import Field
 
 MAV_CMD_NAV_WAYPOINT = 16
 MAV_CMD_NAV_RETURN_TO_LAUNCH = 20
@@ -126,3 +126,52 @@ def kml_document(name: str, routes: Sequence[tuple[str, str, np.ndarray]]) -> st
         '<?xml version="1.0" encoding="UTF-8"?>\n<kml xmlns="http://www.opengis.net/kml/2.2">'
         f"<Document><name>{escape(name)}</name>" + "".join(placemarks) + "</Document></kml>\n"
     )
+
+
+def mission_plans(
+    field: Field,
+    chosen: Any,
+    walks: Any,
+    drone: str,
+    cruise_speed_ms: float,
+    height_m: float,
+    experiment: str,
+) -> tuple[dict[str, dict[str, Any]], list[dict[str, Any]], str]:
+    """The flight plans of one experiment's fleet routes: one QGroundControl plan per sortie.
+
+    ``chosen``: ``results/combine/<experiment>/fleet_routes.csv`` (base, order, walker,
+    coverage); ``walks``: the walkers with routes, indexed by (base, walker); ``drone`` the
+    reconnaissance drone flying at ``cruise_speed_ms`` and ``height_m`` above ground. Returns
+    the plans by file name (``base_<b>_sortie_<order>.plan``), one record per sortie (with a
+    3-D LineString ``geometry``, lon/lat/altitude AMSL) and the KML document of them all.
+    """
+    from shapely.geometry import LineString
+
+    plans, rows, kml_routes = {}, [], []
+    for r in chosen.itertuples():
+        walk = walks.loc[(r.base, r.walker)]
+        points = route_waypoints(field, walk["route"], height_m)
+        name = f"base_{r.base}_sortie_{r.order}"
+        plans[f"{name}.plan"] = qgc_plan(points, height_m, cruise_speed_ms)
+        description = (
+            f"experiment {experiment}, base {r.base}, sortie {r.order}, walker {r.walker}, "
+            f"drone {drone}, {walk['distance_m'] / 1000:.2f} km, coverage {r.coverage:.2f}, "
+            f"{height_m:g} m above ground"
+        )
+        kml_routes.append((name, description, points))
+        rows.append(
+            {
+                "experiment": experiment,
+                "base": r.base,
+                "sortie": r.order,
+                "walker": r.walker,
+                "drone": drone,
+                "distance_m": float(walk["distance_m"]),
+                "coverage": r.coverage,
+                "waypoints": len(points),
+                "height_m": height_m,
+                "plan": f"{name}.plan",
+                "geometry": LineString([(lon, lat, alt) for lat, lon, alt in points]),
+            }
+        )
+    return plans, rows, kml_document(f"DroneGo {experiment} fleet routes", kml_routes)

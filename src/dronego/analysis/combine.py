@@ -1,4 +1,4 @@
-"""Combining routes (MODEL.md section 8): pairs by CCR and by union coverage, fleet route sets.
+"""Combining routes (docs/model.md section 8): pairs by CCR and by union coverage, fleet route sets.
 
 Coverage counts the field importance of the distinct cells a route visits or overflies. Only
 road cells (importance > 0) add to it, so route cell sets are kept as bit sets over the road
@@ -14,8 +14,8 @@ from dataclasses import dataclass
 import numpy as np
 import pandas as pd
 
-from dronego.field import Field
-from dronego.grid import Grid
+from dronego.data.field import Field
+from dronego.data.grid import Grid
 from dronego.walk.batch import route_lines
 
 _POPCOUNT = np.array([bin(i).count("1") for i in range(256)], dtype=np.int64)
@@ -273,3 +273,56 @@ def island_coverage(field: Field, cells: set[int]) -> dict[str, float]:
         "island_road_importance": total,
         "share": union / total if total else np.nan,
     }
+
+
+def combine_experiment_routes(
+    walks: pd.DataFrame,
+    field: Field,
+    bases: pd.DataFrame,
+    fleet: pd.DataFrame,
+    mfd_m: float,
+    top: int,
+    fleet_routes: int | None,
+    experiment: str,
+) -> tuple[pd.DataFrame, pd.DataFrame, pd.DataFrame, pd.DataFrame]:
+    """Route pairs and fleet route sets of every base of one experiment (docs/model.md
+    section 8), with the island coverage of all the bases' fleet routes together.
+
+    ``walks``: the experiment's walkers with routes (column ``base``); ``bases``:
+    ``results/bases/bases.csv`` (base, row, col); ``fleet``: ``results/fleet/fleet.csv``, whose
+    reconnaissance drones give a base's number of fleet routes when ``fleet_routes`` is None.
+    Returns the tables ``pairs``, ``fleet_routes`` (:func:`combine_base_routes` per base, with
+    ``experiment`` and ``base`` columns), ``island`` (one row: experiment, bases, routes and
+    :func:`island_coverage`) and the chosen routes' records (:func:`chosen_route_features`,
+    with ``experiment``; a ``geometry`` column of EPSG:4326 LineStrings).
+    """
+    pair_tables, set_tables, features, island_cells = [], [], [], set()
+    for base in bases.itertuples():
+        mine = walks[walks["base"] == base.base]
+        n_routes = fleet_routes or max(1, round(reconnaissance_drones(fleet, base.base)))
+        pairs, chosen, cells = combine_base_routes(
+            mine, field, (base.row, base.col), mfd_m, top, n_routes
+        )
+        features += chosen_route_features(mine, pairs, chosen, field.grid, base.base)
+        pairs.insert(0, "base", base.base)
+        chosen.insert(0, "base", base.base)
+        pair_tables.append(pairs)
+        set_tables.append(chosen)
+        for c in cells:
+            island_cells.update(c.tolist())
+    routes_count = int(sum(len(t) for t in set_tables))
+    island = pd.DataFrame(
+        [
+            {
+                "experiment": experiment,
+                "bases": len(bases),
+                "routes": routes_count,
+                **island_coverage(field, island_cells),
+            }
+        ]
+    )
+    pairs = pd.concat(pair_tables, ignore_index=True)
+    chosen = pd.concat(set_tables, ignore_index=True)
+    for table in (pairs, chosen):
+        table.insert(0, "experiment", experiment)
+    return pairs, chosen, island, pd.DataFrame(features).assign(experiment=experiment)

@@ -1,6 +1,6 @@
 """Cargo-bay plans: for every (destination, drone) the weight check and the exact bay packing.
 
-MODEL.md section 4: a destination's package plan is its whole daily demand,
+docs/model.md section 4: a destination's package plan is its whole daily demand,
 carried in one flight. It is feasible for a drone iff its weight (lb) is within
 the drone's payload and the boxes fit orthogonally into the drone's cargo bay.
 Each plan's ``outcome`` is one of :data:`OUTCOMES`; a packing search stopped at its
@@ -14,8 +14,8 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from dronego.fleet import SIZE, Fleet
-from dronego.packing import DOES_NOT_FIT, NODE_LIMIT, PLACED, SEARCH_LIMIT, pack_bin
+from dronego.fleet.packing import DOES_NOT_FIT, NODE_LIMIT, PLACED, SEARCH_LIMIT, pack_bin
+from dronego.fleet.tables import SIZE, Fleet
 
 TOO_HEAVY = "too heavy"
 #: Outcomes of a plan in drone_plans.csv (column ``outcome``).
@@ -39,8 +39,8 @@ def cargo_bay_plans(
 ) -> tuple[pd.DataFrame, dict[str, Any]]:
     """Decide every (destination, drone able to carry medical packages) plan.
 
-    ``ranges`` is :func:`dronego.fleet.compute_ranges` output (for D_km); ``node_limit``
-    bounds each bay-packing search (:func:`dronego.packing.pack_bin`).
+    ``ranges`` is :func:`dronego.fleet.ranges.compute_ranges` output (for D_km); ``node_limit``
+    bounds each bay-packing search (:func:`dronego.fleet.packing.pack_bin`).
     Returns the plan table (destination, drone, bay, package counts, weight_lb,
     payload_lb, D_km, feasible, outcome (one of :data:`OUTCOMES`), reason, rank: 1 =
     longest D among the destination's feasible plans) and the placements

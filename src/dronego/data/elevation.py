@@ -17,8 +17,8 @@ import shapely
 from rasterio.warp import Resampling, reproject, transform_bounds
 from scipy.interpolate import LinearNDInterpolator, NearestNDInterpolator
 
+from dronego.data.grid import Grid
 from dronego.errors import InputDataError
-from dronego.grid import Grid
 
 log = logging.getLogger(__name__)
 

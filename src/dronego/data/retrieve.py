@@ -319,3 +319,11 @@ def read_provenance(folder: str | os.PathLike[str]) -> dict[str, Any]:
     if not path.is_file():
         raise InputDataError(f"{path}: provenance record missing")
     return json.loads(path.read_text())
+
+
+def read_dataset_layer(folder: str | os.PathLike[str]):
+    """The one vector file of a retrieved dataset folder (:func:`dataset_files`), read with
+    geopandas."""
+    import geopandas as gpd
+
+    return gpd.read_file(dataset_files(folder)[0])

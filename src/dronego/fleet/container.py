@@ -1,6 +1,6 @@
 """Filling a shipping container: drone boxes first, then medical packages in the demand proportion.
 
-MODEL.md section 5, "Container filling". A constructive guillotine block-building
+docs/model.md section 5, "Container filling". A constructive guillotine block-building
 heuristic: the free space is kept as disjoint cuboids; drone boxes are placed
 as compact blocks from the front wall; each free cuboid is then cut into slabs
 along its longest axis, one slab per package type, the type whose stock is
@@ -23,7 +23,7 @@ import numpy as np
 import pandas as pd
 
 from dronego.errors import InputDataError
-from dronego.packing import rotations
+from dronego.fleet.packing import rotations
 
 Cuboid = tuple[int, int, int, int, int, int]  # x, y, z, lx, ly, lz
 
@@ -363,7 +363,7 @@ def pack_base_containers(
     supporting days and its volume bound), the item table (base, name, kind, corner,
     edges, rotation) and the packings.
     """
-    from dronego.fleet import SIZE
+    from dronego.fleet.tables import SIZE
 
     box = fleet.container
     size = tuple(int(box[c]) for c in SIZE)

@@ -79,8 +79,8 @@ def download_roads(bbox: Sequence[float], highway_classes: Sequence[str], dest: 
     ``dest`` atomically and return the provenance record."""
     import osmnx as ox
 
+    from dronego.data.retrieve import now_utc
     from dronego.files import atomic_path, sha256_file
-    from dronego.retrieve import now_utc
 
     roads = fetch_roads(bbox, highway_classes)
     with atomic_path(dest) as tmp:

@@ -7,19 +7,15 @@ import os
 from collections.abc import Mapping, Sequence
 from typing import Any
 
-import matplotlib
-
-matplotlib.use("Agg")
-
 import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
 from matplotlib.patches import Circle
 from mpl_toolkits.mplot3d.art3d import Poly3DCollection
 
-from dronego.field import Field
+from dronego.data.field import Field
 from dronego.files import atomic_path
-from dronego.plots import draw_base, draw_destinations
+from dronego.plots.common import draw_base, draw_destinations
 
 COLOURS = {
     "MED1": "#e4572e",
@@ -260,3 +256,63 @@ def plot_bases(
     )
     ax.legend(loc="lower right", fontsize=8)
     _save(fig, path)
+
+
+def bay_packing_panels(
+    plans: pd.DataFrame, placements: Mapping[str, Mapping[str, Any]], ranks: int = 2
+) -> list[tuple[str, str, Mapping[str, Any]]]:
+    """Panels of :func:`plot_bay_packings` for the paper's figure: the plans of rank at most
+    ``ranks`` (longest D(l) first) of each destination, labelled with drone and rank."""
+    top = plans[plans["rank"] <= ranks].sort_values(["destination", "rank"])
+    return [
+        (
+            r["destination"],
+            f"{r['drone']} (rank {r['rank']})",
+            placements[r["destination"]][r["drone"]],
+        )
+        for _, r in top.iterrows()
+    ]
+
+
+def delivery_packing_panels(
+    fleet: pd.DataFrame,
+    assignment: pd.DataFrame,
+    placements: Mapping[str, Mapping[str, Any]],
+) -> list[tuple[str, str, Mapping[str, Any]]]:
+    """Panels of :func:`plot_bay_packings`: the cargo-bay packing each base's delivery drone
+    (``results/fleet/fleet.csv``) flies to each of its destinations (``assignment``)."""
+    panels = []
+    for _, row in fleet[fleet["role"].str.contains("delivery")].iterrows():
+        for dest in assignment.loc[assignment["base"] == row["base"], "destination"]:
+            if row["drone"] in placements.get(dest, {}):
+                panels.append(
+                    (f"base {row['base']}, {dest}", row["drone"], placements[dest][row["drone"]])
+                )
+    return panels
+
+
+def container_panels(
+    packings: Mapping[Any, Any],
+) -> list[tuple[str, Sequence[int], list[dict[str, Any]]]]:
+    """Panels of :func:`plot_containers` from ``{base: ContainerPacking}``: drone boxes
+    opaque, medical packages translucent."""
+    return [
+        (
+            f"base {b}: fill ratio {p.fill_ratio():.3f} (drones opaque, packages translucent)",
+            p.container,
+            [
+                {
+                    "name": k.name,
+                    "x": k.x,
+                    "y": k.y,
+                    "z": k.z,
+                    "dx": k.size[0],
+                    "dy": k.size[1],
+                    "dz": k.size[2],
+                    "alpha": 0.95 if k.kind == "drone" else 0.2,
+                }
+                for k in p.blocks
+            ],
+        )
+        for b, p in packings.items()
+    ]

@@ -1,4 +1,4 @@
-"""Experience learning (MODEL.md section 7): an Elman network, written with numpy, that learns
+"""Experience learning (docs/model.md section 7): an Elman network, written with numpy, that learns
 the moves of the best routes of a first batch, and the comparison of a second batch walked
 with and without it.
 
@@ -15,16 +15,17 @@ from __future__ import annotations
 import logging
 import math
 import os
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 import pandas as pd
 
+from dronego.analysis.sensitivity import mean_interval
+from dronego.data.field import Field
 from dronego.errors import InputDataError
-from dronego.field import Field
 from dronego.files import atomic_path
-from dronego.sensitivity import mean_interval
 from dronego.walk.engine import WalkResult, WalkSettings, replay, simulate
 
 log = logging.getLogger(__name__)
@@ -309,7 +310,7 @@ def compare_batches(
     batch: pd.DataFrame, top: int = 10, resamples: int = 1000, seed: int = 0
 ) -> pd.DataFrame:
     """Compare the conditions of a second batch (column ``learning``; ``without`` is the
-    reference) walked by the same walkers (MODEL.md section 7). Every column names its
+    reference) walked by the same walkers (docs/model.md section 7). Every column names its
     population: ``_all`` is all walkers, ``_feasible`` the feasible routes (outcome home).
 
     Per condition: the feasible share (of all walkers); mean coverage of all walkers and of
@@ -400,7 +401,7 @@ def experience_batches(
     base: int,
     progress: Callable[[str], None] = log.info,
 ) -> tuple[dict[str, Elman], pd.DataFrame, WalkResult]:
-    """MODEL.md section 7 for one base.
+    """docs/model.md section 7 for one base.
 
     Trains the network on the ``train_routes`` best feasible routes of ``first_batch`` (its
     walker table with routes) and a control network on as many feasible routes drawn at
@@ -457,3 +458,31 @@ def experience_batches(
         pd.concat(tables, ignore_index=True), np.concatenate(offsets), np.concatenate(cells)
     )
     return networks, pd.concat(histories, ignore_index=True), second
+
+
+def learning_settings(learning: Mapping[str, Any]) -> LearningSettings:
+    """:class:`LearningSettings` of the config's ``learning`` section (its ``experiment`` key
+    names the first batch and is not a setting)."""
+    return LearningSettings(
+        train_routes=learning["train_routes"],
+        mix=learning["mix"],
+        walkers_per_base=learning["walkers_per_base"],
+        training=TrainingSettings(
+            hidden=learning["hidden"],
+            epochs=learning["epochs"],
+            batch_routes=learning["batch_routes"],
+            learning_rate=learning["learning_rate"],
+            validation_share=learning["validation_share"],
+        ),
+    )
+
+
+def compare_bases(walks: pd.DataFrame, seed: int) -> pd.DataFrame:
+    """:func:`compare_batches` of every base's second batch (column ``base`` of ``walks``),
+    each with its own bootstrap seed (``seed`` + base), in base order."""
+    tables = []
+    for base, batch in walks.groupby("base", sort=True):
+        table = compare_batches(batch, seed=seed + int(base))
+        table.insert(0, "base", base)
+        tables.append(table)
+    return pd.concat(tables, ignore_index=True)

@@ -1,0 +1,1 @@
+"""Exports for flight tools: QGroundControl plans, KML and GeoJSON of the chosen routes."""

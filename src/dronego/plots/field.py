@@ -1,0 +1,36 @@
+"""The quick-look map of the field (docs/model.md section 2)."""
+
+from __future__ import annotations
+
+import os
+
+import pandas as pd
+
+from dronego.data.field import Field
+
+#: Colour of sea cells and of the axes behind the field.
+from dronego.plots.common import (
+    draw_destinations,
+    field_axes,
+    save_figure,
+)
+
+
+def plot_field(
+    field: Field,
+    destinations: pd.DataFrame,
+    path: str | os.PathLike[str],
+    title: str = "DroneGo field",
+    dpi: int = 150,
+) -> None:
+    """Quick-look map: hillshaded elevation, roads coloured by importance, destinations.
+
+    ``destinations`` needs columns id, x, y (metres, grid CRS).
+    """
+    fig, ax, image = field_axes(field, dpi)
+    fig.colorbar(image, ax=ax, shrink=0.7, pad=0.01, label="road importance")
+    if len(destinations):
+        draw_destinations(ax, destinations)
+        ax.legend(loc="lower right", fontsize=8)
+    ax.set_title(title)
+    save_figure(fig, path)

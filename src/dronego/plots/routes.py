@@ -1,0 +1,47 @@
+"""Maps of the best walk routes of each base (docs/model.md section 6)."""
+
+from __future__ import annotations
+
+import os
+
+import matplotlib.pyplot as plt
+import numpy as np
+import pandas as pd
+
+from dronego.data.field import Field
+
+#: Colour of sea cells and of the axes behind the field.
+from dronego.plots.common import (
+    draw_base,
+    field_axes,
+    save_figure,
+)
+
+
+def plot_routes(
+    field: Field,
+    routes,
+    bases: pd.DataFrame,
+    path: str | os.PathLike[str],
+    title: str = "Best routes",
+    dpi: int = 150,
+) -> None:
+    """Routes (GeoDataFrame of LineStrings with base and rank) over the field, one colour per
+    base, the best route of each base drawn thickest; ``bases`` has base, x, y (m)."""
+    fig, ax, _ = field_axes(field, dpi, road_alpha=0.45)
+    palette = plt.get_cmap("tab10")
+    projected = routes.to_crs(field.grid.crs) if len(routes) else routes
+    for _, r in projected.sort_values("rank", ascending=False).iterrows():
+        xy = np.asarray(r.geometry.coords) / 1000
+        colour = palette((int(r["base"]) - 1) % 10)
+        ax.plot(
+            xy[:, 0],
+            xy[:, 1],
+            color=colour,
+            lw=2.2 if r["rank"] == 1 else 0.8,
+            alpha=1.0 if r["rank"] == 1 else 0.6,
+        )
+    for _, b in bases.iterrows():
+        draw_base(ax, b, palette((int(b["base"]) - 1) % 10), size=80)
+    ax.set_title(f"{title} (thick: highest coverage per base)")
+    save_figure(fig, path)

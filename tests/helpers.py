@@ -1,0 +1,238 @@
+"""Shared test helpers: plain constants and functions that several test modules use.
+
+Test modules import them from here (``from helpers import ...``), never from one another and
+never from the fixtures file, conftest.py. :mod:`validators` is the separate validator of
+packings and routes, independent of the library.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import math
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+import rasterio
+import yaml
+from rasterio.transform import from_origin
+
+from dronego.data.field import Field
+from dronego.data.grid import grid_for_bounds
+from dronego.export.missions import route_waypoints
+from dronego.walk.engine import WalkSettings
+
+# ---------------------------------------------------------------------------- project paths
+
+ROOT = Path(__file__).resolve().parents[1]
+#: The shared Puerto Rico data mirror (the ``mirror`` fixture skips tests without it).
+MIRROR = (ROOT / ".." / "shared" / "data" / "puerto-rico").resolve()
+ALBERS = (
+    "+proj=aea +lat_0=15 +lon_0=-66.5 +lat_1=8 +lat_2=18 +x_0=0 +y_0=0 +datum=NAD83 "
+    "+units=m +no_defs"
+)
+WEIGHTS = {"motorway": 2.0, "trunk": math.sqrt(3), "primary": math.sqrt(2), "secondary": 1.0}
+
+# ---------------------------------------------------------------------------- synthetic data
+
+
+def write_tile(
+    path: Path,
+    west: float,
+    north: float,
+    size: int = 60,
+    res: float = 1 / 60,
+    nodata: float = -32768,
+    void: tuple[int, int] | None = None,
+) -> Path:
+    """A small EPSG:4326 int16 elevation GeoTIFF: a plane rising east and north (metres)."""
+    rows, cols = np.mgrid[0:size, 0:size]
+    data = (10 * cols + 5 * (size - rows)).astype(np.int16)
+    if void is not None:
+        data[void] = nodata
+    profile = {
+        "driver": "GTiff",
+        "width": size,
+        "height": size,
+        "count": 1,
+        "dtype": "int16",
+        "crs": "EPSG:4326",
+        "transform": from_origin(west, north, res, res),
+        "nodata": nodata,
+    }
+    with rasterio.open(path, "w", **profile) as dst:
+        dst.write(data, 1)
+    return path
+
+
+def make_mirror(folder: Path, files: dict[str, tuple[str, bytes]]) -> Path:
+    """A mirror folder with MANIFEST.csv for ``{relative path: (role, content)}``."""
+    lines = ["path,role,bytes,sha256,dataset,source,licence,notes"]
+    for rel, (role, content) in files.items():
+        target = folder / rel
+        target.parent.mkdir(parents=True, exist_ok=True)
+        target.write_bytes(content)
+        digest = hashlib.sha256(content).hexdigest()
+        lines.append(f"{rel},{role},{len(content)},{digest},test {role},unit test,public domain,")
+    (folder / "MANIFEST.csv").write_text("\n".join(lines) + "\n")
+    return folder
+
+
+#: A recorded Overpass answer (roads around San Juan) and the text of its /status endpoint.
+OVERPASS_ROADS = Path(__file__).parent / "fixtures" / "overpass_roads.json"
+OVERPASS_STATUS = (
+    "Connected as: 1\nCurrent time: 2024-06-01T00:00:00Z\nAnnounced endpoint: none\n"
+    "Rate limit: 2\n2 slots available now.\nCurrently running queries (pid, space limit, "
+    "time limit, start time):\n"
+)
+
+# ---------------------------------------------------------------------------- walk fields
+
+
+def small_field(size=31, sea=True):
+    """A size x size field of 100 m cells: a sloping plane, two roads, a sea bay."""
+    grid = grid_for_bounds((0, 0, size * 100.0, size * 100.0), 100.0, 0, ALBERS)
+    rows, cols = np.mgrid[0:size, 0:size]
+    land = np.ones((size, size), np.uint8)
+    if sea:
+        land[:6, :10] = 0
+        land[20:24, 20:] = 0
+    importance = np.zeros((size, size), np.float32)
+    importance[size // 2, :] = 2.0
+    importance[:, 5] = math.sqrt(2)
+    importance[land == 0] = 0
+    elevation = (3.0 * rows + 1.5 * cols).astype(np.float32) * land
+    return Field(grid, elevation, importance, land, np.ones_like(land))
+
+
+def rugged_field(size=31):
+    """:func:`small_field`'s land, roads and sea on steep, rough terrain: a valley along
+    column 12 with flanks rising 60 m per cell and a 200 m checkerboard on top (whole metres,
+    exact in float32). A move's 3-D length is up to 2.8 times its horizontal length, and the
+    middle cell of a two-cell move lies 200 m above or below both its ends, so the 3-D step
+    length and the overflight of the middle cell both decide when walkers are exhausted."""
+    field = small_field(size)
+    rows, cols = np.mgrid[0:size, 0:size]
+    terrain = 200.0 * ((rows + cols) % 2) + 60.0 * np.abs(cols - 12)
+    field.elevation[:] = (terrain * field.land).astype(np.float32)
+    return field
+
+
+def route_length_m(field, cells):
+    """3-D length (m) of a route of flat cell indices, computed here from the field's
+    elevation and cell size: sqrt(dx^2 + dy^2 + dz^2) per move, and a two-cell move as two
+    segments over its middle cell (constant height above ground)."""
+    rows, cols = np.divmod(np.asarray(cells, dtype=np.int64), field.grid.width)
+    z = field.elevation.astype(np.float64)
+    cell = float(field.grid.cell_size)
+    dr, dc = np.diff(rows), np.diff(cols)
+    two = (np.abs(dr) == 2) | (np.abs(dc) == 2)
+    z0, z1 = z[rows[:-1], cols[:-1]], z[rows[1:], cols[1:]]
+    zm = z[rows[:-1] + dr // 2, cols[:-1] + dc // 2]  # the middle cell (= the start if one cell)
+    one_cell = np.sqrt((dr * cell) ** 2 + (dc * cell) ** 2 + (z1 - z0) ** 2)
+    two_cell = np.sqrt(cell**2 + (zm - z0) ** 2) + np.sqrt(cell**2 + (z1 - zm) ** 2)
+    return float(np.where(two, two_cell, one_cell).sum())
+
+
+#: The base cell of the walks on :func:`small_field` (on the east-west road).
+ORIGIN = (15, 16)
+
+
+def settings(**kw):
+    """Walk settings of the modified model on :func:`small_field`, ``kw`` overriding."""
+    base = dict(
+        model="modified",
+        alpha=(0.5, 0.7),
+        beta=(0.5, 0.05),
+        K=8,
+        decay=0.5,
+        mfd_m=2500.0,
+        gamma_distance="travelled",
+        max_proposals=2000,
+    )
+    base.update(kw)
+    return WalkSettings(**base)
+
+
+# ---------------------------------------------------------------------------- flight plans
+
+
+def check_plan(plan: dict, field, cells: np.ndarray, height: float) -> None:
+    """A plan takes off at the route's first cell, visits every later cell centre at the
+    cell's elevation + height (AMSL), then returns to launch."""
+    assert plan["fileType"] == "Plan" and plan["version"] == 1
+    items = plan["mission"]["items"]
+    assert items[0]["command"] == 22 and items[-1]["command"] == 20
+    expected = route_waypoints(field, cells, height)
+    assert items[0]["params"][4:6] == pytest.approx(list(expected[0, :2]))
+    waypoints = items[1:-1]
+    assert len(waypoints) == len(cells) - 1
+    got = np.array([w["params"][4:7] for w in waypoints])
+    assert got == pytest.approx(expected[1:], abs=1e-9)
+    assert all(w["command"] == 16 and w["frame"] == 0 for w in waypoints)
+    rows, cols = np.divmod(cells[1:], field.grid.width)
+    assert got[:, 2] == pytest.approx(field.elevation[rows, cols] + height)
+    assert [w["doJumpId"] for w in items] == list(range(1, len(items) + 1))
+
+
+# ---------------------------------------------------------------------------- workflow runs
+
+SNAKEMAKE = Path(sys.executable).parent / "snakemake"
+
+
+def workflow_command(workdir: Path, *configfiles: Path, extra: tuple[str, ...] = ()) -> list[str]:
+    """The snakemake command line of the workflow with config/test.yaml (plus ``configfiles``)
+    in ``workdir`` on 2 cores, with ``extra`` options."""
+    return [
+        str(SNAKEMAKE),
+        "--snakefile",
+        str(ROOT / "Snakefile"),
+        "--directory",
+        str(workdir),
+        "--cores",
+        "2",
+        "--configfile",
+        str(ROOT / "config" / "test.yaml"),
+        *map(str, configfiles),
+        *extra,
+    ]
+
+
+def run_workflow(workdir: Path, *configfiles: Path, extra: tuple[str, ...] = ()):
+    """Run the workflow with config/test.yaml (plus ``configfiles``) in ``workdir``.
+
+    A test module that calls it is end-to-end: conftest.py marks every test of a module that
+    holds the name ``run_workflow`` as ``e2e`` (and modules should say so themselves with
+    ``pytestmark = pytest.mark.e2e``)."""
+    command = workflow_command(workdir, *configfiles, extra=extra)
+    return subprocess.run(command, capture_output=True, text=True, timeout=1200, check=False)
+
+
+def dry_run(workdir: Path, *configfiles: Path):
+    """``snakemake --dry-run`` of the workflow on config/test.yaml (plus ``configfiles``) in
+    ``workdir``: the finished process. Runs no job, so it is not end-to-end."""
+    command = workflow_command(workdir, *configfiles, extra=("--dry-run",))
+    return subprocess.run(command, capture_output=True, text=True, timeout=300, check=False)
+
+
+def job_counts(output: str) -> dict[str, int]:
+    """{rule: count} of the first "Job stats" table of a (dry) run's output; {} when there is
+    nothing to be done."""
+    if "Job stats:" not in output:
+        assert "Nothing to be done" in output, output[-3000:]
+        return {}
+    counts = {}
+    for line in output[output.index("Job stats:") :].splitlines()[3:]:
+        parts = line.split()
+        if len(parts) != 2 or parts[0] == "total":
+            break
+        counts[parts[0]] = int(parts[1])
+    return counts
+
+
+def write_yaml(path: Path, data: dict) -> Path:
+    """Write ``data`` as YAML to ``path`` (a config file for :func:`run_workflow`)."""
+    path.write_text(yaml.safe_dump(data))
+    return path

@@ -1,0 +1,96 @@
+"""Rerun hygiene: after a run of config/test.yaml, editing one config key reruns only the jobs
+that read it (and those downstream of them), under Snakemake's default rerun triggers (params
+included). One run is shared by every case; each case is a dry run with one override file."""
+
+from __future__ import annotations
+
+import re
+
+import pandas as pd
+import pytest
+
+from helpers import job_counts, run_workflow, write_yaml
+
+pytestmark = pytest.mark.e2e
+
+
+@pytest.fixture(scope="module")
+def finished_run(tmp_path_factory, mirror):
+    """The working directory of a finished run of the test config."""
+    workdir = tmp_path_factory.mktemp("rerun")
+    result = run_workflow(workdir)
+    assert result.returncode == 0, result.stderr[-4000:]
+    return workdir
+
+
+def planned(workdir, tmp_path, override: dict | None = None) -> tuple[dict[str, int], str]:
+    """The jobs a dry run in ``workdir`` would run with ``override`` as an extra config file:
+    ({rule: count}, the dry run's output)."""
+    configs = [write_yaml(tmp_path / "override.yaml", override)] if override else []
+    result = run_workflow(workdir, *configs, extra=("--dry-run",))
+    assert result.returncode == 0, result.stderr[-4000:]
+    output = result.stdout + result.stderr
+    return job_counts(output), output
+
+
+def test_nothing_reruns_without_a_change(finished_run, tmp_path):
+    assert planned(finished_run, tmp_path)[0] == {}
+
+
+@pytest.mark.parametrize(
+    ("override", "expected"),
+    [
+        # The number of best routes exported: their export and the report that shows them,
+        # no walk, combination or learning job.
+        (
+            {"walks": {"best_routes": 3}},
+            {"export_best_routes": 4, "render_report": 1, "all": 1},
+        ),
+        # The flight height of the missions: their export only (the report does not read it).
+        ({"missions": {"height_m": 80}}, {"export_missions": 4, "all": 1}),
+        # The quantile of the lognormal fits: the sensitivity analysis and the report, not
+        # combine_routes (which reads other keys of analysis).
+        (
+            {"analysis": {"coverage_quantile": 0.8}},
+            {"fit_sensitivity": 1, "render_report": 1, "all": 1},
+        ),
+        # The training of experience learning: the learning jobs and what follows them.
+        (
+            {"learning": {"epochs": 3}},
+            {"learn_experience": "bases", "compare_learning": 1, "render_report": 1, "all": 1},
+        ),
+        # Running fewer experiments: the analyses over all experiments, nothing walks again.
+        (
+            {"walks": {"run": ["modified", "k4", "k12"]}},
+            {"fit_sensitivity": 1, "render_report": 1, "all": 1},
+        ),
+    ],
+    ids=["best_routes", "height_m", "coverage_quantile", "epochs", "run"],
+)
+def test_an_edit_reruns_only_what_reads_it(finished_run, tmp_path, override, expected):
+    bases = len(pd.read_csv(finished_run / "results/bases/bases.csv"))
+    expected = {rule: bases if n == "bases" else n for rule, n in expected.items()}
+    assert planned(finished_run, tmp_path, override)[0] == expected
+
+
+def test_more_walkers_for_one_experiment_walk_only_its_new_shard(finished_run, tmp_path):
+    """k4 with 700 walkers per base (shards of 250): its shards 0 and 1 hold the same walkers
+    as before and stay; shard 2 (walkers 500..699) walks again at every base. No other
+    experiment walks again."""
+    bases = len(pd.read_csv(finished_run / "results/bases/bases.csv"))
+    counts, output = planned(
+        finished_run, tmp_path, {"walks": {"experiments": {"k4": {"walkers_per_base": 700}}}}
+    )
+    assert counts == {
+        "simulate_walks": bases,
+        "collect_walks": 1,
+        "export_best_routes": 1,
+        "combine_routes": 1,
+        "export_missions": 1,
+        "fit_sensitivity": 1,
+        "render_report": 1,
+        "all": 1,
+    }
+    walked = re.findall(r"Walking shard (\d+) of experiment (\S+) from base", output)
+    assert sorted(walked) == [("2", "k4")] * bases
+    assert set(re.findall(r"of experiment (\S+)", output)) == {"k4"}
