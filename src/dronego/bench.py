@@ -96,8 +96,7 @@ def _walk_inputs(root: Path):
 
     from dronego.data.field import build_field, read_field
     from dronego.fleet.bases import road_cells
-    from dronego.walk.batch import max_flight_distance_m
-    from dronego.walk.engine import WalkSettings
+    from dronego.walk.batch import base_origin, experiment_walk_settings
 
     config = yaml.safe_load((root / "config" / "config.yaml").read_text())
     field_path = root / "results" / "field" / "field.tif"
@@ -121,8 +120,8 @@ def _walk_inputs(root: Path):
         where = f"built from {mirror}"
     bases_csv = root / "results" / "bases" / "bases.csv"
     if bases_csv.is_file():
-        base = pd.read_csv(bases_csv).set_index("base").loc[1]
-        origin, base_from = (int(base["row"]), int(base["col"])), str(bases_csv.relative_to(root))
+        origin = base_origin(pd.read_csv(bases_csv), 1)
+        base_from = str(bases_csv.relative_to(root))
     else:
         cells = road_cells(field)
         x, y = field.grid.lonlat_to_xy(PAPER_BASE_1[1], PAPER_BASE_1[0])
@@ -131,12 +130,7 @@ def _walk_inputs(root: Path):
         base_from = f"the paper's base 1 {PAPER_BASE_1} snapped to a road cell"
     fleet = read_fleet_folder(root / "config" / "fleet")
     experiment = resolve_experiments(config, run_only=False)["modified"]
-    settings = WalkSettings.from_config(
-        {**experiment, "K": 8},
-        config["walks"],
-        max_flight_distance_m(config["walks"], fleet),
-        name="modified",
-    )
+    settings = experiment_walk_settings({**experiment, "K": 8}, config["walks"], fleet, "modified")
     return field, where, origin, base_from, settings, config["seed"]
 
 

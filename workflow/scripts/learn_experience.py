@@ -11,8 +11,8 @@ from dronego.data.field import read_field
 from dronego.files import atomic_path
 from dronego.fleet.tables import read_fleet
 from dronego.logs import setup_logging
-from dronego.walk.batch import max_flight_distance_m, read_walks
-from dronego.walk.engine import WalkSettings, write_walks
+from dronego.walk.batch import base_origin, experiment_walk_settings, read_walks
+from dronego.walk.engine import write_walks
 
 
 def main(snakemake) -> None:
@@ -22,16 +22,10 @@ def main(snakemake) -> None:
     numba.set_num_threads(max(1, min(snakemake.threads, numba.config.NUMBA_NUM_THREADS)))
     fleet = read_fleet(inputs.drones, inputs.bays, inputs.packages, inputs.container)
     experiment = params.learning["experiment"]
-    walk_settings = WalkSettings.from_config(
-        params.settings,
-        params.walks,
-        max_flight_distance_m(params.walks, fleet),
-        name=experiment,
-    )
+    walk_settings = experiment_walk_settings(params.settings, params.walks, fleet, experiment)
     settings = learning_settings(params.learning)
     base = int(snakemake.wildcards.base)
-    bases = pd.read_csv(inputs.bases).set_index("base")
-    origin = (int(bases.loc[base, "row"]), int(bases.loc[base, "col"]))
+    origin = base_origin(pd.read_csv(inputs.bases), base)
     field = read_field(inputs.field)
     first = read_walks(inputs.shards, routes=True)
     log.info("first batch: %d walkers of experiment %s", len(first), experiment)

@@ -2,11 +2,7 @@
 
 from pathlib import Path
 
-from dronego.data.retrieve import (
-    copy_from_mirror,
-    download_elevation_tiles,
-    mirror_destination_names,
-)
+from dronego.data.retrieve import copy_role_to_folder, download_elevation_tiles
 from dronego.files import write_json
 from dronego.logs import setup_logging
 
@@ -17,8 +13,7 @@ def main(snakemake) -> None:
     out = Path(snakemake.output[0])
     out.mkdir(parents=True, exist_ok=True)
     if params.source == "mirror":
-        names = mirror_destination_names(params.mirror, "elevation_tile")
-        record = copy_from_mirror(params.mirror, "elevation_tile", [out / n for n in names])
+        record = copy_role_to_folder(params.mirror, "elevation_tile", out)
     else:
         record = download_elevation_tiles(params.bbox, params.url, out, **params.http)
     write_json(out / "provenance.json", record)

@@ -4,7 +4,7 @@ path or URL given in the config."""
 from pathlib import Path
 from urllib.parse import urlparse
 
-from dronego.data.retrieve import copy_from_mirror, fetch_file, mirror_destination_names
+from dronego.data.retrieve import copy_role_to_folder, fetch_file
 from dronego.files import write_json
 from dronego.logs import setup_logging
 
@@ -16,8 +16,7 @@ def main(snakemake) -> None:
     out = Path(snakemake.output[0])
     out.mkdir(parents=True, exist_ok=True)
     if params.source == "mirror":
-        names = mirror_destination_names(params.mirror, layer)
-        record = copy_from_mirror(params.mirror, layer, [out / n for n in names])
+        record = copy_role_to_folder(params.mirror, layer, out)
     else:
         name = Path(urlparse(params.location).path).name or f"{layer}.gpkg"
         record = fetch_file(params.location, out / name, layer, **params.http)

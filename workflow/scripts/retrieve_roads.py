@@ -3,7 +3,7 @@
 from pathlib import Path
 
 from dronego.data.osm import configure_osmnx, download_roads
-from dronego.data.retrieve import copy_from_mirror, mirror_destination_names
+from dronego.data.retrieve import copy_role_to_folder
 from dronego.files import write_json
 from dronego.logs import setup_logging
 
@@ -14,8 +14,7 @@ def main(snakemake) -> None:
     out = Path(snakemake.output[0])
     out.mkdir(parents=True, exist_ok=True)
     if params.source == "mirror":
-        names = mirror_destination_names(params.mirror, "roads")
-        record = copy_from_mirror(params.mirror, "roads", [out / n for n in names])
+        record = copy_role_to_folder(params.mirror, "roads", out)
     else:
         configure_osmnx(
             params.overpass_url, params.overpass_timeout_s, params.use_cache, params.cache_folder

@@ -10,8 +10,8 @@ import pandas as pd
 from dronego.data.field import read_field
 from dronego.fleet.tables import read_fleet
 from dronego.logs import setup_logging
-from dronego.walk.batch import max_flight_distance_m
-from dronego.walk.engine import WalkSettings, simulate, write_walks
+from dronego.walk.batch import base_origin, experiment_walk_settings
+from dronego.walk.engine import simulate, write_walks
 
 
 def main(snakemake) -> None:
@@ -20,15 +20,9 @@ def main(snakemake) -> None:
     inputs, params, wildcards = snakemake.input, snakemake.params, snakemake.wildcards
     numba.set_num_threads(max(1, min(snakemake.threads, numba.config.NUMBA_NUM_THREADS)))
     fleet = read_fleet(inputs.drones, inputs.bays, inputs.packages, inputs.container)
-    settings = WalkSettings.from_config(
-        params.settings,
-        params.walks,
-        max_flight_distance_m(params.walks, fleet),
-        name=wildcards.experiment,
-    )
-    bases = pd.read_csv(inputs.bases).set_index("base")
+    settings = experiment_walk_settings(params.settings, params.walks, fleet, wildcards.experiment)
     base = int(wildcards.base)
-    origin = (int(bases.loc[base, "row"]), int(bases.loc[base, "col"]))
+    origin = base_origin(pd.read_csv(inputs.bases), base)
     first, stop = params.walkers
     walkers = np.arange(first, stop, dtype=np.int64)
     field = read_field(inputs.field)

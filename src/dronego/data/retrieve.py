@@ -148,6 +148,15 @@ def mirror_destination_names(mirror: str | os.PathLike[str], role: str) -> list[
     return [Path(p).name for p in manifest_entries(mirror, role)["path"]]
 
 
+def copy_role_to_folder(
+    mirror: str | os.PathLike[str], role: str, folder: str | os.PathLike[str]
+) -> dict[str, Any]:
+    """:func:`copy_from_mirror` of every file of ``role`` into ``folder``, each keeping its
+    name (:func:`mirror_destination_names`). Returns the provenance record."""
+    names = mirror_destination_names(mirror, role)
+    return copy_from_mirror(mirror, role, [Path(folder) / n for n in names])
+
+
 # --------------------------------------------------------------------------- HTTP
 
 

@@ -18,6 +18,7 @@ from dronego.errors import ConfigError
 from dronego.fleet.ranges import max_flight_distance_km
 from dronego.fleet.selection import reconnaissance_drone
 from dronego.fleet.tables import Fleet
+from dronego.walk.engine import WalkSettings
 
 
 def shard_walkers(shard: int, walkers_per_base: int, walkers_per_shard: int) -> np.ndarray:
@@ -37,6 +38,22 @@ def max_flight_distance_m(walks: Mapping[str, Any], fleet: Fleet) -> float:
         return float(walks["mfd_km"]) * 1000.0
     drone = fleet.drones.loc[reconnaissance_drone(fleet)]
     return float(max_flight_distance_km(drone["speed_kmh"], drone["flight_time_min"])) * 1000.0
+
+
+def experiment_walk_settings(
+    experiment: Mapping[str, Any], walks: Mapping[str, Any], fleet: Fleet, name: str
+) -> WalkSettings:
+    """The walk settings of one resolved experiment (``experiment``: model, alpha, beta, K,
+    decay) with the shared ``walks`` keys, at the MFD of :func:`max_flight_distance_m`."""
+    return WalkSettings.from_config(
+        experiment, walks, max_flight_distance_m(walks, fleet), name=name
+    )
+
+
+def base_origin(bases: pd.DataFrame, base: int) -> tuple[int, int]:
+    """(row, col) of ``base`` in a bases table (results/bases/bases.csv, column ``base``)."""
+    row = bases.set_index("base").loc[base]
+    return int(row["row"]), int(row["col"])
 
 
 def read_walks(paths: Sequence[str | os.PathLike[str]], routes: bool = False) -> pd.DataFrame:
