@@ -1,0 +1,299 @@
+"""The planner's starting routes: cheapest insertion by prize per metre (docs/model.md section 9).
+
+A route starts as the base alone; the client with the highest prize per metre of added length
+(inserted at its cheapest position) joins it, while the route stays within the budget. This
+builds loops that use the whole budget, which a nearest-neighbour chain does not; the solver
+then improves them. Several routes are built one after the other, each from the clients the
+previous ones left.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.sparse as sp
+from numba import njit
+from scipy.sparse.csgraph import dijkstra
+
+from dronego.planner.graph import LandGraph
+
+
+@njit(cache=True)
+def _insertion_route(distance, prize, budget, free, start):
+    """One route (client location indices, base 0 excluded) by cheapest insertion."""
+    n = distance.shape[0]
+    route = np.zeros(n + 1, dtype=np.int64)  # route[0] = route[size - 1] = 0: the base
+    size = 2
+    length = 0
+    for c in start:
+        route[size - 1] = c
+        route[size] = 0
+        length += distance[route[size - 2], c] + distance[c, 0] - distance[route[size - 2], 0]
+        size += 1
+        free[c] = False
+    while True:
+        best_ratio = -1.0
+        best_c = -1
+        best_p = -1
+        best_delta = 0
+        for c in range(1, n):
+            if not free[c] or prize[c] <= 0:
+                continue
+            c_best = -1
+            c_delta = 0
+            for p in range(size - 1):
+                i = route[p]
+                j = route[p + 1]
+                delta = distance[i, c] + distance[c, j] - distance[i, j]
+                if c_best < 0 or delta < c_delta:
+                    c_best = p
+                    c_delta = delta
+            if length + c_delta > budget:
+                continue
+            ratio = prize[c] / max(c_delta, 1)
+            if ratio > best_ratio:
+                best_ratio = ratio
+                best_c = c
+                best_p = c_best
+                best_delta = c_delta
+        if best_c < 0:
+            break
+        for q in range(size, best_p + 1, -1):
+            route[q] = route[q - 1]
+        route[best_p + 1] = best_c
+        size += 1
+        length += best_delta
+        free[best_c] = False
+    return route[1 : size - 1].copy()
+
+
+def insertion_routes(
+    distance: np.ndarray,
+    prize: np.ndarray,
+    budget: int,
+    starts: list[np.ndarray],
+) -> list[np.ndarray]:
+    """One route per ``starts`` entry (client location indices in visiting order, possibly
+    empty), extended by cheapest insertion on an integer distance matrix (location 0 is the
+    base) while its length stays at most ``budget`` (the matrix's units). Returns each
+    route's clients in visiting order; no client is in two routes."""
+    distance = np.ascontiguousarray(distance, dtype=np.int64)
+    prize = np.ascontiguousarray(prize, dtype=np.int64)
+    free = np.ones(len(prize), dtype=np.bool_)
+    free[0] = False
+    for start in starts:
+        free[np.asarray(start, dtype=np.int64)] = False
+    routes = []
+    for start in starts:
+        start = np.asarray(start, dtype=np.int64)
+        routes.append(_insertion_route(distance, prize, int(budget), free, start))
+    return routes
+
+
+def _road_weighted(graph: LandGraph, importance: np.ndarray, theta: float) -> sp.csr_matrix:
+    """The land graph with each step into a cell of importance w costing its length times
+    (1 - theta * w / w_max): shortest paths of this graph follow the important roads."""
+    g = graph.graph
+    top = float(importance.max()) if importance.size and importance.max() > 0 else 1.0
+    weights = g.data * (1.0 - theta * importance[g.indices] / top)
+    return sp.csr_matrix((weights, g.indices, g.indptr), shape=g.shape)
+
+
+def _tree_path(predecessors: np.ndarray, source: int, target: int) -> list[int]:
+    path = [int(target)]
+    while path[-1] != source:
+        path.append(int(predecessors[path[-1]]))
+    return path[::-1]
+
+
+@njit(cache=True)
+def _tree_tables(order, parent, step, importance, base, levels):
+    """Per node of a shortest-path tree (``order``: nodes parents first): path length (m),
+    path importance (base included), depth and the binary-lifting ancestor table."""
+    n = parent.shape[0]
+    length = np.zeros(n)
+    cover = np.zeros(n)
+    depth = np.zeros(n, dtype=np.int64)
+    up = np.empty((levels, n), dtype=np.int64)
+    for v in range(n):
+        up[0, v] = v
+    cover[base] = importance[base]
+    for v in order:
+        p = parent[v]
+        if v == base or p < 0:
+            continue
+        length[v] = length[p] + step[v]
+        cover[v] = cover[p] + importance[v]
+        depth[v] = depth[p] + 1
+        up[0, v] = p
+    for k in range(1, levels):
+        for v in range(n):
+            up[k, v] = up[k - 1, up[k - 1, v]]
+    return length, cover, depth, up
+
+
+@njit(cache=True)
+def _lca(a, b, depth, up):
+    levels = up.shape[0]
+    if depth[a] < depth[b]:
+        a, b = b, a
+    diff = depth[a] - depth[b]
+    for k in range(levels):
+        if (diff >> k) & 1:
+            a = up[k, a]
+    if a == b:
+        return a
+    for k in range(levels - 1, -1, -1):
+        if up[k, a] != up[k, b]:
+            a = up[k, a]
+            b = up[k, b]
+    return up[0, a]
+
+
+@njit(cache=True)
+def _best_branch_pair(clients, link, length, cover, depth, up, budget):
+    """The two tree branches (to clients i and j, joined by the link i -> j) of highest union
+    importance whose loop base -> i -> j -> base fits in the budget."""
+    best = -1.0
+    best_i = -1
+    best_j = -1
+    n = clients.shape[0]
+    for a in range(n):
+        i = clients[a]
+        if not np.isfinite(length[i]):
+            continue
+        for b in range(a, n):
+            j = clients[b]
+            total = length[i] + length[j] + link[a, b]
+            if total > budget or cover[i] + cover[j] <= best:
+                continue
+            shared = cover[_lca(i, j, depth, up)]
+            value = cover[i] + cover[j] - shared
+            if value > best:
+                best = value
+                best_i = a
+                best_j = b
+    return best_i, best_j, best
+
+
+@dataclass
+class RoadTree:
+    """The shortest-path tree from the base of the road-weighted graph: per node its
+    ``parent`` (-9999 at the base and off the tree), the true 3-D ``length`` (m) and the
+    ``cover`` (importance, base included) of its tree path, its ``depth`` and the ancestor
+    table ``up`` (binary lifting)."""
+
+    parent: np.ndarray
+    length: np.ndarray
+    cover: np.ndarray
+    depth: np.ndarray
+    up: np.ndarray
+    theta: float
+
+
+def road_tree(graph: LandGraph, importance: np.ndarray, theta: float) -> RoadTree:
+    """The road-weighted shortest-path tree of the base (:func:`_road_weighted`)."""
+    g = graph.graph
+    weighted, parent = dijkstra(
+        _road_weighted(graph, importance, theta), indices=graph.base, return_predecessors=True
+    )
+    reached = np.flatnonzero(np.isfinite(weighted))
+    order = reached[np.argsort(weighted[reached], kind="stable")]
+    step = np.zeros(g.shape[0])
+    child = order[order != graph.base]
+    step[child] = np.asarray(g[parent[child], child]).ravel()
+    levels = max(1, int(np.ceil(np.log2(len(order) + 1))))
+    length, cover, depth, up = _tree_tables(
+        order, parent.astype(np.int64), step, importance, graph.base, levels
+    )
+    length[~np.isfinite(weighted)] = np.inf
+    return RoadTree(parent, length, cover, depth, up, theta)
+
+
+def _path_length(graph: LandGraph, path: list[int]) -> float:
+    nodes = np.asarray(path, dtype=np.int64)
+    return float(np.asarray(graph.graph[nodes[:-1], nodes[1:]]).sum())
+
+
+def branch_loop(
+    graph: LandGraph,
+    tree: RoadTree,
+    budget_m: float,
+    importance: np.ndarray,
+    clients: np.ndarray,
+    link_m: np.ndarray,
+) -> tuple[list[int], float]:
+    """The best loop made of two branches of the road tree joined at their tips: base -> i
+    along the tree, i -> j by a flyable path of ``link_m[i, j]`` metres (over ``clients``,
+    graph nodes), j -> base along the tree. The union of two tree branches is their paths
+    less the shared part up to their common ancestor, so every pair of clients is scored
+    exactly and at once. Returns the loop's nodes (base first and last; the link flown along
+    a shortest path) and the importance of its cells."""
+    a, b, _ = _best_branch_pair(
+        np.asarray(clients, dtype=np.int64),
+        np.ascontiguousarray(link_m, dtype=np.float64),
+        tree.length,
+        tree.cover,
+        tree.depth,
+        tree.up,
+        float(budget_m),
+    )
+    if a < 0:
+        return [graph.base], float(importance[graph.base])
+    i, j = int(clients[a]), int(clients[b])
+    out = _tree_path(tree.parent, graph.base, i)
+    back = _tree_path(tree.parent, graph.base, j)[::-1]
+    if i == j:
+        loop = out + back[1:]
+    else:
+        _, pred = dijkstra(
+            graph.graph, indices=i, return_predecessors=True, limit=link_m[a, b] + 1.0
+        )
+        loop = out + _tree_path(pred, i, j)[1:] + back[1:]
+    return loop, float(importance[np.unique(loop)].sum())
+
+
+def turn_loop(
+    graph: LandGraph,
+    tree: RoadTree,
+    budget_m: float,
+    importance: np.ndarray,
+    turns: int,
+    rng: np.random.Generator,
+) -> tuple[list[int], float]:
+    """The best loop base -> turning point -> base whose way out is the road tree's path and
+    whose way back is a shortest path of the road-weighted graph with the importance the way
+    out filmed removed, so it comes back along other roads. Turning points: ``turns`` road
+    cells drawn at random between budget / 8 and budget / 2.2 from the base (scoring them
+    by the importance or density of their way out did worse: the way back decides).
+    Returns the loop's nodes (base first and last) and its importance."""
+    base = graph.base
+    span = (graph.from_base > budget_m / 8) & (graph.from_base < budget_m / 2.2)
+    pool = np.flatnonzero((importance > 0) & span & np.isfinite(tree.length))
+    best: tuple[list[int], float] = ([base], float(importance[base]))
+    if len(pool) == 0:
+        return best
+    chosen = rng.choice(pool, size=min(turns, len(pool)), replace=False)
+    for turn in chosen:
+        out = _tree_path(tree.parent, base, int(turn))
+        out_length = float(tree.length[turn])
+        if out_length >= budget_m:
+            continue
+        left = importance.copy()
+        left[out] = 0.0
+        _, back_tree = dijkstra(
+            _road_weighted(graph, left, tree.theta),
+            indices=int(turn),
+            return_predecessors=True,
+            limit=budget_m - out_length,
+        )
+        if back_tree[base] < 0:
+            continue
+        loop = out + _tree_path(back_tree, int(turn), base)[1:]
+        if _path_length(graph, loop) > budget_m:
+            continue
+        coverage = float(importance[np.unique(loop)].sum())
+        if coverage > best[1]:
+            best = (loop, coverage)
+    return best

@@ -1,0 +1,388 @@
+"""The land graph a planned route flies on (docs/model.md section 9).
+
+Nodes are the land cells of a window around the base; edges are the 8-neighbour moves between
+land cells, weighted by the 3-D step length of docs/model.md section 6 (metres): the horizontal
+step (one cell, or one cell times sqrt(2) on a diagonal) and the elevation change, at constant
+height above ground. Sea cells are not nodes, so no shortest path crosses the sea.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numba
+import numpy as np
+import scipy.sparse as sp
+from numba import njit, prange
+from scipy.sparse.csgraph import dijkstra
+
+from dronego.data.field import Field
+from dronego.errors import InputDataError
+
+#: The four offsets (row, column) whose edges, taken both ways, are the 8-neighbour moves.
+_HALF_MOVES = ((0, 1), (1, -1), (1, 0), (1, 1))
+
+
+@dataclass
+class LandGraph:
+    """Land cells within ``radius`` cells of the base as a graph.
+
+    ``cells``: flat field index (row * width + col) of each node; ``node_of``: the node of a
+    flat field index (-1 off the graph), as a dict-free lookup over the window; ``graph``:
+    CSR matrix of step lengths (m); ``base``: the base's node; ``from_base``: over-land
+    shortest-path distance (m) from the base to every node (inf where unreachable);
+    ``importance``: the field importance of each node; ``entry_m``: each node's cheapest
+    entering step (m), the shortest edge into it.
+    """
+
+    cells: np.ndarray
+    window: tuple[int, int, int, int]  # row0, col0, rows, cols
+    field_width: int
+    graph: sp.csr_matrix
+    base: int
+    from_base: np.ndarray
+    importance: np.ndarray
+    entry_m: np.ndarray
+    window_nodes: np.ndarray  # (rows, cols) node index of each window cell, -1 off the graph
+    elevation: np.ndarray  # elevation (m) of each node
+
+    def nodes(self, flat: np.ndarray) -> np.ndarray:
+        """Node index of flat field cells (-1 for cells off the graph)."""
+        flat = np.asarray(flat, dtype=np.int64)
+        row0, col0, rows, cols = self.window
+        r, c = np.divmod(flat, self.field_width)
+        r, c = r - row0, c - col0
+        inside = (r >= 0) & (r < rows) & (c >= 0) & (c < cols)
+        out = np.full(flat.shape, -1, dtype=np.int64)
+        out[inside] = self.window_nodes[r[inside], c[inside]]
+        return out
+
+
+def land_graph(field: Field, origin: tuple[int, int], budget_m: float) -> LandGraph:
+    """The land graph within reach of ``origin`` (row, col) for routes of at most ``budget_m``
+    metres: the window of cells within budget / 2 horizontally (no route goes farther) and
+    the over-land distances from the base."""
+    row, col = origin
+    height, width = field.land.shape
+    if not (0 <= row < height and 0 <= col < width) or field.land[row, col] != 1:
+        raise InputDataError(f"the base at row {row}, column {col} is not on a land cell")
+    radius = math.ceil(budget_m / 2 / field.grid.cell_size) + 1
+    r0, r1 = max(0, row - radius), min(height, row + radius + 1)
+    c0, c1 = max(0, col - radius), min(width, col + radius + 1)
+    land = field.land[r0:r1, c0:c1] == 1
+    elevation = field.elevation[r0:r1, c0:c1].astype(np.float64)
+    rows, cols = land.shape
+    window_nodes = np.full(land.shape, -1, dtype=np.int64)
+    window_nodes[land] = np.arange(int(land.sum()))
+    cell = float(field.grid.cell_size)
+    heads, tails, lengths = [], [], []
+    for dr, dc in _HALF_MOVES:
+        ra, rb = slice(0, rows - dr), slice(dr, rows)
+        ca, cb = (
+            (slice(0, cols - dc), slice(dc, cols))
+            if dc >= 0
+            else (slice(-dc, cols), slice(0, cols + dc))
+        )
+        a, b = window_nodes[ra, ca], window_nodes[rb, cb]
+        both = (a >= 0) & (b >= 0)
+        dz = (elevation[rb, cb] - elevation[ra, ca])[both]
+        step = np.sqrt((cell * math.hypot(dr, dc)) ** 2 + dz**2)
+        heads += [a[both], b[both]]
+        tails += [b[both], a[both]]
+        lengths += [step, step]
+    n = int(land.sum())
+    graph = sp.csr_matrix(
+        (np.concatenate(lengths), (np.concatenate(heads), np.concatenate(tails))), shape=(n, n)
+    )
+    base = int(window_nodes[row - r0, col - c0])
+    from_base = dijkstra(graph, indices=base)
+    flat = ((np.nonzero(land)[0] + r0) * width + np.nonzero(land)[1] + c0).astype(np.int64)
+    entry = np.full(n, np.inf)
+    np.minimum.at(entry, graph.indices, graph.data)
+    return LandGraph(
+        cells=flat,
+        window=(r0, c0, rows, cols),
+        field_width=width,
+        graph=graph,
+        base=base,
+        from_base=from_base,
+        importance=field.importance[r0:r1, c0:c1][land].astype(np.float64),
+        entry_m=entry,
+        window_nodes=window_nodes,
+        elevation=elevation[land],
+    )
+
+
+@njit(cache=True)
+def _heap_push(heap_d, heap_n, size, d, n):
+    i = size
+    heap_d[i] = d
+    heap_n[i] = n
+    while i > 0:
+        parent = (i - 1) // 2
+        if heap_d[parent] <= heap_d[i]:
+            break
+        heap_d[i], heap_d[parent] = heap_d[parent], heap_d[i]
+        heap_n[i], heap_n[parent] = heap_n[parent], heap_n[i]
+        i = parent
+    return size + 1
+
+
+@njit(cache=True)
+def _heap_pop(heap_d, heap_n, size):
+    d, n = heap_d[0], heap_n[0]
+    size -= 1
+    heap_d[0], heap_n[0] = heap_d[size], heap_n[size]
+    i = 0
+    while True:
+        left, right, smallest = 2 * i + 1, 2 * i + 2, i
+        if left < size and heap_d[left] < heap_d[smallest]:
+            smallest = left
+        if right < size and heap_d[right] < heap_d[smallest]:
+            smallest = right
+        if smallest == i:
+            break
+        heap_d[i], heap_d[smallest] = heap_d[smallest], heap_d[i]
+        heap_n[i], heap_n[smallest] = heap_n[smallest], heap_n[i]
+        i = smallest
+    return d, n, size
+
+
+@njit(cache=True, parallel=True)
+def _bounded_distances(indptr, indices, weights, sources, target_index, n_targets, limit, n_chunks):
+    """Dijkstra from each source, stopped at ``limit`` metres; distances to the targets
+    (``target_index[node]`` >= 0), inf beyond the limit."""
+    n_sources = sources.shape[0]
+    n_nodes = indptr.shape[0] - 1
+    out = np.full((n_sources, n_targets), np.inf)
+    for chunk in prange(n_chunks):
+        dist = np.full(n_nodes, np.inf)
+        done = np.zeros(n_nodes, dtype=np.bool_)
+        touched = np.empty(n_nodes, dtype=np.int64)
+        capacity = indices.shape[0] + 1
+        heap_d = np.empty(capacity)
+        heap_n = np.empty(capacity, dtype=np.int64)
+        for s in range(chunk, n_sources, n_chunks):
+            n_touched = 0
+            size = 0
+            src = sources[s]
+            dist[src] = 0.0
+            touched[n_touched] = src
+            n_touched += 1
+            size = _heap_push(heap_d, heap_n, size, 0.0, src)
+            while size > 0:
+                d, u, size = _heap_pop(heap_d, heap_n, size)
+                if done[u]:
+                    continue
+                done[u] = True
+                t = target_index[u]
+                if t >= 0:
+                    out[s, t] = d
+                for e in range(indptr[u], indptr[u + 1]):
+                    v = indices[e]
+                    nd = d + weights[e]
+                    if nd < dist[v] and nd <= limit:
+                        if dist[v] == np.inf:
+                            touched[n_touched] = v
+                            n_touched += 1
+                        dist[v] = nd
+                        size = _heap_push(heap_d, heap_n, size, nd, v)
+            for i in range(n_touched):
+                dist[touched[i]] = np.inf
+                done[touched[i]] = False
+    return out
+
+
+def bounded_distances(graph: LandGraph, nodes: np.ndarray, limit_m: float) -> np.ndarray:
+    """Over-land shortest-path distances (m) between ``nodes`` (graph node indices), exact up
+    to ``limit_m`` and inf beyond it: a (len(nodes), len(nodes)) array."""
+    nodes = np.asarray(nodes, dtype=np.int64)
+    target = np.full(graph.graph.shape[0], -1, dtype=np.int64)
+    target[nodes] = np.arange(len(nodes))
+    return _bounded_distances(
+        *_csr_arrays(graph.graph),
+        nodes,
+        target,
+        len(nodes),
+        float(limit_m),
+        max(1, numba.get_num_threads()),
+    )
+
+
+def shortest_path(graph: LandGraph, a: int, b: int, limit_m: float = np.inf) -> np.ndarray:
+    """Nodes of an over-land shortest path from node ``a`` to node ``b`` (both included)."""
+    if a == b:
+        return np.array([a], dtype=np.int64)
+    dist, pred = dijkstra(graph.graph, indices=a, return_predecessors=True, limit=limit_m)
+    if not np.isfinite(dist[b]):
+        dist, pred = dijkstra(graph.graph, indices=a, return_predecessors=True)
+    if not np.isfinite(dist[b]):
+        raise InputDataError(
+            f"no over-land path between cells {graph.cells[a]} and {graph.cells[b]}"
+        )
+    path = [b]
+    while path[-1] != a:
+        path.append(int(pred[path[-1]]))
+    return np.array(path[::-1], dtype=np.int64)
+
+
+@njit(cache=True, parallel=True)
+def _nearest_targets(indptr, indices, weights, sources, target_index, k, limit, n_chunks):
+    """Dijkstra from each source until ``k`` targets are settled (or ``limit`` metres):
+    their target indices (-1 when fewer) and distances."""
+    n_sources = sources.shape[0]
+    n_nodes = indptr.shape[0] - 1
+    found = np.full((n_sources, k), -1, dtype=np.int64)
+    found_d = np.full((n_sources, k), np.inf)
+    for chunk in prange(n_chunks):
+        dist = np.full(n_nodes, np.inf)
+        done = np.zeros(n_nodes, dtype=np.bool_)
+        touched = np.empty(n_nodes, dtype=np.int64)
+        heap_d = np.empty(indices.shape[0] + 1)
+        heap_n = np.empty(indices.shape[0] + 1, dtype=np.int64)
+        for s in range(chunk, n_sources, n_chunks):
+            n_touched = 1
+            touched[0] = sources[s]
+            dist[sources[s]] = 0.0
+            size = _heap_push(heap_d, heap_n, 0, 0.0, sources[s])
+            hits = 0
+            while size > 0 and hits < k:
+                d, u, size = _heap_pop(heap_d, heap_n, size)
+                if done[u]:
+                    continue
+                done[u] = True
+                if target_index[u] >= 0:
+                    found[s, hits] = target_index[u]
+                    found_d[s, hits] = d
+                    hits += 1
+                for e in range(indptr[u], indptr[u + 1]):
+                    v = indices[e]
+                    nd = d + weights[e]
+                    if nd < dist[v] and nd <= limit:
+                        if dist[v] == np.inf:
+                            touched[n_touched] = v
+                            n_touched += 1
+                        dist[v] = nd
+                        size = _heap_push(heap_d, heap_n, size, nd, v)
+            for i in range(n_touched):
+                dist[touched[i]] = np.inf
+                done[touched[i]] = False
+    return found, found_d
+
+
+def _csr_arrays(graph: sp.csr_matrix) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    return graph.indptr.astype(np.int64), graph.indices.astype(np.int64), graph.data.astype(float)
+
+
+def lattice(graph: LandGraph, step: int, cell_m: float) -> tuple[np.ndarray, sp.csr_matrix]:
+    """A coarse graph on every ``step``-th land cell of the window (rows and columns), whose
+    edges join lattice cells ``step`` cells apart in the 8 directions when every cell between
+    them is land, weighted by the exact 3-D length of that straight K8 segment. Any lattice
+    path is therefore a flyable K8 path of exactly its length, so lattice distances are upper
+    bounds of over-land distances. Returns the lattice's graph nodes and its CSR matrix."""
+    window = graph.window_nodes
+    rows, cols = window.shape
+    elevation = np.full(window.shape, np.nan)
+    elevation[window >= 0] = graph.elevation
+    lr = np.arange(step // 2, rows, step)
+    lc = np.arange(step // 2, cols, step)
+    lattice_nodes = window[np.ix_(lr, lc)]
+    index = np.full(lattice_nodes.shape, -1, dtype=np.int64)
+    index[lattice_nodes >= 0] = np.arange(int((lattice_nodes >= 0).sum()))
+    heads, tails, lengths = [], [], []
+    for dr, dc in _HALF_MOVES:
+        a = index[: len(lr) - dr, max(0, -dc) : len(lc) - max(0, dc)]
+        b = index[dr : dr + a.shape[0], max(0, dc) : max(0, dc) + a.shape[1]]
+        ar = lr[: a.shape[0]][:, None]
+        ac = lc[max(0, -dc) : max(0, -dc) + a.shape[1]][None, :]
+        ok = (a >= 0) & (b >= 0)
+        total = np.zeros(a.shape)
+        for t in range(1, step + 1):
+            r_prev, c_prev = ar + (t - 1) * dr, ac + (t - 1) * dc
+            r_t, c_t = ar + t * dr, ac + t * dc
+            inside = (r_t >= 0) & (r_t < rows) & (c_t >= 0) & (c_t < cols)
+            rt, ct = np.clip(r_t, 0, rows - 1), np.clip(c_t, 0, cols - 1)
+            rp, cp = np.clip(r_prev, 0, rows - 1), np.clip(c_prev, 0, cols - 1)
+            ok &= inside & (window[rt, ct] >= 0)
+            dz = np.nan_to_num(elevation[rt, ct] - elevation[rp, cp])
+            total += np.sqrt((cell_m * math.hypot(dr, dc)) ** 2 + dz**2)
+        heads += [a[ok], b[ok]]
+        tails += [b[ok], a[ok]]
+        lengths += [total[ok], total[ok]]
+    n = int(index.max()) + 1 if index.size else 0
+    coarse = sp.csr_matrix(
+        (np.concatenate(lengths), (np.concatenate(heads), np.concatenate(tails))), shape=(n, n)
+    )
+    return lattice_nodes[lattice_nodes >= 0], coarse
+
+
+@njit(cache=True, parallel=True)
+def _combine_upper_bounds(near, from_base, anchors, anchor_d, coarse, out):
+    """out[a, b] = min(near exact, via the lattice between a's and b's anchors, via base)."""
+    n = near.shape[0]
+    k = anchors.shape[1]
+    for a in prange(n):
+        out[a, a] = 0.0
+        for b in range(a + 1, n):
+            best = near[a, b]
+            via_base = from_base[a] + from_base[b]
+            if via_base < best:
+                best = via_base
+            for i in range(k):
+                ia = anchors[a, i]
+                if ia < 0:
+                    continue
+                for j in range(k):
+                    jb = anchors[b, j]
+                    if jb < 0:
+                        continue
+                    d = anchor_d[a, i] + coarse[ia, jb] + anchor_d[b, j]
+                    if d < best:
+                        best = d
+            out[a, b] = best
+            out[b, a] = best
+
+
+def client_distances(
+    graph: LandGraph,
+    nodes: np.ndarray,
+    exact_radius_m: float,
+    cell_m: float,
+    lattice_step: int = 5,
+    anchors: int = 2,
+) -> np.ndarray:
+    """Over-land distances (m) between ``nodes`` (graph nodes; the base first), symmetric:
+    exact (Dijkstra on the land graph) up to ``exact_radius_m``; beyond it the shortest of
+    two flyable paths, so an upper bound of the over-land distance: through the base, or from
+    a node to one of its ``anchors`` nearest lattice cells, over the lattice
+    (:func:`lattice`, every ``lattice_step``-th cell) and from a lattice cell to the other
+    node. Every value is the length of a path a drone can fly, so a route priced with these
+    distances is never longer when it flies the shortest paths."""
+    nodes = np.asarray(nodes, dtype=np.int64)
+    threads = max(1, numba.get_num_threads())
+    near = bounded_distances(graph, nodes, exact_radius_m)
+    lattice_nodes, coarse = lattice(graph, lattice_step, cell_m)
+    target = np.full(graph.graph.shape[0], -1, dtype=np.int64)
+    target[lattice_nodes] = np.arange(len(lattice_nodes))
+    found, found_d = _nearest_targets(
+        *_csr_arrays(graph.graph),
+        nodes,
+        target,
+        anchors,
+        float(4 * lattice_step * cell_m),
+        threads,
+    )
+    used = np.unique(found[found >= 0])
+    position = np.full(len(lattice_nodes), -1, dtype=np.int64)
+    position[used] = np.arange(len(used))
+    coarse_target = np.full(coarse.shape[0], -1, dtype=np.int64)
+    coarse_target[used] = np.arange(len(used))
+    coarse_d = _bounded_distances(
+        *_csr_arrays(coarse), used, coarse_target, len(used), np.inf, threads
+    )
+    local = np.where(found >= 0, position[np.maximum(found, 0)], -1)
+    out = np.empty_like(near)
+    from_base = graph.from_base[nodes]
+    _combine_upper_bounds(near, from_base, local, found_d, coarse_d, out)
+    return out

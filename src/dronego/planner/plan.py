@@ -1,0 +1,394 @@
+"""Planning a base's reconnaissance routes (docs/model.md section 9).
+
+The routes of n drones from one base are a team orienteering problem on the walk's field:
+road cells within reach are optional clients whose prize is their importance, distances are
+over-land 3-D shortest paths (:mod:`dronego.planner.graph`), every route at most the budget
+MFD * (1 - reserve share). PyVRP's iterated local search solves it as a prize-collecting VRP,
+started from road-following loops filled by cheapest insertion
+(:mod:`dronego.planner.construct`). The solution is flown along the shortest paths between the
+visited cells, so the route visits every cell on the way: its length and coverage are measured
+again on the field (coverage counts the importance of the distinct cells of all routes once).
+"""
+
+from __future__ import annotations
+
+import itertools
+import logging
+import math
+import time
+from collections.abc import Sequence
+from dataclasses import dataclass, field, replace
+
+import numpy as np
+import pyvrp
+from pyvrp.stop import MaxIterations, MaxRuntime, MultipleCriteria
+from scipy.sparse.csgraph import dijkstra
+
+from dronego.data.field import Field
+from dronego.errors import ConfigError
+from dronego.planner.construct import branch_loop, insertion_routes, road_tree, turn_loop
+from dronego.planner.graph import LandGraph, client_distances, land_graph
+
+log = logging.getLogger(__name__)
+
+#: Distances go to the solver in decimetres (rounded up, so a route the solver accepts is never
+#: longer than the budget when flown) and prizes in 1e-5 importance units: one unit of
+#: importance outweighs 10 km of flight, so the solver maximises importance within the budget
+#: and uses length only to break ties.
+DISTANCE_SCALE = 10.0
+PRIZE_SCALE = 100_000.0
+
+
+@dataclass(frozen=True)
+class PlannerSettings:
+    """Settings of the planner (config ``planner.*``).
+
+    ``budget_m``: the longest route (m), MFD * (1 - reserve share); ``time_limit_s``: solver
+    time (s) of a problem (:func:`plan_base` shares a base's between its problems);
+    ``iteration_limit``: solver iterations per problem (None: no limit; with it, a run is
+    deterministic); ``seed``: the solver's random seed;
+    ``exact_radius_m``: distances up to this are exact, longer ones flyable upper bounds;
+    ``progress_s``: solver times (s) at which the best solution so far is measured;
+    ``thetas``: how strongly the starting loops follow roads (0: shortest paths, towards 1:
+    roads only); ``turns``: turning points drawn per road-following loop; the best loop
+    over these is kept.
+    """
+
+    budget_m: float
+    time_limit_s: float = 60.0
+    iteration_limit: int | None = None
+    seed: int = 0
+    exact_radius_m: float = 3000.0
+    progress_s: tuple[float, ...] = (5.0, 10.0, 15.0, 20.0, 30.0, 40.0)
+    thetas: tuple[float, ...] = (0.7, 0.8, 0.9)
+    turns: int = 60
+
+    def validate(self) -> None:
+        """Raise :class:`ConfigError` naming the key of a bad setting."""
+        if not self.budget_m > 0:
+            raise ConfigError(
+                f"the planner's route budget must be > 0 m, got {self.budget_m:g} m "
+                "(walks.mfd_km or the reconnaissance drone's MFD, planner.reserve_share)"
+            )
+        if not self.time_limit_s > 0:
+            raise ConfigError(f"config key planner.time_limit_s: {self.time_limit_s} is not > 0")
+        if self.iteration_limit is not None and self.iteration_limit < 1:
+            raise ConfigError(
+                f"config key planner.iteration_limit: {self.iteration_limit} is not >= 1"
+            )
+        if not self.exact_radius_m > 0:
+            raise ConfigError(
+                f"config key planner.exact_radius_m: {self.exact_radius_m} is not > 0"
+            )
+
+
+@dataclass
+class Prepared:
+    """One base's problem data: the land graph, the client nodes (the base first), their
+    integer distance matrix (dm) and prizes, and the preparation time (s)."""
+
+    graph: LandGraph
+    nodes: np.ndarray
+    distance: np.ndarray
+    prize: np.ndarray
+    cell_m: float
+    budget_m: float
+    prepare_s: float
+
+    @property
+    def clients(self) -> int:
+        return len(self.nodes) - 1
+
+
+@dataclass
+class PlannedSet:
+    """The routes of one problem (n routes from one base), flown and measured on the field.
+
+    ``routes``: flat cell indices, base first and last; ``distance_m`` and ``coverage``: each
+    route's 3-D length (m) and its own coverage; ``set_coverage``: importance of the union of
+    the routes' cells; ``claimed``: the solver's objective, the importance of the cells it
+    chose to visit; ``start_coverage``: the set coverage of the starting solution;
+    ``progress``: (solver time s, set coverage, claimed) of the best solution at the start
+    (0 s), at each checkpoint before the solver stopped and when it stopped;
+    ``iterations`` and ``wall_s``: the solver's.
+    """
+
+    routes: list[np.ndarray]
+    distance_m: list[float]
+    coverage: list[float]
+    set_coverage: float
+    claimed: float
+    start_coverage: float
+    iterations: int
+    wall_s: float
+    progress: list[tuple[float, float, float]] = field(default_factory=list)
+    visits: list[list[int]] = field(default_factory=list)
+    time_limit_s: float = float("nan")
+
+
+def prepare(field_: Field, origin: tuple[int, int], settings: PlannerSettings) -> Prepared:
+    """The land graph around ``origin`` (row, col), the road cells within reach (over-land
+    round trip within the budget) as clients, and their distances."""
+    settings.validate()
+    start = time.perf_counter()
+    graph = land_graph(field_, origin, settings.budget_m)
+    reach = 2 * graph.from_base <= settings.budget_m
+    clients = np.flatnonzero((graph.importance > 0) & reach)
+    clients = clients[clients != graph.base]
+    nodes = np.concatenate([[graph.base], clients]).astype(np.int64)
+    metres = client_distances(graph, nodes, settings.exact_radius_m, field_.grid.cell_size)
+    distance = np.ceil(metres * DISTANCE_SCALE).astype(np.int64)
+    prize = np.rint(graph.importance[nodes] * PRIZE_SCALE).astype(np.int64)
+    prize[0] = 0
+    return Prepared(
+        graph=graph,
+        nodes=nodes,
+        distance=distance,
+        prize=prize,
+        cell_m=float(field_.grid.cell_size),
+        budget_m=settings.budget_m,
+        prepare_s=time.perf_counter() - start,
+    )
+
+
+def _problem_data(prepared: Prepared, routes: int) -> pyvrp.ProblemData:
+    cells = prepared.graph.cells[prepared.nodes]
+    rows, cols = np.divmod(cells, prepared.graph.field_width)
+    locations = [pyvrp.Location(x=int(c), y=int(-r)) for r, c in zip(rows, cols, strict=True)]
+    clients = [
+        pyvrp.Client(location=i, prize=int(prepared.prize[i]), required=False)
+        for i in range(1, len(prepared.nodes))
+    ]
+    vehicle = pyvrp.VehicleType(
+        num_available=routes,
+        max_distance=math.floor(prepared.budget_m * DISTANCE_SCALE),
+    )
+    return pyvrp.ProblemData(
+        locations,
+        clients,
+        [pyvrp.Depot(location=0)],
+        [vehicle],
+        [prepared.distance],
+        [np.zeros_like(prepared.distance)],
+    )
+
+
+def _visits(solution: pyvrp.Solution) -> list[list[int]]:
+    """Client location indices of each non-empty route of a solution."""
+    return [
+        [activity.idx + 1 for activity in route if activity.is_client()]
+        for route in solution.routes()
+    ]
+
+
+def starting_visits(
+    prepared: Prepared,
+    routes: int,
+    settings: PlannerSettings,
+    given: Sequence[Sequence[int]] = (),
+) -> list[list[int]]:
+    """The starting solution: the ``given`` routes (client location indices, e.g. the best
+    single route when planning the fleet) and, for the others, the best road-following loop
+    (:func:`~dronego.planner.construct.turn_loop`,
+    :func:`~dronego.planner.construct.branch_loop`, for each of ``settings.thetas``) on the
+    importance the previous routes left, its road cells as visits; then every route extended
+    by cheapest insertion within the budget."""
+    graph = prepared.graph
+    location = np.full(graph.graph.shape[0], -1, dtype=np.int64)
+    location[prepared.nodes] = np.arange(len(prepared.nodes))
+    left = np.zeros_like(graph.importance)
+    left[prepared.nodes[1:]] = graph.importance[prepared.nodes[1:]]
+    starts = []
+    for visits in list(given)[:routes]:
+        visits = [int(v) for v in visits if left[prepared.nodes[v]] > 0]
+        left[prepared.nodes[visits]] = 0.0
+        starts.append(np.array(visits, dtype=np.int64))
+    link_m = prepared.distance / DISTANCE_SCALE
+    rng = np.random.default_rng(settings.seed)
+    for _ in range(routes - len(starts)):
+        loop, best = [graph.base], -1.0
+        for theta in settings.thetas:
+            tree = road_tree(graph, left, theta)
+            for candidate, coverage in (
+                branch_loop(graph, tree, settings.budget_m, left, prepared.nodes, link_m),
+                turn_loop(graph, tree, settings.budget_m, left, settings.turns, rng),
+            ):
+                if coverage > best:
+                    loop, best = candidate, coverage
+        visits = []
+        for node in loop:
+            loc = int(location[node])
+            if loc > 0 and left[node] > 0:
+                visits.append(loc)
+                left[node] = 0.0
+        starts.append(np.array(visits, dtype=np.int64))
+    budget = math.floor(prepared.budget_m * DISTANCE_SCALE)
+    starts = [_trim(prepared, start, budget) for start in starts]
+    filled = insertion_routes(prepared.distance, prepared.prize, budget, starts)
+    return [list(map(int, v)) for v in filled]
+
+
+def _matrix_length(distance: np.ndarray, visits: np.ndarray) -> int:
+    stops = np.concatenate([[0], visits, [0]]).astype(np.int64)
+    return int(distance[stops[:-1], stops[1:]].sum())
+
+
+def _trim(prepared: Prepared, visits: np.ndarray, budget: int) -> np.ndarray:
+    """Drop visits, least prize per metre saved first, until the route's length in the
+    solver's distances fits the budget. A loop fits when flown, but between two of its road
+    cells far apart the solver's distance may be a longer upper bound."""
+    visits = np.asarray(visits, dtype=np.int64)
+    distance = prepared.distance
+    while len(visits) and _matrix_length(distance, visits) > budget:
+        stops = np.concatenate([[0], visits, [0]])
+        saved = (
+            distance[stops[:-2], stops[1:-1]]
+            + distance[stops[1:-1], stops[2:]]
+            - distance[stops[:-2], stops[2:]]
+        )
+        worst = int(np.argmin(prepared.prize[visits] / np.maximum(saved, 1)))
+        visits = np.delete(visits, worst)
+    return visits
+
+
+def fly(prepared: Prepared, visits: Sequence[int]) -> tuple[np.ndarray, float]:
+    """The route flown through ``visits`` (client location indices) along over-land shortest
+    paths, base to base: graph nodes and 3-D length (m)."""
+    graph = prepared.graph
+    stops = [0, *visits, 0]
+    path = [graph.base]
+    length = 0.0
+    for u, v in itertools.pairwise(stops):
+        a, b = int(prepared.nodes[u]), int(prepared.nodes[v])
+        if a == b:
+            continue
+        # The matrix holds the length of a flyable path, so the shortest lies within it.
+        limit = prepared.distance[u, v] / DISTANCE_SCALE + 1.0
+        dist, pred = dijkstra(graph.graph, indices=a, return_predecessors=True, limit=limit)
+        leg = [b]
+        while leg[-1] != a:
+            leg.append(int(pred[leg[-1]]))
+        path.extend(leg[::-1][1:])
+        length += float(dist[b])
+    return np.asarray(path, dtype=np.int64), length
+
+
+def _measure(
+    prepared: Prepared, routes: list[list[int]]
+) -> tuple[list[np.ndarray], list[float], list[float], float]:
+    """Fly every route; drop visits from a route until it is within the budget. Returns the
+    routes (graph nodes), lengths (m), own coverages and the set coverage."""
+    importance = prepared.graph.importance
+    flown, lengths, own = [], [], []
+    for visits in routes:
+        visits = list(visits)
+        path, length = fly(prepared, visits)
+        while length > prepared.budget_m and visits:
+            visits.pop(int(np.argmin(prepared.prize[visits])))
+            path, length = fly(prepared, visits)
+        if len(path) < 2:
+            continue
+        flown.append(path)
+        lengths.append(length)
+        own.append(float(importance[np.unique(path)].sum()))
+    union = np.unique(np.concatenate(flown)) if flown else np.zeros(0, dtype=np.int64)
+    return flown, lengths, own, float(importance[union].sum())
+
+
+class _Recorder(pyvrp.IteratedLocalSearchCallbacks):
+    """Keeps every new best solution with its solver time."""
+
+    def __init__(self) -> None:
+        self.start = time.perf_counter()
+        self.best: list[tuple[float, pyvrp.Solution]] = []
+
+    def on_start(self, ils) -> None:
+        self.start = time.perf_counter()
+
+    def on_best(self, best: pyvrp.Solution) -> None:
+        self.best.append((time.perf_counter() - self.start, best))
+
+
+def plan_routes(
+    prepared: Prepared,
+    routes: int,
+    settings: PlannerSettings,
+    given: Sequence[Sequence[int]] = (),
+) -> PlannedSet:
+    """Plan ``routes`` routes from the base of ``prepared`` (see the module docstring),
+    starting from the ``given`` routes' visits (e.g. ``PlannedSet.visits`` of the single
+    route) and road-following loops for the rest."""
+    if routes < 1:
+        raise ConfigError(f"config key planner.routes: {routes} routes is not >= 1")
+    data = _problem_data(prepared, routes)
+    start_visits = [v for v in starting_visits(prepared, routes, settings, given) if v]
+    importance = prepared.graph.importance
+    *_, start_coverage = _measure(prepared, start_visits)
+    initial = pyvrp.Solution(data, [pyvrp.Route(data, [v - 1 for v in r], 0) for r in start_visits])
+    if not initial.is_feasible():
+        initial = pyvrp.Solution(data, [])
+    criteria = [MaxRuntime(settings.time_limit_s)]
+    if settings.iteration_limit is not None:
+        criteria = [MaxIterations(settings.iteration_limit)]
+    recorder = _Recorder()
+    params = pyvrp.SolveParams(ils=pyvrp.IteratedLocalSearchParams(callbacks=recorder))
+    result = pyvrp.solve(
+        data,
+        MultipleCriteria(criteria),
+        seed=settings.seed,
+        collect_stats=False,
+        params=params,
+        initial_solution=initial,
+    )
+    best = result.best if result.best.is_feasible() else initial
+    flown, lengths, own, union = _measure(prepared, _visits(best))
+    claimed = float(importance[prepared.nodes[[v for r in _visits(best) for v in r]]].sum())
+    start_claim = float(importance[prepared.nodes[[v for r in start_visits for v in r]]].sum())
+    progress = [(0.0, start_coverage, start_claim)]
+    for checkpoint in sorted(set(settings.progress_s)):
+        if not 0 < checkpoint < result.runtime:
+            continue
+        found = [s for t, s in recorder.best if t <= checkpoint] or [initial]
+        visits = _visits(found[-1])
+        *_, cover = _measure(prepared, visits)
+        chosen = [v for r in visits for v in r]
+        progress.append((float(checkpoint), cover, float(importance[prepared.nodes[chosen]].sum())))
+    progress.append((float(result.runtime), union, claimed))
+    cells = [prepared.graph.cells[p] for p in flown]
+    order = np.argsort([-c for c in own], kind="stable")
+    return PlannedSet(
+        routes=[cells[i] for i in order],
+        distance_m=[lengths[i] for i in order],
+        coverage=[own[i] for i in order],
+        set_coverage=union,
+        claimed=claimed,
+        start_coverage=start_coverage,
+        iterations=int(result.num_iterations),
+        wall_s=float(result.runtime),
+        progress=progress,
+        visits=_visits(best),
+        time_limit_s=settings.time_limit_s,
+    )
+
+
+def plan_base(
+    prepared: Prepared, fleet_routes: int, settings: PlannerSettings
+) -> dict[str, PlannedSet]:
+    """A base's two problems: ``single`` (one route) and ``fleet`` (``fleet_routes`` routes,
+    started from the single route's visits; the same set when ``fleet_routes`` is 1).
+
+    ``settings.time_limit_s`` is the solver time of the base: the problems share it in
+    proportion to their routes (1 : n; with n = 2, a third and two thirds). An iteration
+    limit applies to each problem."""
+    if fleet_routes == 1:
+        single = plan_routes(prepared, 1, settings)
+        return {"single": single, "fleet": single}
+    share = settings.time_limit_s / (1 + fleet_routes)
+    single = plan_routes(prepared, 1, replace(settings, time_limit_s=share))
+    fleet = plan_routes(
+        prepared,
+        fleet_routes,
+        replace(settings, time_limit_s=share * fleet_routes),
+        given=single.visits,
+    )
+    return {"single": single, "fleet": fleet}

@@ -1,0 +1,164 @@
+"""The optimised planner (docs/model.md section 9) on toy fields with known optima.
+
+Every planned route is checked by the independent validator of tests/validators.py (base
+first and last, K8 moves, land only, 3-D length within the budget) and its coverage is
+recomputed here from the field: the importance of its distinct cells.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from dronego.data.field import Field
+from dronego.data.grid import grid_for_bounds
+from dronego.errors import ConfigError
+from dronego.planner.plan import PlannerSettings, plan_routes, prepare
+
+from helpers import ALBERS
+from validators import check_route
+
+
+def toy_field(size, roads, sea=()):
+    """A flat size x size field of 100 m cells; ``roads``: {(row, col): importance};
+    ``sea``: cells at sea."""
+    grid = grid_for_bounds((0, 0, size * 100.0, size * 100.0), 100.0, 0, ALBERS)
+    land = np.ones((size, size), np.uint8)
+    for r, c in sea:
+        land[r, c] = 0
+    importance = np.zeros((size, size), np.float32)
+    for (r, c), w in roads.items():
+        importance[r, c] = w
+    importance[land == 0] = 0
+    elevation = np.zeros((size, size), np.float32)
+    return Field(grid, elevation, importance, land, np.ones_like(land))
+
+
+def square_loop(top, left, side, weight):
+    """Road cells of the outline of a side x side square with its top-left cell at (top, left)."""
+    cells = {}
+    for i in range(side):
+        for r, c in (
+            (top, left + i),
+            (top + side - 1, left + i),
+            (top + i, left),
+            (top + i, left + side - 1),
+        ):
+            cells[(r, c)] = weight
+    return cells
+
+
+def settings(budget_m, **kw):
+    return PlannerSettings(budget_m=budget_m, time_limit_s=30, iteration_limit=300, seed=3, **kw)
+
+
+def plan(field, base, budget_m, routes=1, **kw):
+    s = settings(budget_m, **kw)
+    return plan_routes(prepare(field, base, s), routes, s)
+
+
+def check_planned(field, base, budget_m, planned):
+    """Validate every route independently and recompute the coverages from the field."""
+    origin = base[0] * field.grid.width + base[1]
+    flat = field.importance.ravel().astype(float)
+    for cells, length, coverage in zip(
+        planned.routes, planned.distance_m, planned.coverage, strict=True
+    ):
+        check_route(
+            cells, origin, field.land, field.elevation, 100.0, budget_m, 8, distance_m=length
+        )
+        assert coverage == pytest.approx(flat[np.unique(cells)].sum())
+    union = np.unique(np.concatenate(planned.routes))
+    assert planned.set_coverage == pytest.approx(flat[union].sum())
+    return [set(np.asarray(c).tolist()) for c in planned.routes]
+
+
+def flat_cells(field, cells):
+    return {r * field.grid.width + c for r, c in cells}
+
+
+def test_a_loop_shorter_than_the_budget_is_filmed_whole():
+    loop = square_loop(5, 5, 8, 1.0)  # 28 cells, about 2.8 km round
+    field = toy_field(20, loop)
+    planned = plan(field, (5, 5), 4000.0)
+    (cells,) = check_planned(field, (5, 5), 4000.0, planned)
+    assert flat_cells(field, loop) <= cells
+    assert planned.set_coverage == pytest.approx(len(loop))
+
+
+def test_of_two_loops_that_do_not_both_fit_it_films_the_heavier():
+    light = square_loop(2, 2, 6, 1.0)  # 20 cells
+    heavy = square_loop(2, 16, 6, 2.0)  # 20 cells, weight 2
+    field = toy_field(24, {**light, **heavy})
+    base = (4, 12)  # 0.5 km from either loop's nearest side
+    # One loop (2 km) plus the way to it and back fits; both loops (4 km + links) do not.
+    budget = 3400.0
+    planned = plan(field, base, budget)
+    (cells,) = check_planned(field, base, budget, planned)
+    assert flat_cells(field, heavy) <= cells
+    assert not flat_cells(field, light) <= cells
+
+
+def test_a_road_across_a_sea_inlet_is_reached_round_it_over_land():
+    size = 20
+    road = {(10, c): 1.0 for c in range(2, 18)}
+    inlet = [(r, c) for r in range(0, 15) for c in (9, 10)]  # land only below row 15
+    field = toy_field(size, road, sea=inlet)
+    base = (10, 3)
+    budget = 4600.0
+    planned = plan(field, base, budget)
+    (cells,) = check_planned(field, base, budget, planned)
+    far_side = flat_cells(field, [(10, c) for c in range(11, 14)])
+    assert far_side <= cells, "the road beyond the inlet is filmed"
+    sea = flat_cells(field, inlet)
+    assert not (cells & sea), "the route never crosses the inlet"
+    rows = {c // size for c in cells}
+    assert max(rows) >= 15, "it goes round the inlet's end"
+
+
+def test_two_routes_on_two_far_apart_loops_take_one_each():
+    west = square_loop(8, 1, 6, 1.0)
+    east = square_loop(8, 23, 6, 1.0)
+    field = toy_field(30, {**west, **east})
+    base = (10, 14)
+    budget = 4200.0  # one loop and the way there and back; never both
+    planned = plan(field, base, budget, routes=2)
+    routes = check_planned(field, base, budget, planned)
+    assert len(routes) == 2
+    west_cells, east_cells = flat_cells(field, west), flat_cells(field, east)
+    assert any(west_cells <= r for r in routes) and any(east_cells <= r for r in routes)
+    assert planned.set_coverage == pytest.approx(len(west) + len(east))
+
+
+def test_an_iteration_limit_makes_the_plan_deterministic():
+    loop = {**square_loop(3, 3, 7, 1.0), **square_loop(12, 10, 5, 2.0)}
+    field = toy_field(22, loop)
+    first = plan(field, (6, 9), 3000.0, routes=2)
+    again = plan(field, (6, 9), 3000.0, routes=2)
+    assert [r.tolist() for r in first.routes] == [r.tolist() for r in again.routes]
+
+
+def test_a_reserve_leaves_the_route_shorter():
+    loop = square_loop(2, 2, 12, 1.0)  # 44 cells, 4.4 km round
+    field = toy_field(20, loop)
+    full = plan(field, (2, 2), 5000.0)
+    short = plan(field, (2, 2), 3000.0)
+    check_planned(field, (2, 2), 3000.0, short)
+    assert max(short.distance_m) <= 3000.0 < max(full.distance_m)
+    assert short.set_coverage < full.set_coverage
+
+
+@pytest.mark.parametrize(
+    ("key", "value"),
+    [("time_limit_s", 0), ("iteration_limit", 0), ("exact_radius_m", -1)],
+)
+def test_bad_settings_name_their_key(key, value):
+    field = toy_field(10, square_loop(2, 2, 4, 1.0))
+    with pytest.raises(ConfigError, match=f"planner.{key}"):
+        prepare(field, (2, 2), PlannerSettings(budget_m=2000.0, **{key: value}))
+
+
+def test_a_base_at_sea_is_an_error():
+    field = toy_field(10, square_loop(2, 2, 4, 1.0), sea=[(5, 5)])
+    with pytest.raises(Exception, match="row 5, column 5"):
+        prepare(field, (5, 5), PlannerSettings(budget_m=2000.0))

@@ -1,0 +1,429 @@
+"""Coverage bounds of the planner: against an exhaustive search of all routes on tiny fields,
+hand-computed values, an LP solver, and random fields."""
+
+from __future__ import annotations
+
+import heapq
+import itertools
+import math
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from scipy.optimize import linprog
+
+from dronego.data.field import Field
+from dronego.data.grid import grid_for_bounds
+from dronego.planner.bound import chain_lp, gap, model_bound, nested_bound, nested_constraints
+from dronego.planner.graph import land_graph
+
+from helpers import ALBERS
+
+CELL = 100.0
+MOVES = [(dr, dc) for dr in (-1, 0, 1) for dc in (-1, 0, 1) if (dr, dc) != (0, 0)]
+TOL = 1e-9
+
+
+def toy_field(importance, elevation=None, land=None, cell=CELL) -> Field:
+    """A field of ``cell`` m cells from small arrays (all land and flat unless given)."""
+    importance = np.asarray(importance, dtype=np.float32)
+    rows, cols = importance.shape
+    grid = grid_for_bounds((0, 0, cols * cell, rows * cell), cell, 0, ALBERS)
+    land = np.ones((rows, cols), np.uint8) if land is None else np.asarray(land, np.uint8)
+    elevation = np.zeros((rows, cols)) if elevation is None else np.asarray(elevation)
+    importance = importance * land
+    return Field(grid, elevation.astype(np.float32) * land, importance, land, np.ones_like(land))
+
+
+# ---------------------------------------------------------------------------- brute force
+# Written from the field alone: its own step lengths and distances, no library code.
+
+
+def _step(field, a, b):
+    """3-D length (m) of the move between neighbouring cells a and b (row, col)."""
+    cell = float(field.grid.cell_size)
+    z = field.elevation.astype(np.float64)
+    dr, dc = b[0] - a[0], b[1] - a[1]
+    return math.sqrt(cell * cell * (dr * dr + dc * dc) + (z[b] - z[a]) ** 2)
+
+
+def _neighbours(field, a):
+    rows, cols = field.land.shape
+    for dr, dc in MOVES:
+        b = (a[0] + dr, a[1] + dc)
+        if 0 <= b[0] < rows and 0 <= b[1] < cols and field.land[b] == 1:
+            yield b, _step(field, a, b)
+
+
+def _distances(field, origin):
+    """Shortest over-land distances (m) from ``origin`` (plain Dijkstra)."""
+    dist = {origin: 0.0}
+    heap = [(0.0, origin)]
+    while heap:
+        d, a = heapq.heappop(heap)
+        if d > dist[a]:
+            continue
+        for b, w in _neighbours(field, a):
+            if d + w < dist.get(b, math.inf):
+                dist[b] = d + w
+                heapq.heappush(heap, (d + w, b))
+    return dist
+
+
+def feasible_road_sets(field, origin, budget):
+    """Every set of road cells other than the base (as a bit mask over ``roads``) that some
+    closed walk from ``origin`` of at most ``budget`` metres films, and the road cells.
+
+    Exhaustive: a label-setting search over the states (cell, road cells filmed so far), the
+    shortest length that reaches each; a walk's future depends on nothing else."""
+    limit = budget * (1 + 1e-12)
+    roads = [
+        tuple(map(int, rc))
+        for rc in np.argwhere(field.importance > 0)
+        if tuple(map(int, rc)) != origin
+    ]
+    bit = {rc: 1 << i for i, rc in enumerate(roads)}
+    back = _distances(field, origin)
+    best = {(origin, 0): 0.0}
+    heap = [(0.0, origin, 0)]
+    found = set()
+    while heap:
+        length, a, mask = heapq.heappop(heap)
+        if length > best[(a, mask)]:
+            continue
+        if a == origin:
+            found.add(mask)
+        for b, w in _neighbours(field, a):
+            nl = length + w
+            if nl + back[b] > limit:
+                continue
+            state = (b, mask | bit.get(b, 0))
+            if nl < best.get(state, math.inf):
+                best[state] = nl
+                heapq.heappush(heap, (nl, *state))
+    return found, roads
+
+
+def optimum(field, origin, budget, routes):
+    """The best coverage of ``routes`` (1 or 2) routes, by exhaustive search."""
+    masks, roads = feasible_road_sets(field, origin, budget)
+    weight = [float(field.importance[rc]) for rc in roads]
+
+    def value(mask):
+        return sum(w for i, w in enumerate(weight) if mask >> i & 1)
+
+    base = float(field.importance[origin])
+    masks = sorted(masks)
+    if routes == 1:
+        return base + max(value(m) for m in masks)
+    assert routes == 2
+    # Only the maximal sets matter for a union.
+    top = [m for m in masks if not any(o != m and o & m == m for o in masks)]
+    return base + max(value(a | b) for a, b in itertools.combinations_with_replacement(top, 2))
+
+
+def walk_optimum(field, origin, budget):
+    """The best coverage of one route by a plain depth-first enumeration of every walk."""
+    limit = budget * (1 + 1e-12)
+    back = _distances(field, origin)
+    best = 0.0
+
+    def dfs(a, length, seen):
+        nonlocal best
+        if a == origin:
+            best = max(best, sum(float(field.importance[c]) for c in seen))
+        for b, w in _neighbours(field, a):
+            if length + w + back[b] <= limit:
+                dfs(b, length + w, seen | {b})
+
+    dfs(origin, 0.0, frozenset([origin]))
+    return best
+
+
+def bounds(field, origin, budget, routes):
+    graph = land_graph(field, origin, budget)
+    return (
+        nested_bound(graph, budget, routes),
+        model_bound(graph, budget, field.grid.cell_size, routes),
+    )
+
+
+def check_order(field, origin, budget, routes):
+    best = optimum(field, origin, budget, routes)
+    nested, model = bounds(field, origin, budget, routes)
+    assert best <= nested + TOL, (best, nested)
+    assert nested <= model + TOL, (nested, model)
+    return best, nested, model
+
+
+# ---------------------------------------------------------------------------- toy fields
+
+
+def rugged_toy(rows=5, cols=6):
+    """A small rough field: a checkerboard of 80 m on a slope, a sea cell, scattered roads."""
+    r, c = np.mgrid[0:rows, 0:cols]
+    elevation = 80.0 * ((r + c) % 2) + 30.0 * c
+    land = np.ones((rows, cols), np.uint8)
+    land[0, cols - 1] = 0
+    importance = np.zeros((rows, cols))
+    importance[2, :] = 1.0
+    importance[:, 3] = 2.0
+    importance[rows - 1, 1] = 1.5
+    importance[1, 1] = 0.5
+    return toy_field(importance, elevation, land)
+
+
+def flat_toy(rows=5, cols=6):
+    importance = np.zeros((rows, cols))
+    importance[2, :] = 2.0
+    importance[:, 4] = 1.0
+    importance[0, 0] = 3.0
+    return toy_field(importance)
+
+
+def test_search_matches_walk_enumeration():
+    """The state search used as the optimum agrees with enumerating every walk."""
+    for field, origin, budget in [
+        (flat_toy(4, 5), (2, 1), 500.0),
+        (rugged_toy(4, 5), (2, 0), 650.0),
+        (flat_toy(4, 5), (2, 2), 450.0),
+    ]:
+        assert optimum(field, origin, budget, 1) == pytest.approx(
+            walk_optimum(field, origin, budget), abs=1e-12
+        )
+
+
+@pytest.mark.parametrize(
+    ("make", "origin", "budget"),
+    [
+        (flat_toy, (2, 0), 600.0),
+        (flat_toy, (2, 2), 700.0),
+        (flat_toy, (3, 1), 450.0),
+        (rugged_toy, (2, 0), 700.0),
+        (rugged_toy, (2, 2), 900.0),
+        (rugged_toy, (4, 1), 550.0),
+    ],
+)
+@pytest.mark.parametrize("routes", [1, 2])
+def test_bounds_above_exhaustive_optimum(make, origin, budget, routes):
+    check_order(make(), origin, budget, routes)
+
+
+def test_straight_road_attains_the_bound():
+    """Base at the west end of an east-west road of unit cells, B = 600 m: a route flies out
+    3 cells and back, filming the base and 3 more cells (coverage 4); both bounds say 4."""
+    importance = np.zeros((5, 6))
+    importance[2, :] = 1.0
+    field = toy_field(importance)
+    for routes in (1, 2):
+        best, nested, model = check_order(field, (2, 0), 600.0, routes)
+        assert best == 4.0
+        assert nested == pytest.approx(4.0, abs=TOL)
+        assert model == pytest.approx(4.0, abs=TOL)
+
+
+def test_nested_tighter_for_far_roads():
+    """A north-south road 3 columns from the base (flat, B = 800 m): all 5 of its cells are
+    within round trip reach, so the cell-count bound (k - 1 = 7 >= 5) takes them all; the
+    nested bound allows 300 m of entering steps among cells at >= 300 m, 3 cells."""
+    importance = np.zeros((5, 9))
+    importance[:, 3] = 1.0
+    field = toy_field(importance)
+    best, nested, model = check_order(field, (2, 0), 800.0, 1)
+    assert model == pytest.approx(5.0)
+    assert nested == pytest.approx(3.0)
+    assert best == 2.0
+
+
+def test_cell_count_tightens_the_chain():
+    """Flat unit importance everywhere, B = 450 m: a closed route has at most 4 steps, so 3
+    cells besides the base, coverage 4 (a square). Within 225 m lie the 4 orthogonal
+    neighbours (D = e = 100 m), the 4 diagonal ones (D = 141.4 m, e = 100 m) and the 4 cells
+    200 m out on the axes; the capacities B - d - min (D - e) are 350, 267.2 and 150 m, which
+    allow 3.5 cells of 100 m entering steps; the cell count brings the nested bound to 4."""
+    field = toy_field(np.ones((5, 5)))
+    graph = land_graph(field, (2, 2), 450.0)
+    best, nested, model = check_order(field, (2, 2), 450.0, 1)
+    assert best == 4.0
+    assert nested == pytest.approx(4.0)
+    assert model == pytest.approx(4.0)
+    nodes, weight, level, capacity, count = nested_constraints(graph, 450.0, 1)
+    diagonal = 100 * math.sqrt(2)
+    assert capacity == pytest.approx([350.0, 450.0 - diagonal - (diagonal - 100.0), 150.0])
+    assert np.bincount(level).tolist() == [4, 4, 4] and count == 3
+    assert np.all(weight == 100.0)
+    assert chain_lp(np.ones(len(nodes)), weight, level, capacity) == pytest.approx(3.5)
+    _, _, _, capacity, count = nested_constraints(graph, 450.0, 2)
+    assert capacity == pytest.approx([700.0, 900.0 - 4 * diagonal + 200.0, 300.0])
+    assert count == 6
+
+
+def test_capacity_takes_the_least_slack_of_the_whole_set():
+    """The route base -> (0, 2) -> base (489.9 m) films importance 3. Its cell is 244.9 m
+    out and 111.8 m to enter; the road cell (3, 2) is 241.4 m out, 100 m to enter. The set
+    F_241.4 holds both, and its first cell on the route is (0, 2), so the capacity must use
+    the least D - e over the whole set (133.1 m, from (0, 2)): 490 - 241.4 - 133.1 = 115.4 m.
+    The least over the cells exactly 241.4 m out alone (141.4 m) would leave 107.2 m, less
+    than (0, 2)'s entering step, and a bound of 2.88 below the optimum."""
+    elevation = [
+        [100, 50, 0, 150],
+        [200, 200, 100, 200],
+        [0, 100, 150, 200],
+        [0, 100, 200, 200],
+        [150, 50, 200, 150],
+        [200, 0, 50, 100],
+    ]
+    land = np.ones((6, 4), np.uint8)
+    land[2, 0] = land[4, 1] = land[4, 2] = 0
+    importance = np.zeros((6, 4))
+    importance[0, 2], importance[3, 2] = 3.0, 1.0
+    field = toy_field(importance, elevation, land)
+    best, _, _ = check_order(field, (1, 3), 490.0, 1)
+    assert best == 3.0
+    graph = land_graph(field, (1, 3), 490.0)
+    _, _, _, capacity, _ = nested_constraints(graph, 490.0, 1)
+    assert capacity[0] == pytest.approx(
+        490.0 - 100 * math.sqrt(2) - 100 - (math.sqrt(60000) - math.sqrt(12500))
+    )
+
+
+def test_model_bound_counts_cells():
+    """Flat 5 x 5, base in the middle (importance 0), B = 400 m: k = 4 steps, so 3 cells
+    besides the base per route. Within 200 m: the 8 neighbours (importance 1) and the 4 cells
+    two steps away on the axes (importance 5); the corners (9) lie 283 m away."""
+    importance = np.ones((5, 5))
+    importance[2, 2] = 0.0
+    importance[[0, 4, 2, 2], [2, 2, 0, 4]] = 5.0
+    importance[[0, 0, 4, 4], [0, 4, 0, 4]] = 9.0
+    field = toy_field(importance)
+    graph = land_graph(field, (2, 2), 400.0)
+    assert model_bound(graph, 400.0, CELL, 1) == pytest.approx(3 * 5.0)
+    assert model_bound(graph, 400.0, CELL, 2) == pytest.approx(4 * 5.0 + 2 * 1.0)
+    assert model_bound(graph, 400.0, CELL, 3) == pytest.approx(4 * 5.0 + 5 * 1.0)
+    assert model_bound(graph, 400.0, CELL, 0) == 0.0
+    assert nested_bound(graph, 400.0, 0) == 0.0
+    # One 100 m entering step among the cells >= 200 m out (400 - 200 - min(200, 100)), and
+    # 300 m of entering steps in all: one 5 and two 1s. The best route films 5 + 1.
+    best, nested, _ = check_order(field, (2, 2), 400.0, 1)
+    assert nested == pytest.approx(7.0)
+    assert best == 6.0
+
+
+def test_base_alone():
+    """A budget shorter than any step leaves the base only, on either bound."""
+    field = flat_toy()
+    graph = land_graph(field, (2, 1), 150.0)
+    assert model_bound(graph, 150.0, CELL, 3) == pytest.approx(2.0)
+    assert nested_bound(graph, 150.0, 3) == pytest.approx(2.0)
+    with pytest.raises(ValueError):
+        nested_bound(graph, -1.0, 1)
+
+
+def test_gap():
+    assert gap(3.0, 4.0) == pytest.approx(0.25)
+    assert gap(4.0, 4.0) == 0.0
+    assert math.isnan(gap(0.0, 0.0))
+
+
+# ---------------------------------------------------------------------------- the chain LP
+
+
+@st.composite
+def chain_instances(draw):
+    n = draw(st.integers(1, 10))
+    levels = draw(st.integers(1, 5))
+    value = draw(st.lists(st.floats(0, 5), min_size=n, max_size=n))
+    weight = draw(st.lists(st.floats(0.5, 4), min_size=n, max_size=n))
+    level = draw(st.lists(st.integers(0, levels - 1), min_size=n, max_size=n))
+    # Capacities 0 or well above the LP solver's feasibility tolerance (1e-7).
+    capacities = st.one_of(st.just(0.0), st.floats(0.01, 12))
+    capacity = draw(st.lists(capacities, min_size=levels, max_size=levels))
+    return np.array(value), np.array(weight), np.array(level), np.array(capacity)
+
+
+@settings(max_examples=300, deadline=None)
+@given(chain_instances())
+def test_chain_lp_matches_lp_solver(instance):
+    value, weight, level, capacity = instance
+    rows = np.array(
+        [
+            [w if lv >= t else 0.0 for w, lv in zip(weight, level, strict=True)]
+            for t in range(len(capacity))
+        ]
+    )
+    solved = linprog(-value, A_ub=rows, b_ub=capacity, bounds=(0, 1), method="highs")
+    assert solved.status == 0
+    assert chain_lp(value, weight, level, capacity) == pytest.approx(-solved.fun, abs=1e-7)
+
+
+@pytest.mark.parametrize("seed", range(6))
+@pytest.mark.parametrize("routes", [1, 2])
+def test_nested_bound_solves_its_lp(seed, routes):
+    """The greedy with the Lagrange multiplier of the cell count reaches the optimum of the
+    whole LP (chain and cell count) that an LP solver finds."""
+    rng = np.random.default_rng(seed)
+    importance = rng.choice([0.0, 0.5, 1.0, 2.0, 4.0], size=(15, 15), p=[0.3, 0.2, 0.2, 0.2, 0.1])
+    elevation = rng.integers(0, 4, size=(15, 15)) * 30.0
+    field = toy_field(importance, elevation)
+    budget = float(rng.uniform(500, 1400))
+    graph = land_graph(field, (7, 7), budget)
+    nodes, weight, level, capacity, count = nested_constraints(graph, budget, routes)
+    value = graph.importance[nodes].astype(float)
+    rows = [np.where(level >= t, weight, 0.0) for t in range(len(capacity))]
+    rows.append(np.ones(len(nodes)))
+    solved = linprog(
+        -value, A_ub=np.array(rows), b_ub=[*capacity, count], bounds=(0, 1), method="highs"
+    )
+    assert solved.status == 0
+    base = float(graph.importance[graph.base])
+    assert nested_bound(graph, budget, routes) == pytest.approx(base - solved.fun, abs=1e-6)
+
+
+# ---------------------------------------------------------------------------- random fields
+
+
+@st.composite
+def tiny_fields(draw):
+    rows = draw(st.integers(4, 6))
+    cols = draw(st.integers(4, 6))
+    cells = st.tuples(st.integers(0, rows - 1), st.integers(0, cols - 1))
+    origin = draw(cells)
+    land = np.array(draw(st.lists(st.booleans(), min_size=rows * cols, max_size=rows * cols)))
+    land = land.reshape(rows, cols)
+    land = ~land | (np.add.outer(np.arange(rows), np.arange(cols)) % 3 != 0)  # mostly land
+    land[origin] = True
+    elevation = np.array(
+        draw(st.lists(st.integers(0, 4), min_size=rows * cols, max_size=rows * cols))
+    ).reshape(rows, cols) * draw(st.sampled_from([0.0, 25.0, 70.0]))
+    importance = np.zeros((rows, cols))
+    for rc in draw(st.lists(cells, min_size=4, max_size=9)):
+        importance[rc] = draw(st.sampled_from([0.5, 1.0, math.sqrt(2), 2.0, 3.0]))
+    budget = draw(st.one_of(st.floats(0.0, 850.0), st.sampled_from([400.0, 500.0, 600.0])))
+    routes = draw(st.integers(1, 2))
+    return toy_field(importance, elevation, land.astype(np.uint8)), origin, budget, routes
+
+
+@settings(max_examples=150, deadline=None)
+@given(tiny_fields())
+def test_bounds_on_random_fields(case):
+    field, origin, budget, routes = case
+    check_order(field, origin, budget, routes)
+
+
+# ---------------------------------------------------------------------------- scale
+
+
+def test_large_graph_runs():
+    """About 25 000 road cells: the bound comes out, finite, below the cell-count bound."""
+    rng = np.random.default_rng(7)
+    size = 163
+    weights = [0.0, 1.0, math.sqrt(2), 2.0]
+    importance = rng.choice(weights, size=(size, size), p=[0.05] + [0.95 / 3] * 3)
+    elevation = rng.integers(0, 5, size=(size, size)) * 5.0
+    field = toy_field(importance, elevation)
+    budget = 250 * CELL
+    graph = land_graph(field, (81, 81), budget)
+    assert int(((graph.importance > 0) & (2 * graph.from_base <= budget)).sum()) > 24_000
+    nested = nested_bound(graph, budget, 3)
+    assert 0 < nested <= model_bound(graph, budget, CELL, 3)
