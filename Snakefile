@@ -22,6 +22,7 @@ include: "workflow/rules/fleet.smk"
 include: "workflow/rules/bases.smk"
 include: "workflow/rules/walks.smk"
 include: "workflow/rules/analysis.smk"
+include: "workflow/rules/planner.smk"
 include: "workflow/rules/learning.smk"
 include: "workflow/rules/report.smk"
 
@@ -39,5 +40,8 @@ rule all:
         expand(rules.combine_routes.output, experiment=EXPERIMENTS),
         rules.fit_sensitivity.output,
         expand(rules.export_missions.output, experiment=EXPERIMENTS),
+        rules.summarise_plans.output,
+        rules.export_planned_routes.output,
+        rules.export_planned_missions.output,
         rules.render_report.output,
         rules.compare_learning.output,

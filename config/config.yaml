@@ -111,6 +111,16 @@ learning:
   learning_rate: 0.01
   validation_share: 0.2
 
+# The optimised reconnaissance planner (docs/model.md section 9).
+planner:
+  routes: null
+  reserve_share: 0.0
+  time_limit_s: 60
+  iteration_limit: null
+  exact_radius_m: 3000
+  progress_s: [5, 10, 15, 20, 30, 40]
+  compare_experiment: modified
+
 # Exported flight plans.
 missions:
   height_m: 50

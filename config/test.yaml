@@ -21,3 +21,8 @@ learning:
   train_routes: 60
   walkers_per_base: 600
   epochs: 4
+
+# The planner stopped by an iteration limit, so that its plans are deterministic and quick.
+planner:
+  iteration_limit: 1000
+  progress_s: [1, 2, 5]

@@ -40,14 +40,35 @@ def test_nothing_reruns_without_a_change(finished_run, tmp_path):
 @pytest.mark.parametrize(
     ("override", "expected"),
     [
-        # The number of best routes exported: their export and the report that shows them,
-        # no walk, combination or learning job.
+        # The number of best routes exported: their export, the planner's maps that draw the
+        # walk's best route beside its own, and the report; no walk, combination, learning or
+        # planning job.
         (
             {"walks": {"best_routes": 3}},
-            {"export_best_routes": 4, "render_report": 1, "all": 1},
+            {
+                "export_best_routes": 4,
+                "export_planned_routes": 1,
+                "render_report": 1,
+                "all": 1,
+            },
         ),
-        # The flight height of the missions: their export only (the report does not read it).
-        ({"missions": {"height_m": 80}}, {"export_missions": 4, "all": 1}),
+        # The flight height of the missions: their exports only (the report does not read it).
+        (
+            {"missions": {"height_m": 80}},
+            {"export_missions": 4, "export_planned_missions": 1, "all": 1},
+        ),
+        # The planner's solver time: the plans and what reads them, no walk.
+        (
+            {"planner": {"time_limit_s": 30}},
+            {
+                "plan_routes": "bases",
+                "summarise_plans": 1,
+                "export_planned_routes": 1,
+                "export_planned_missions": 1,
+                "render_report": 1,
+                "all": 1,
+            },
+        ),
         # The quantile of the lognormal fits: the sensitivity analysis and the report, not
         # combine_routes (which reads other keys of analysis).
         (
@@ -65,7 +86,7 @@ def test_nothing_reruns_without_a_change(finished_run, tmp_path):
             {"fit_sensitivity": 1, "render_report": 1, "all": 1},
         ),
     ],
-    ids=["best_routes", "height_m", "coverage_quantile", "epochs", "run"],
+    ids=["best_routes", "height_m", "time_limit_s", "coverage_quantile", "epochs", "run"],
 )
 def test_an_edit_reruns_only_what_reads_it(finished_run, tmp_path, override, expected):
     bases = len(pd.read_csv(finished_run / "results/bases/bases.csv"))

@@ -47,6 +47,10 @@ RULES = [
     "export_missions",
     "learn_experience",
     "compare_learning",
+    "plan_routes",
+    "summarise_plans",
+    "export_planned_routes",
+    "export_planned_missions",
     "render_report",
 ]
 EXPERIMENTS = ["preliminary", "modified", "k4", "k12"]
@@ -491,21 +495,89 @@ def test_learning_outputs(test_run):
     assert imread(test_run / "results/learning/learning.png")[..., :3].std() > 0.02
 
 
+def test_every_planned_route_is_valid_and_measured_on_the_field(test_run):
+    """Every planned route (docs/model.md section 9) passes the walk's route validator with
+    K = 8 and the MFD, its coverage is the importance of its distinct cells and each
+    problem's set coverage that of the union, recomputed here from the field."""
+    from dronego.data.field import read_field
+
+    field = read_field(test_run / "results/field/field.tif")
+    importance = field.importance.ravel().astype(float)
+    drones = pd.read_csv(ROOT / "config/fleet/drones.csv").set_index("drone")
+    mfd_m = drones.loc["B", "speed_kmh"] * drones.loc["B", "flight_time_min"] / 60 * 1000
+    bases = pd.read_csv(test_run / "results/bases/bases.csv").set_index("base")
+    fleet = pd.read_csv(test_run / "results/fleet/fleet.csv")
+    plans = pd.concat(
+        [pd.read_parquet(p) for p in sorted((test_run / "results/plans").glob("*.parquet"))]
+    )
+    assert set(plans["base"]) == set(bases.index)
+    assert (plans["outcome"] == "planned").all() and (plans["experiment"] == "planner").all()
+    for plan in plans.itertuples():
+        base = bases.loc[plan.base]
+        origin = int(base["row"]) * field.grid.width + int(base["col"])
+        check_route(
+            plan.route, origin, field.land, field.elevation, 100.0, mfd_m, 8, plan.distance_m
+        )
+        assert plan.coverage == pytest.approx(importance[np.unique(plan.route)].sum())
+        assert plan.moves == len(plan.route) - 1
+    for (base, problem), group in plans.groupby(["base", "problem"]):
+        union = np.unique(np.concatenate(group["route"].to_list()))
+        assert group["set_coverage"].iloc[0] == pytest.approx(importance[union].sum())
+        assert group["set_coverage"].iloc[0] <= group["bound"].iloc[0] + 1e-6
+        assert group["bound"].iloc[0] <= group["bound_model"].iloc[0] + 1e-6
+        # the solver's claim counts visited cells only: the flown route films at least that
+        assert group["set_coverage"].iloc[0] >= group["claimed"].iloc[0] - 1e-6
+        recon = fleet[(fleet["base"] == base) & fleet["role"].str.contains("reconnaissance")]
+        shares = recon["count"] / (recon["role"].str.count(r"\+") + 1)
+        expected = 1 if problem == "single" else max(1, round(float(shares.sum())))
+        assert len(group) == expected, (base, problem)
+
+
+def test_the_planner_beats_the_walk_on_the_test_region(test_run):
+    """With an iteration limit (config/test.yaml) the plans are deterministic: at every base
+    the single route covers more than the walk's best feasible route and the fleet set more
+    than the walk's greedy set; the summary's figures are those of the plans and the walk's
+    own tables."""
+    summary = pd.read_csv(test_run / "results/plans/summary.csv")
+    plans = pd.concat(
+        [pd.read_parquet(p) for p in sorted((test_run / "results/plans").glob("*.parquet"))]
+    )
+    walk = pd.read_csv(test_run / "results/walks/modified/summary.csv").set_index("base")
+    walk_sets = pd.read_csv(test_run / "results/combine/modified/fleet_routes.csv")
+    assert set(summary["problem"]) == {"single", "fleet"}
+    for row in summary.itertuples():
+        mine = plans[(plans["base"] == row.base) & (plans["problem"] == row.problem)]
+        assert row.coverage == pytest.approx(mine["set_coverage"].iloc[0])
+        if row.problem == "single":
+            assert row.walk_coverage == pytest.approx(walk.loc[row.base, "best_coverage_feasible"])
+        else:
+            last = walk_sets[walk_sets["base"] == row.base].sort_values("order").iloc[-1]
+            assert row.walk_coverage == pytest.approx(last["union_NC"])
+        assert row.coverage > row.walk_coverage, (row.base, row.problem)
+        assert row.ratio == pytest.approx(row.coverage / row.walk_coverage)
+        assert row.iteration_limit == 1000
+    progress = pd.concat(
+        [pd.read_csv(p) for p in (test_run / "results/plans").glob("*_progress.csv")]
+    )
+    for _, curve in progress.groupby(["base", "problem"]):
+        assert curve["set_coverage"].is_monotonic_increasing
+
+
 def test_mission_plans_match_their_routes(test_run):
     from dronego.data.field import read_field
 
     field = read_field(test_run / "results/field/field.tif")
-    for experiment in EXPERIMENTS:
+    for experiment in [*EXPERIMENTS, "planner"]:
         folder = test_run / f"results/missions/{experiment}"
         routes = gpd.read_file(folder / "routes.geojson")
         assert routes.crs.to_epsg() == 4326 and len(routes) > 0
         assert (folder / "routes.kml").read_text().count("<Placemark>") == len(routes)
+        pattern = "*.parquet" if experiment == "planner" else "*/shard_*.parquet"
+        source = "plans" if experiment == "planner" else f"walks/{experiment}"
         walks = pd.concat(
             [
                 pq.read_table(p).to_pandas()
-                for p in sorted(
-                    (test_run / f"results/walks/{experiment}").glob("*/shard_*.parquet")
-                )
+                for p in sorted((test_run / f"results/{source}").glob(pattern))
             ]
         ).set_index(["base", "walker"])
         for row in routes.itertuples():

@@ -1,10 +1,19 @@
-"""Benchmarks that print figures: ``python -m dronego.bench packing`` and ``... walks``.
+"""Benchmarks that print figures: ``python -m dronego.bench packing``, ``... walks`` and
+``... planner``.
 
 ``walks``: the walk engine on the Puerto Rico field from base 1 (K = 8, modified model):
 walks and accepted moves per second on 1 thread and on all cores, compile time apart, and
 the plain-Python reference (:mod:`dronego.walk.reference`) on a small sample, with their ratio.
 Targets: 10 000 walks in at most 1 s on 2 cores, at least 10 million accepted moves per
 second per core, at least 500 times the reference per core.
+
+``planner``: the planner (docs/model.md section 9) on every base of a ``make run``'s results,
+with the run's config (or ``--time-limit``, the solver seconds of a base, shared by its
+problems as in the workflow): per base and problem the coverage (measured on
+the field), the solver's claimed coverage, the tight bound and gap, the preparation and
+solver times, against the walk's best feasible single route and greedy fleet set of the
+same run (experiment ``planner.compare_experiment``). Targets: at least 5x the walk's best
+single route at every base, at least 7x the walk's fleet set on average over the bases.
 
 ``packing``: every cargo-bay decision of the default config (targets: all under 10 s in
 total) and one container per base (target: each under 60 s). The containers are those of
@@ -252,6 +261,101 @@ def bench_walks(root: Path, walkers: int, reference_walkers: int, repeat: int) -
     )
 
 
+def bench_planner(root: Path, time_limit_s: float | None, iteration_limit: int | None) -> None:
+    """Plan every base of results/ and compare with the walk of the same run."""
+    import yaml
+
+    from dronego.analysis.combine import reconnaissance_drones
+    from dronego.data.field import read_field
+    from dronego.planner.bound import gap, nested_bound
+    from dronego.planner.plan import PlannerSettings, plan_base, prepare
+    from dronego.walk.batch import base_origin, max_flight_distance_m
+
+    snapshot = root / "results" / "report" / "config.yaml"
+    config = yaml.safe_load(
+        (snapshot if snapshot.is_file() else root / "config" / "config.yaml").read_text()
+    )
+    planner = config["planner"]
+    experiment = planner["compare_experiment"]
+    needed = {
+        "field": root / "results/field/field.tif",
+        "bases": root / "results/bases/bases.csv",
+        "fleet": root / "results/fleet/fleet.csv",
+        "walk summary": root / f"results/walks/{experiment}/summary.csv",
+        "walk fleet routes": root / f"results/combine/{experiment}/fleet_routes.csv",
+    }
+    missing = [f"{name} ({path})" for name, path in needed.items() if not path.is_file()]
+    if missing:
+        raise SystemExit(
+            "the planner benchmark compares with a run's walks: run `make run` first; missing "
+            + ", ".join(missing)
+        )
+    field = read_field(needed["field"])
+    bases = pd.read_csv(needed["bases"])
+    fleet_table = pd.read_csv(needed["fleet"])
+    walk_best = pd.read_csv(needed["walk summary"]).set_index("base")["best_coverage_feasible"]
+    walk_sets = pd.read_csv(needed["walk fleet routes"])
+    fleet = read_fleet_folder(root / "config" / "fleet")
+    mfd_m = max_flight_distance_m(config["walks"], fleet)
+    budget_m = mfd_m * (1 - planner["reserve_share"])
+    limit = time_limit_s if time_limit_s is not None else float(planner["time_limit_s"])
+    iterations = iteration_limit if iteration_limit is not None else planner["iteration_limit"]
+    settings = PlannerSettings(
+        budget_m=budget_m,
+        time_limit_s=limit,
+        iteration_limit=iterations,
+        seed=int(config["seed"]),
+        exact_radius_m=float(planner["exact_radius_m"]),
+        progress_s=tuple(float(t) for t in planner["progress_s"]),
+    )
+    stop = (
+        f"{iterations} iterations per problem"
+        if iterations
+        else f"{limit:g} s per base, shared by its problems 1 : n"
+    )
+    print(
+        f"planner on {len(bases)} bases of results/ (routes <= {budget_m / 1000:.2f} km, "
+        f"solver {stop}) against the walk of experiment {experiment} "
+        "(its best feasible single route; its greedy fleet set)"
+    )
+    header = (
+        f"{'base':>4} {'problem':>7} {'n':>2} {'clients':>7} {'prep s':>6} {'start':>7} "
+        f"{'coverage':>8} {'claimed':>8} {'bound':>7} {'gap':>5} {'iters':>7} {'solve s':>7} "
+        f"{'walk':>7} {'ratio':>6}"
+    )
+    print(header)
+    ratios: dict[str, list[float]] = {"single": [], "fleet": []}
+    for base in bases["base"]:
+        base = int(base)
+        n = planner["routes"] or max(1, round(reconnaissance_drones(fleet_table, base)))
+        prepared = prepare(field, base_origin(bases, base), settings)
+        problems = plan_base(prepared, n, settings)
+        walk_set = walk_sets[walk_sets["base"] == base].sort_values("order")
+        walk = {
+            "single": float(walk_best.get(base, float("nan"))),
+            "fleet": float(walk_set["union_NC"].iloc[-1]) if len(walk_set) else float("nan"),
+        }
+        for problem, planned in problems.items():
+            routes = 1 if problem == "single" else n
+            bound = nested_bound(prepared.graph, budget_m, routes)
+            ratio = planned.set_coverage / walk[problem] if walk[problem] > 0 else float("nan")
+            ratios[problem].append(ratio)
+            print(
+                f"{base:>4} {problem:>7} {routes:>2} {prepared.clients:>7} "
+                f"{prepared.prepare_s:>6.1f} {planned.start_coverage:>7.1f} "
+                f"{planned.set_coverage:>8.1f} {planned.claimed:>8.1f} {bound:>7.1f} "
+                f"{gap(planned.set_coverage, bound):>5.2f} {planned.iterations:>7} "
+                f"{planned.wall_s:>7.1f} {walk[problem]:>7.1f} {ratio:>6.2f}"
+            )
+    single_ok = all(r >= 5 for r in ratios["single"])
+    fleet_mean = sum(ratios["fleet"]) / len(ratios["fleet"]) if ratios["fleet"] else float("nan")
+    print(
+        f"single route: min ratio {min(ratios['single']):.2f} (target >= 5 at every base: "
+        f"{'met' if single_ok else 'NOT met'}); fleet set: mean ratio {fleet_mean:.2f} "
+        f"(target >= 7: {'met' if fleet_mean >= 7 else 'NOT met'})"
+    )
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(
         prog="python -m dronego.bench",
@@ -269,11 +373,21 @@ def main(argv: list[str] | None = None) -> int:
         "--reference-walkers", type=int, default=200, help="walkers for the plain-Python reference"
     )
     walks.add_argument("--repeat", type=int, default=3, help="repetitions of each engine timing")
+    planner = sub.add_parser("planner", help="planned routes of every base vs the walk")
+    planner.add_argument("--root", type=Path, default=ROOT, help="project root")
+    planner.add_argument(
+        "--time-limit", type=float, default=None, help="solver seconds per base (config)"
+    )
+    planner.add_argument(
+        "--iteration-limit", type=int, default=None, help="solver iterations per problem"
+    )
     args = parser.parse_args(argv)
     if args.command == "packing":
         bench_packing(args.root, args.repeat)
     elif args.command == "walks":
         bench_walks(args.root, args.walkers, args.reference_walkers, args.repeat)
+    elif args.command == "planner":
+        bench_planner(args.root, args.time_limit, args.iteration_limit)
     return 0
 
 

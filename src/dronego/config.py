@@ -77,18 +77,22 @@ def data_source(config: Mapping[str, Any], root: str | os.PathLike[str]) -> str:
 
 
 def check_consistency(config: Mapping[str, Any], root: str | os.PathLike[str]) -> None:
-    """Cross-key and cross-file rules: ``learning.experiment`` names an experiment that runs
-    (one of ``walks.run``); ``bases.k_max`` may exceed neither the number of destinations nor
+    """Cross-key and cross-file rules: ``learning.experiment`` and
+    ``planner.compare_experiment`` name experiments that run (ones of ``walks.run``);
+    ``bases.k_max`` may exceed neither the number of destinations nor
     the number of containers available (``max_count`` of the container table)."""
     from dronego.data.destinations import read_destinations
     from dronego.fleet.tables import read_container
 
-    experiment = config["learning"]["experiment"]
-    if experiment not in config["walks"]["run"]:
-        raise ConfigError(
-            f"config key learning.experiment: {experiment!r} is not one of the experiments that "
-            f"run (walks.run: {', '.join(config['walks']['run'])})"
-        )
+    for key, experiment in (
+        ("learning.experiment", config["learning"]["experiment"]),
+        ("planner.compare_experiment", config["planner"]["compare_experiment"]),
+    ):
+        if experiment not in config["walks"]["run"]:
+            raise ConfigError(
+                f"config key {key}: {experiment!r} is not one of the experiments that "
+                f"run (walks.run: {', '.join(config['walks']['run'])})"
+            )
     k_max = config["bases"]["k_max"]
     dest_path = Path(root) / config["destinations"]
     n_dest = len(read_destinations(dest_path))

@@ -3,9 +3,10 @@
 # Every named input is passed to the notebooks as the parameter of the same name; each notebook
 # takes the ones its parameters cell declares; the per-experiment inputs (REPORT_PER_EXPERIMENT)
 # as {experiment: path}. The raw-input folders and the mirror's manifest come from report_data
-# and report_manifest (common.smk).
+# and report_manifest (common.smk). The planner's inputs (planner.smk) are those of notebook
+# 04_planner, section "Planner vs walk", and the planner's routes of the interactive map.
 
-REPORT_NOTEBOOKS = ["01_field_and_fleet", "02_routes", "03_analyses"]
+REPORT_NOTEBOOKS = ["01_field_and_fleet", "02_routes", "03_analyses", "04_planner"]
 
 # The report's per-experiment inputs, defined once: notebook parameter -> the rule output it
 # collects for every experiment that runs. render_report takes each as the named input of the
@@ -53,6 +54,13 @@ rule render_report:
         neighbours_csv=rules.fit_sensitivity.output.neighbours,
         learning_csv=rules.compare_learning.output.comparison,
         learning_png=rules.compare_learning.output.figure,
+        planner_summary_csv=rules.summarise_plans.output.summary,
+        planner_progress_csv=lambda wildcards: expand(
+            rules.plan_routes.output.progress, base=base_ids()
+        ),
+        planner_routes_png=rules.export_planned_routes.output.figure,
+        planner_progress_png=rules.export_planned_routes.output.progress,
+        planned_routes_geojson=rules.export_planned_routes.output.geojson,
         data=report_data,
         manifest_csv=report_manifest,
     output:

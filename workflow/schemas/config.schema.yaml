@@ -9,7 +9,7 @@ description: >-
 type: object
 additionalProperties: false
 required: [run, seed, region, destinations, data, field, fleet, bases, walks, analysis, learning,
-           missions]
+           planner, missions]
 properties:
   seed:
     description: >-
@@ -452,6 +452,67 @@ properties:
         type: number
         exclusiveMinimum: 0
         exclusiveMaximum: 1
+  planner:
+    description: >-
+      The optimised reconnaissance planner (docs/model.md section 9): per base, the routes of
+      its reconnaissance drones as a prize-collecting vehicle-routing problem on the walk's
+      field, solved with PyVRP from road-following starting loops.
+    type: object
+    additionalProperties: false
+    required: [routes, reserve_share, time_limit_s, iteration_limit, exact_radius_m, progress_s,
+               compare_experiment]
+    properties:
+      routes:
+        description: >-
+          Routes of a base's fleet problem; null (default) takes the base's reconnaissance
+          drones in results/fleet/fleet.csv (a drone with several roles counts for each in
+          equal parts). The single-route problem is always solved beside it.
+        type: [integer, "null"]
+        minimum: 1
+      reserve_share:
+        description: >-
+          Share of the max flight distance kept in reserve: a planned route is at most
+          MFD * (1 - reserve_share) long (default 0, the walk's limit).
+        type: number
+        minimum: 0
+        exclusiveMaximum: 1
+      time_limit_s:
+        description: >-
+          Solver wall-clock time (s) per base (default 60), shared by its single-route and
+          fleet problems in proportion to their routes (1 : n; 20 s and 40 s with n = 2).
+          Results then vary slightly from run to run.
+        type: number
+        exclusiveMinimum: 0
+      iteration_limit:
+        description: >-
+          Solver iterations per problem; when set, it stops the solver instead of the time
+          limit and the plans are deterministic (default null: the time limit).
+        type: [integer, "null"]
+        minimum: 1
+      exact_radius_m:
+        description: >-
+          Distances between road cells up to this (m) are exact over-land shortest paths;
+          longer ones are the shorter of two flyable paths (through the base, or over a
+          500 m lattice), upper bounds within about 1 % (default 3000).
+        type: number
+        exclusiveMinimum: 0
+      progress_s:
+        description: >-
+          Solver times (s) at which each problem's best solution so far is flown and
+          measured, for the coverage-against-solver-time curve; times past a problem's limit
+          are skipped, its start (0 s) and end are always measured (default
+          [5, 10, 15, 20, 30, 40]).
+        type: array
+        items:
+          description: A solver time (s).
+          type: number
+          exclusiveMinimum: 0
+        minItems: 1
+      compare_experiment:
+        description: >-
+          The walk experiment the plans are compared with in results/plans/summary.csv and
+          the report (one of walks.run; default modified).
+        type: string
   missions:
     description: The exported flight plans (GeoJSON, KML, QGroundControl).
     type: object

@@ -1,5 +1,6 @@
 """Flight plans of each base's fleet routes: GeoJSON, KML and one QGroundControl .plan per
-drone sortie."""
+drone sortie. The routes' name is ``params.experiment`` when given (the planner's rule,
+export_planned_missions, has no wildcard), else the wildcard ``experiment`` of the walk's rule."""
 
 import logging
 from pathlib import Path
@@ -20,6 +21,7 @@ def main(snakemake) -> None:
     setup_logging(snakemake.log[0])
     log = logging.getLogger("export_missions")
     inputs = snakemake.input
+    experiment = snakemake.params.get("experiment") or snakemake.wildcards.experiment
     fleet = read_fleet(inputs.drones, inputs.bays, inputs.packages, inputs.container)
     drone = reconnaissance_drone(fleet)
     plans, rows, kml = mission_plans(
@@ -29,7 +31,7 @@ def main(snakemake) -> None:
         drone,
         float(fleet.drones.loc[drone, "speed_kmh"]) / 3.6,
         snakemake.params.height_m,
-        snakemake.wildcards.experiment,
+        experiment,
     )
     out = Path(snakemake.output[0])
     out.mkdir(parents=True, exist_ok=True)

@@ -1,4 +1,5 @@
-"""Maps of the best walk routes of each base (docs/model.md section 6)."""
+"""Maps of the best walk routes of each base (docs/model.md section 6), and the zoom box of a
+set of routes for maps that show one base's routes readably."""
 
 from __future__ import annotations
 
@@ -9,8 +10,6 @@ import numpy as np
 import pandas as pd
 
 from dronego.data.field import Field
-
-#: Colour of sea cells and of the axes behind the field.
 from dronego.plots.common import (
     draw_base,
     field_axes,
@@ -45,3 +44,29 @@ def plot_routes(
         draw_base(ax, b, palette((int(b["base"]) - 1) % 10), size=80)
     ax.set_title(f"{title} (thick: highest coverage per base)")
     save_figure(fig, path)
+
+
+def zoom_box(
+    routes,
+    crs,
+    margin: float = 0.08,
+    min_extent_m: float = 3000.0,
+    min_aspect: float = 0.6,
+) -> tuple[float, float, float, float]:
+    """(xmin, ymin, xmax, ymax) in metres of ``crs`` (the grid CRS) of a map zoomed to
+    ``routes`` (GeoDataFrame or GeoSeries of lines, any CRS): their bounding box widened by
+    ``margin`` of its larger side on every side, then each side to at least ``min_extent_m``
+    and to at least ``min_aspect`` times the other, around the same centre."""
+    if len(routes) == 0:
+        raise ValueError("no routes to zoom to")
+    xmin, ymin, xmax, ymax = routes.to_crs(crs).total_bounds
+    pad = margin * max(xmax - xmin, ymax - ymin)
+    sides = [(xmin - pad, xmax + pad), (ymin - pad, ymax + pad)]
+    longest = max(max(high - low for low, high in sides), min_extent_m)
+    box = []
+    for low, high in sides:
+        half = max(high - low, min_extent_m, min_aspect * longest) / 2
+        centre = (low + high) / 2
+        box.append((centre - half, centre + half))
+    (xmin, xmax), (ymin, ymax) = box
+    return float(xmin), float(ymin), float(xmax), float(ymax)

@@ -1,7 +1,8 @@
 """The report (docs/report.md): the paper's reference numbers (:mod:`.paper`), the tables and
-computed sentences of the notebooks (:mod:`.tables`), data sources (:mod:`.provenance`), figures
-(:mod:`.images`), the offline interactive map (:mod:`.map`) and the rendering into one HTML
-file (:mod:`.render`). The notebooks use these names as ``report.<name>``."""
+computed sentences of the notebooks (:mod:`.tables`; of the planner's section :mod:`.planner`),
+data sources (:mod:`.provenance`), figures (:mod:`.images`), the offline interactive map
+(:mod:`.map`) and the rendering into one HTML file (:mod:`.render`). The notebooks use these
+names as ``report.<name>``."""
 
 from dronego.report.images import (
     compact_image,
@@ -11,12 +12,19 @@ from dronego.report.map import (
     field_background,
     figure_html,
     interactive_map,
+    planned_chosen_routes,
 )
 from dronego.report.paper import (
     PAPER_BEST_CCR,
     PAPER_HEADLINES,
     PAPER_RANGES,
     paper_experiment,
+)
+from dronego.report.planner import (
+    planner_sentence,
+    planner_table,
+    progress_sentence,
+    reconnaissance_text,
 )
 from dronego.report.provenance import (
     OSM_ATTRIBUTION,
@@ -71,9 +79,14 @@ __all__ = [
     "pair_comparison",
     "paper_experiment",
     "plan_summary",
+    "planned_chosen_routes",
+    "planner_sentence",
+    "planner_table",
+    "progress_sentence",
     "provenance_table",
     "range_comparison",
     "reach_sentence",
+    "reconnaissance_text",
     "render_notebooks",
     "say",
     "show_image",

@@ -17,7 +17,10 @@ ROUTE_ROLES = {
     "fleet": ("fleet routes", "solid", 2.5, True),
     "max_nc_pair": ("max-NC pair", "dot", 2.0, "legendonly"),
     "max_ccr_pair": ("max-CCR pair", "dash", 2.0, "legendonly"),
+    "single": ("single-route plan", "dashdot", 2.0, "legendonly"),
 }
+#: The menu entry of the planner's routes, after the walk experiments.
+PLANNER = "planner"
 #: One colour per base (base 1 first), as in the matplotlib figures (tab10).
 BASE_COLOURS = (
     "#1f77b4",
@@ -99,9 +102,21 @@ def field_background(field, max_width: int = 2000, quality: int = 85) -> tuple[b
     return buffer.getvalue(), (west, south, east, north)
 
 
+def planned_chosen_routes(planned):
+    """The planner's routes (results/routes/planner/best_routes.geojson: base, problem, vehicle,
+    walker, coverage, distance_m) in the form of a chosen_routes.geojson: role ``fleet`` (the
+    fleet problem's routes, ``order`` their vehicle number) or ``single`` (the single-route
+    problem's route)."""
+    chosen = planned.copy()
+    chosen["role"] = chosen["problem"].astype(str)
+    chosen["order"] = chosen["vehicle"].astype(float)
+    return chosen
+
+
 def _route_traces(routes, experiment: str) -> list[dict[str, Any]]:
     """Plotly scatter traces (as dicts) of one experiment's chosen routes: one trace per route,
-    grouped in the legend by (base, role)."""
+    grouped in the legend by (base, role). The planner's routes (``experiment`` "planner") are
+    named by route id instead of walker, with their length when given."""
     traces = []
     seen: set[tuple[int, str]] = set()
     order = {role: i for i, role in enumerate(ROUTE_ROLES)}
@@ -111,6 +126,12 @@ def _route_traces(routes, experiment: str) -> list[dict[str, Any]]:
         group = (int(r.base), str(r.role))
         coords = np.round(np.asarray(r.geometry.coords), 5)
         detail = f"route {int(r.order)} of the fleet set" if r.role == "fleet" else label
+        who = "route id" if experiment == PLANNER else "walker"
+        length = (
+            f", {r.distance_m / 1000:.1f} km"
+            if "distance_m" in table_.columns and not np.isnan(r.distance_m)
+            else ""
+        )
         traces.append(
             {
                 "type": "scatter",
@@ -124,7 +145,7 @@ def _route_traces(routes, experiment: str) -> list[dict[str, Any]]:
                 "visible": shown,
                 "hovertemplate": (
                     f"experiment {experiment}<br>base {int(r.base)}, {detail}<br>"
-                    f"walker {int(r.walker)}, coverage {r.coverage:.1f}<extra></extra>"
+                    f"{who} {int(r.walker)}, coverage {r.coverage:.1f}{length}<extra></extra>"
                 ),
             }
         )
@@ -139,6 +160,7 @@ def interactive_map(
     routes: Mapping[str, Any],
     title: str = "Bases, destinations and chosen routes",
     height: int | None = None,
+    planned=None,
 ):
     """Plotly figure (lon/lat axes) of the bases, destinations and chosen routes over the field,
     self-contained (no map tiles): the field as a background image, each route a line with a
@@ -146,7 +168,10 @@ def interactive_map(
 
     ``bases``/``destinations``: the layers of results/bases/bases.gpkg (EPSG:4326); ``routes``:
     experiment -> results/combine/{experiment}/chosen_routes.geojson as a GeoDataFrame;
-    ``height``: pixels (default: from the field's aspect, 400 to 800).
+    ``height``: pixels (default: from the field's aspect, 400 to 800); ``planned``: the
+    planner's routes (results/routes/planner/best_routes.geojson), when given the menu entry
+    "planner" after the experiments, with each base's fleet routes shown and its single-route
+    plan in the legend (:func:`planned_chosen_routes`).
     """
     import plotly.graph_objects as go
 
@@ -163,6 +188,11 @@ def interactive_map(
         sizing="stretch",
         layer="below",
     )
+    routes = dict(routes)
+    if planned is not None:
+        if PLANNER in routes:
+            raise ValueError(f"an experiment is named {PLANNER!r}, the planner's menu entry")
+        routes[PLANNER] = planned_chosen_routes(planned)
     experiments = list(routes)
     per_experiment = {e: _route_traces(routes[e].to_crs("EPSG:4326"), e) for e in experiments}
     shown = {e: [t["visible"] for t in per_experiment[e]] for e in experiments}

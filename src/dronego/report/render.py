@@ -31,6 +31,7 @@ SECTIONS: tuple[str, ...] = (
     "Experience learning: with vs without",
     "The paper's headline numbers and ours",
     "Data sources and licences",
+    "Planner vs walk",
 )
 
 

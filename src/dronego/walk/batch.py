@@ -124,19 +124,36 @@ def route_lines(grid: Grid, cells: np.ndarray) -> LineString:
     return LineString(np.column_stack([lon, lat]))
 
 
-def best_routes(walks: pd.DataFrame, grid: Grid, n: int) -> gpd.GeoDataFrame:
-    """The ``n`` feasible (home) routes of highest coverage per experiment and base, as
-    EPSG:4326 LineStrings with their attributes. ``walks`` needs the route column."""
-    feasible = walks[walks["outcome"] == "home"]
+#: The planner's own columns of a planned route (results/plans/{base}.parquet), carried by
+#: :func:`best_routes` when present; walk shards have none of them.
+PLAN_COLUMNS = ("problem", "routes", "vehicle", "set_coverage", "bound", "gap")
+
+
+def best_routes(
+    walks: pd.DataFrame,
+    grid: Grid,
+    n: int,
+    outcomes: Sequence[str] = ("home",),
+    by: Sequence[str] = ("experiment", "base"),
+) -> gpd.GeoDataFrame:
+    """The ``n`` feasible routes of highest coverage per experiment and base (per ``by``), as
+    EPSG:4326 LineStrings with their attributes. ``walks`` needs the route column.
+
+    A route is feasible when its outcome is one of ``outcomes``: ``home`` for walks (a route
+    that came back), ``planned`` for the planner's routes (results/plans/{base}.parquet, which
+    carry the walk columns plus :data:`PLAN_COLUMNS`; those present are kept, after the walk
+    columns). ``rank`` counts from 1 within each ``by`` group."""
+    by = list(by)
+    feasible = walks[walks["outcome"].astype(str).isin(list(outcomes))]
     top = (
         feasible.sort_values(
-            ["experiment", "base", "coverage", "walker"], ascending=[True, True, False, True]
+            [*by, "coverage", "walker"], ascending=[True] * len(by) + [False, True]
         )
-        .groupby(["experiment", "base"], observed=True)
+        .groupby(by, observed=True)
         .head(n)
         .copy()
     )
-    top["rank"] = top.groupby(["experiment", "base"], observed=True).cumcount() + 1
+    top["rank"] = top.groupby(by, observed=True).cumcount() + 1
     geometry = [route_lines(grid, r) for r in top["route"]]
     top["cells"] = [len(r) for r in top["route"]]
     top["outcome"] = top["outcome"].astype(str)
@@ -154,4 +171,5 @@ def best_routes(walks: pd.DataFrame, grid: Grid, n: int) -> gpd.GeoDataFrame:
         "coverage",
         "cells",
     ]
+    columns += [c for c in PLAN_COLUMNS if c in top.columns]
     return gpd.GeoDataFrame(top[columns].reset_index(drop=True), geometry=geometry, crs="EPSG:4326")
