@@ -21,7 +21,7 @@ from dronego.data.field import Field, write_field
 from dronego.data.grid import Grid
 from dronego.plots import planner as planner_plots
 from dronego.plots.routes import zoom_box
-from dronego.walk.batch import PLAN_COLUMNS, best_routes, route_lines
+from dronego.walk.batch import PLANNED_ROUTE_COLUMNS, best_routes, route_lines
 
 from helpers import ALBERS, ROOT, check_plan
 
@@ -142,7 +142,7 @@ def test_best_routes_exports_every_planned_route_per_problem():
     plans = planned_table(grid, {1: (30, 50), 2: (40, 200)})
     out = best_routes(plans, grid, len(plans), ("planned",), ("experiment", "base", "problem"))
     assert len(out) == len(plans) == 6
-    assert set(PLAN_COLUMNS) <= set(out.columns)
+    assert set(PLANNED_ROUTE_COLUMNS) <= set(out.columns)
     assert out.columns.tolist()[: len(WALK_EXPORT) - 1] == WALK_EXPORT[:-1]
     fleet = out[out["problem"] == "fleet"]
     # ranked by coverage within base and problem: the fleet's rank is its vehicle number

@@ -1,10 +1,13 @@
-"""The planner's starting routes: cheapest insertion by prize per metre (docs/model.md section 9).
+"""The planner's starting routes (docs/model.md section 9).
 
-A route starts as the base alone; the client with the highest prize per metre of added length
-(inserted at its cheapest position) joins it, while the route stays within the budget. This
-builds loops that use the whole budget, which a nearest-neighbour chain does not; the solver
-then improves them. Several routes are built one after the other, each from the clients the
-previous ones left.
+A route starts as a road-following loop from the base: on the land graph whose steps cost
+less into important road cells (:func:`_road_weighted`), either out along the base's
+shortest-path tree to a turning point and back along other roads (:func:`turn_loop`), or two
+tree branches joined at their tips (:func:`branch_loop`). Its road cells are then the visits
+of a route that cheapest insertion extends (:func:`insertion_routes`): the client with the
+highest prize per metre of added length, inserted at its cheapest position, joins it while
+the route stays within the budget. Several routes are built one after the other, each from
+the importance the previous ones left.
 """
 
 from __future__ import annotations
@@ -16,7 +19,7 @@ import scipy.sparse as sp
 from numba import njit
 from scipy.sparse.csgraph import dijkstra
 
-from dronego.planner.graph import LandGraph
+from dronego.planner.graph import LandGraph, shortest_path
 
 
 @njit(cache=True)
@@ -247,10 +250,8 @@ def branch_loop(
     if i == j:
         loop = out + back[1:]
     else:
-        _, pred = dijkstra(
-            graph.graph, indices=i, return_predecessors=True, limit=link_m[a, b] + 1.0
-        )
-        loop = out + _tree_path(pred, i, j)[1:] + back[1:]
+        link, _ = shortest_path(graph, i, j, link_m[a, b] + 1.0)
+        loop = out + link[1:] + back[1:]
     return loop, float(importance[np.unique(loop)].sum())
 
 

@@ -26,14 +26,14 @@ _HALF_MOVES = ((0, 1), (1, -1), (1, 0), (1, 1))
 
 @dataclass
 class LandGraph:
-    """Land cells within ``radius`` cells of the base as a graph.
+    """The land cells of a window around the base as a graph.
 
-    ``cells``: flat field index (row * width + col) of each node; ``node_of``: the node of a
-    flat field index (-1 off the graph), as a dict-free lookup over the window; ``graph``:
-    CSR matrix of step lengths (m); ``base``: the base's node; ``from_base``: over-land
-    shortest-path distance (m) from the base to every node (inf where unreachable);
-    ``importance``: the field importance of each node; ``entry_m``: each node's cheapest
-    entering step (m), the shortest edge into it.
+    ``cells``: flat field index (row * width + col) of each node; ``window``: the window's
+    first row and column and its size; ``window_nodes``: the node of each window cell (-1 off
+    the graph); ``graph``: CSR matrix of step lengths (m); ``base``: the base's node;
+    ``from_base``: over-land shortest-path distance (m) from the base to every node (inf
+    where unreachable); ``importance`` and ``elevation`` (m): the field's, per node;
+    ``entry_m``: each node's cheapest entering step (m), the shortest edge into it.
     """
 
     cells: np.ndarray
@@ -46,17 +46,6 @@ class LandGraph:
     entry_m: np.ndarray
     window_nodes: np.ndarray  # (rows, cols) node index of each window cell, -1 off the graph
     elevation: np.ndarray  # elevation (m) of each node
-
-    def nodes(self, flat: np.ndarray) -> np.ndarray:
-        """Node index of flat field cells (-1 for cells off the graph)."""
-        flat = np.asarray(flat, dtype=np.int64)
-        row0, col0, rows, cols = self.window
-        r, c = np.divmod(flat, self.field_width)
-        r, c = r - row0, c - col0
-        inside = (r >= 0) & (r < rows) & (c >= 0) & (c < cols)
-        out = np.full(flat.shape, -1, dtype=np.int64)
-        out[inside] = self.window_nodes[r[inside], c[inside]]
-        return out
 
 
 def land_graph(field: Field, origin: tuple[int, int], budget_m: float) -> LandGraph:
@@ -210,21 +199,24 @@ def bounded_distances(graph: LandGraph, nodes: np.ndarray, limit_m: float) -> np
     )
 
 
-def shortest_path(graph: LandGraph, a: int, b: int, limit_m: float = np.inf) -> np.ndarray:
-    """Nodes of an over-land shortest path from node ``a`` to node ``b`` (both included)."""
+def shortest_path(
+    graph: LandGraph, a: int, b: int, limit_m: float = np.inf
+) -> tuple[list[int], float]:
+    """An over-land shortest path from node ``a`` to node ``b``: its nodes (both ends
+    included) and length (m). ``limit_m``, when given, must be at least its length (e.g.
+    the length of any path between them); it keeps the search small."""
     if a == b:
-        return np.array([a], dtype=np.int64)
+        return [int(a)], 0.0
     dist, pred = dijkstra(graph.graph, indices=a, return_predecessors=True, limit=limit_m)
     if not np.isfinite(dist[b]):
-        dist, pred = dijkstra(graph.graph, indices=a, return_predecessors=True)
-    if not np.isfinite(dist[b]):
         raise InputDataError(
-            f"no over-land path between cells {graph.cells[a]} and {graph.cells[b]}"
+            f"no over-land path of at most {limit_m:.0f} m between cells {graph.cells[a]} and "
+            f"{graph.cells[b]}"
         )
-    path = [b]
+    path = [int(b)]
     while path[-1] != a:
         path.append(int(pred[path[-1]]))
-    return np.array(path[::-1], dtype=np.int64)
+    return path[::-1], float(dist[b])
 
 
 @njit(cache=True, parallel=True)

@@ -22,12 +22,11 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 import pyvrp
 from pyvrp.stop import MaxIterations, MaxRuntime, MultipleCriteria
-from scipy.sparse.csgraph import dijkstra
 
 from dronego.data.field import Field
 from dronego.errors import ConfigError
 from dronego.planner.construct import branch_loop, insertion_routes, road_tree, turn_loop
-from dronego.planner.graph import LandGraph, client_distances, land_graph
+from dronego.planner.graph import LandGraph, client_distances, land_graph, shortest_path
 
 log = logging.getLogger(__name__)
 
@@ -259,17 +258,13 @@ def fly(prepared: Prepared, visits: Sequence[int]) -> tuple[np.ndarray, float]:
     path = [graph.base]
     length = 0.0
     for u, v in itertools.pairwise(stops):
-        a, b = int(prepared.nodes[u]), int(prepared.nodes[v])
-        if a == b:
-            continue
         # The matrix holds the length of a flyable path, so the shortest lies within it.
         limit = prepared.distance[u, v] / DISTANCE_SCALE + 1.0
-        dist, pred = dijkstra(graph.graph, indices=a, return_predecessors=True, limit=limit)
-        leg = [b]
-        while leg[-1] != a:
-            leg.append(int(pred[leg[-1]]))
-        path.extend(leg[::-1][1:])
-        length += float(dist[b])
+        leg, leg_length = shortest_path(
+            graph, int(prepared.nodes[u]), int(prepared.nodes[v]), limit
+        )
+        path.extend(leg[1:])
+        length += leg_length
     return np.asarray(path, dtype=np.int64), length
 
 

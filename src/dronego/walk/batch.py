@@ -126,7 +126,7 @@ def route_lines(grid: Grid, cells: np.ndarray) -> LineString:
 
 #: The planner's own columns of a planned route (results/plans/{base}.parquet), carried by
 #: :func:`best_routes` when present; walk shards have none of them.
-PLAN_COLUMNS = ("problem", "routes", "vehicle", "set_coverage", "bound", "gap")
+PLANNED_ROUTE_COLUMNS = ("problem", "routes", "vehicle", "set_coverage", "bound", "gap")
 
 
 def best_routes(
@@ -141,8 +141,8 @@ def best_routes(
 
     A route is feasible when its outcome is one of ``outcomes``: ``home`` for walks (a route
     that came back), ``planned`` for the planner's routes (results/plans/{base}.parquet, which
-    carry the walk columns plus :data:`PLAN_COLUMNS`; those present are kept, after the walk
-    columns). ``rank`` counts from 1 within each ``by`` group."""
+    carry the walk columns plus :data:`PLANNED_ROUTE_COLUMNS`; those present are kept, after
+    the walk columns). ``rank`` counts from 1 within each ``by`` group."""
     by = list(by)
     feasible = walks[walks["outcome"].astype(str).isin(list(outcomes))]
     top = (
@@ -171,5 +171,5 @@ def best_routes(
         "coverage",
         "cells",
     ]
-    columns += [c for c in PLAN_COLUMNS if c in top.columns]
+    columns += [c for c in PLANNED_ROUTE_COLUMNS if c in top.columns]
     return gpd.GeoDataFrame(top[columns].reset_index(drop=True), geometry=geometry, crs="EPSG:4326")
