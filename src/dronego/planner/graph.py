@@ -138,48 +138,78 @@ def _heap_pop(heap_d, heap_n, size):
     return d, n, size
 
 
+@njit(cache=True)
+def _settle(indptr, indices, weights, src, target_index, limit, max_hits, work, hit, hit_d):
+    """Dijkstra from node ``src`` over the CSR graph, up to ``limit`` metres and until
+    ``max_hits`` targets (``target_index[node]`` >= 0) are settled: writes their target
+    indices and distances, nearest first, into ``hit`` and ``hit_d`` and returns their
+    number. ``work`` = (dist, done, touched, heap_d, heap_n) is reset before returning."""
+    dist, done, touched, heap_d, heap_n = work
+    dist[src] = 0.0
+    touched[0] = src
+    n_touched = 1
+    size = _heap_push(heap_d, heap_n, 0, 0.0, src)
+    hits = 0
+    while size > 0 and hits < max_hits:
+        d, u, size = _heap_pop(heap_d, heap_n, size)
+        if done[u]:
+            continue
+        done[u] = True
+        if target_index[u] >= 0:
+            hit[hits] = target_index[u]
+            hit_d[hits] = d
+            hits += 1
+        for e in range(indptr[u], indptr[u + 1]):
+            v = indices[e]
+            nd = d + weights[e]
+            if nd < dist[v] and nd <= limit:
+                if dist[v] == np.inf:
+                    touched[n_touched] = v
+                    n_touched += 1
+                dist[v] = nd
+                size = _heap_push(heap_d, heap_n, size, nd, v)
+    for i in range(n_touched):
+        dist[touched[i]] = np.inf
+        done[touched[i]] = False
+    return hits
+
+
+@njit(cache=True)
+def _search_work(n_nodes, n_edges):
+    return (
+        np.full(n_nodes, np.inf),
+        np.zeros(n_nodes, dtype=np.bool_),
+        np.empty(n_nodes, dtype=np.int64),
+        np.empty(n_edges + 1),
+        np.empty(n_edges + 1, dtype=np.int64),
+    )
+
+
 @njit(cache=True, parallel=True)
 def _bounded_distances(indptr, indices, weights, sources, target_index, n_targets, limit, n_chunks):
     """Dijkstra from each source, stopped at ``limit`` metres; distances to the targets
     (``target_index[node]`` >= 0), inf beyond the limit."""
     n_sources = sources.shape[0]
-    n_nodes = indptr.shape[0] - 1
     out = np.full((n_sources, n_targets), np.inf)
     for chunk in prange(n_chunks):
-        dist = np.full(n_nodes, np.inf)
-        done = np.zeros(n_nodes, dtype=np.bool_)
-        touched = np.empty(n_nodes, dtype=np.int64)
-        capacity = indices.shape[0] + 1
-        heap_d = np.empty(capacity)
-        heap_n = np.empty(capacity, dtype=np.int64)
+        work = _search_work(indptr.shape[0] - 1, indices.shape[0])
+        hit = np.empty(n_targets, dtype=np.int64)
+        hit_d = np.empty(n_targets)
         for s in range(chunk, n_sources, n_chunks):
-            n_touched = 0
-            size = 0
-            src = sources[s]
-            dist[src] = 0.0
-            touched[n_touched] = src
-            n_touched += 1
-            size = _heap_push(heap_d, heap_n, size, 0.0, src)
-            while size > 0:
-                d, u, size = _heap_pop(heap_d, heap_n, size)
-                if done[u]:
-                    continue
-                done[u] = True
-                t = target_index[u]
-                if t >= 0:
-                    out[s, t] = d
-                for e in range(indptr[u], indptr[u + 1]):
-                    v = indices[e]
-                    nd = d + weights[e]
-                    if nd < dist[v] and nd <= limit:
-                        if dist[v] == np.inf:
-                            touched[n_touched] = v
-                            n_touched += 1
-                        dist[v] = nd
-                        size = _heap_push(heap_d, heap_n, size, nd, v)
-            for i in range(n_touched):
-                dist[touched[i]] = np.inf
-                done[touched[i]] = False
+            hits = _settle(
+                indptr,
+                indices,
+                weights,
+                sources[s],
+                target_index,
+                limit,
+                n_targets,
+                work,
+                hit,
+                hit_d,
+            )
+            for i in range(hits):
+                out[s, hit[i]] = hit_d[i]
     return out
 
 
@@ -224,42 +254,23 @@ def _nearest_targets(indptr, indices, weights, sources, target_index, k, limit, 
     """Dijkstra from each source until ``k`` targets are settled (or ``limit`` metres):
     their target indices (-1 when fewer) and distances."""
     n_sources = sources.shape[0]
-    n_nodes = indptr.shape[0] - 1
     found = np.full((n_sources, k), -1, dtype=np.int64)
     found_d = np.full((n_sources, k), np.inf)
     for chunk in prange(n_chunks):
-        dist = np.full(n_nodes, np.inf)
-        done = np.zeros(n_nodes, dtype=np.bool_)
-        touched = np.empty(n_nodes, dtype=np.int64)
-        heap_d = np.empty(indices.shape[0] + 1)
-        heap_n = np.empty(indices.shape[0] + 1, dtype=np.int64)
+        work = _search_work(indptr.shape[0] - 1, indices.shape[0])
         for s in range(chunk, n_sources, n_chunks):
-            n_touched = 1
-            touched[0] = sources[s]
-            dist[sources[s]] = 0.0
-            size = _heap_push(heap_d, heap_n, 0, 0.0, sources[s])
-            hits = 0
-            while size > 0 and hits < k:
-                d, u, size = _heap_pop(heap_d, heap_n, size)
-                if done[u]:
-                    continue
-                done[u] = True
-                if target_index[u] >= 0:
-                    found[s, hits] = target_index[u]
-                    found_d[s, hits] = d
-                    hits += 1
-                for e in range(indptr[u], indptr[u + 1]):
-                    v = indices[e]
-                    nd = d + weights[e]
-                    if nd < dist[v] and nd <= limit:
-                        if dist[v] == np.inf:
-                            touched[n_touched] = v
-                            n_touched += 1
-                        dist[v] = nd
-                        size = _heap_push(heap_d, heap_n, size, nd, v)
-            for i in range(n_touched):
-                dist[touched[i]] = np.inf
-                done[touched[i]] = False
+            _settle(
+                indptr,
+                indices,
+                weights,
+                sources[s],
+                target_index,
+                limit,
+                k,
+                work,
+                found[s],
+                found_d[s],
+            )
     return found, found_d
 
 

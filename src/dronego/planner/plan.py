@@ -21,7 +21,7 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 import pyvrp
-from pyvrp.stop import MaxIterations, MaxRuntime, MultipleCriteria
+from pyvrp.stop import MaxIterations, MaxRuntime
 
 from dronego.data.field import Field
 from dronego.errors import ConfigError
@@ -322,14 +322,15 @@ def plan_routes(
     initial = pyvrp.Solution(data, [pyvrp.Route(data, [v - 1 for v in r], 0) for r in start_visits])
     if not initial.is_feasible():
         initial = pyvrp.Solution(data, [])
-    criteria = [MaxRuntime(settings.time_limit_s)]
     if settings.iteration_limit is not None:
-        criteria = [MaxIterations(settings.iteration_limit)]
+        stop = MaxIterations(settings.iteration_limit)
+    else:
+        stop = MaxRuntime(settings.time_limit_s)
     recorder = _Recorder()
     params = pyvrp.SolveParams(ils=pyvrp.IteratedLocalSearchParams(callbacks=recorder))
     result = pyvrp.solve(
         data,
-        MultipleCriteria(criteria),
+        stop,
         seed=settings.seed,
         collect_stats=False,
         params=params,

@@ -12,17 +12,11 @@ import pandas as pd
 from dronego.analysis.combine import reach_importance
 from dronego.data.field import Field
 from dronego.planner.plan import PlannedSet
+from dronego.walk.engine import WALK_COLUMNS
 
 #: The walk shard columns a planned route fills, then the planner's own.
 PLAN_COLUMNS = [
-    "walker",
-    "alpha",
-    "beta",
-    "outcome",
-    "moves",
-    "proposals",
-    "distance_m",
-    "coverage",
+    *WALK_COLUMNS,
     "base",
     "experiment",
     "problem",

@@ -17,6 +17,17 @@ from dronego.errors import ConfigError, InputDataError
 from dronego.walk import kernel
 
 NEIGHBOUR_RULES = (4, 8, 12)
+#: The per-walker columns of a walk table, in order (a shard adds base, experiment, route).
+WALK_COLUMNS = (
+    "walker",
+    "alpha",
+    "beta",
+    "outcome",
+    "moves",
+    "proposals",
+    "distance_m",
+    "coverage",
+)
 GAMMA_DISTANCES = ("travelled", "radial")
 
 
@@ -232,7 +243,8 @@ def simulate(
             "proposals": out.proposals,
             "distance_m": out.distance,
             "coverage": out.coverage,
-        }
+        },
+        columns=list(WALK_COLUMNS),
     )
     return WalkResult(table, offsets, cells)
 
