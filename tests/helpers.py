@@ -236,3 +236,42 @@ def write_yaml(path: Path, data: dict) -> Path:
     """Write ``data`` as YAML to ``path`` (a config file for :func:`run_workflow`)."""
     path.write_text(yaml.safe_dump(data))
     return path
+
+
+def map_bases_and_destinations():
+    """The bases and destinations layers (EPSG:4326, columns of results/bases/bases.gpkg) of
+    one base at (41.5 km, 378.5 km) and one destination at (43 km, 378 km) in ALBERS, for the
+    interactive map's tests."""
+    import geopandas as gpd
+    from pyproj import Transformer
+    from shapely.geometry import Point
+
+    to_lonlat = Transformer.from_crs(ALBERS, "EPSG:4326", always_xy=True)
+    bx, by = to_lonlat.transform(41500.0, 378500.0)
+    dx, dy = to_lonlat.transform(43000.0, 378000.0)
+    bases = gpd.GeoDataFrame(
+        {
+            "base": [1],
+            "lat": [by],
+            "lon": [bx],
+            "destinations": ["HPS"],
+            "margins_round_trip_km": ["HPS:13.95"],
+        },
+        geometry=[Point(bx, by)],
+        crs="EPSG:4326",
+    )
+    destinations = gpd.GeoDataFrame(
+        {
+            "id": ["HPS"],
+            "name": ["Hospital"],
+            "MED1": [1],
+            "MED2": [1],
+            "MED3": [0],
+            "base": [1],
+            "distance_km": [1.6],
+            "status": ["reachable"],
+        },
+        geometry=[Point(dx, dy)],
+        crs="EPSG:4326",
+    )
+    return bases, destinations

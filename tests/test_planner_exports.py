@@ -13,8 +13,7 @@ import numpy as np
 import pandas as pd
 import pytest
 from affine import Affine
-from pyproj import Transformer
-from shapely.geometry import LineString, Point
+from shapely.geometry import LineString
 
 from dronego import report
 from dronego.data.field import Field, write_field
@@ -23,7 +22,7 @@ from dronego.plots import planner as planner_plots
 from dronego.plots.routes import zoom_box
 from dronego.walk.batch import PLANNED_ROUTE_COLUMNS, best_routes, route_lines
 
-from helpers import ALBERS, ROOT, check_plan
+from helpers import ALBERS, ROOT, check_plan, map_bases_and_destinations
 
 #: Columns of a walk route export (results/routes/{experiment}/best_routes.geojson).
 WALK_EXPORT = [
@@ -343,33 +342,7 @@ def small_map_field() -> Field:
 
 def test_interactive_map_has_a_planner_entry_with_its_fleet_routes():
     field = small_map_field()
-    to_lonlat = Transformer.from_crs(ALBERS, "EPSG:4326", always_xy=True)
-    bx, by = to_lonlat.transform(41500.0, 378500.0)
-    bases = gpd.GeoDataFrame(
-        {
-            "base": [1],
-            "lat": [by],
-            "lon": [bx],
-            "destinations": ["HPS"],
-            "margins_round_trip_km": ["HPS:1.0"],
-        },
-        geometry=[Point(bx, by)],
-        crs="EPSG:4326",
-    )
-    destinations = gpd.GeoDataFrame(
-        {
-            "id": ["HPS"],
-            "name": ["Hospital"],
-            "MED1": [1],
-            "MED2": [0],
-            "MED3": [0],
-            "base": [1],
-            "distance_km": [1.0],
-            "status": ["reachable"],
-        },
-        geometry=[Point(bx, by)],
-        crs="EPSG:4326",
-    )
+    bases, destinations = map_bases_and_destinations()
     line = route_lines(field.grid, loop(field.grid, 5, 5, 6))
     chosen = gpd.GeoDataFrame(
         {"base": [1], "role": ["fleet"], "walker": [4], "coverage": [9.0], "order": [1.0]},

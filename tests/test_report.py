@@ -16,14 +16,14 @@ import pandas as pd
 import pytest
 from affine import Affine
 from PIL import Image
-from shapely.geometry import LineString, Point
+from shapely.geometry import LineString
 
 from dronego import report
 from dronego.data.field import Field
 from dronego.data.grid import Grid
 from dronego.errors import ReportError
 
-from helpers import ALBERS, ROOT
+from helpers import ALBERS, ROOT, map_bases_and_destinations
 
 NOTEBOOKS = sorted((ROOT / "notebooks").glob("*.ipynb"))
 
@@ -440,36 +440,8 @@ def tiny_field() -> Field:
 
 
 def map_layers(field: Field):
-    from pyproj import Transformer
-
-    to_lonlat = Transformer.from_crs(ALBERS, "EPSG:4326", always_xy=True)
-    bx, by = to_lonlat.transform(41500.0, 378500.0)
-    dx, dy = to_lonlat.transform(43000.0, 378000.0)
-    bases = gpd.GeoDataFrame(
-        {
-            "base": [1],
-            "lat": [by],
-            "lon": [bx],
-            "destinations": ["HPS"],
-            "margins_round_trip_km": ["HPS:13.95"],
-        },
-        geometry=[Point(bx, by)],
-        crs="EPSG:4326",
-    )
-    destinations = gpd.GeoDataFrame(
-        {
-            "id": ["HPS"],
-            "name": ["Hospital"],
-            "MED1": [1],
-            "MED2": [1],
-            "MED3": [0],
-            "base": [1],
-            "distance_km": [1.6],
-            "status": ["reachable"],
-        },
-        geometry=[Point(dx, dy)],
-        crs="EPSG:4326",
-    )
+    bases, destinations = map_bases_and_destinations()
+    (bx, by), (dx, dy) = bases.geometry.iloc[0].coords[0], destinations.geometry.iloc[0].coords[0]
     line = LineString([(bx, by), (dx, dy), (bx, by)])
     routes = {
         e: gpd.GeoDataFrame(
