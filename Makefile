@@ -43,7 +43,9 @@ pytest-fast: $(STAMP)
 	$(BIN)/python -m pytest -m "not e2e and not mirror"
 
 # Re-resolve every dependency of requirements.in, pinned with hashes, into environment.lock
-# (Python 3.11, Linux x86_64). Uses uv in a throw-away virtual environment.
+# (Python 3.11, Linux x86_64). Uses uv in a throw-away virtual environment. Then add back the
+# plain urllib3 entry beside urllib3[socks] (same version and hashes): pip's hash-checking
+# install of a fresh venv needs both (see the comment above them in environment.lock).
 lock:
 	$(PYTHON) -m venv .venv-lock
 	.venv-lock/bin/python -m pip install --quiet uv==0.13.14
