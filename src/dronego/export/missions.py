@@ -7,6 +7,7 @@ sea level (MAVLink frame MAV_FRAME_GLOBAL, QGroundControl altitude mode "AMSL").
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Sequence
 from typing import Any
 from xml.sax.saxutils import escape
@@ -27,13 +28,20 @@ QGC_FIRMWARE_PX4 = 12
 QGC_VEHICLE_MULTIROTOR = 2
 
 
+@functools.lru_cache(maxsize=8)
+def _to_lonlat(crs: str) -> Transformer:
+    """The transformer from a grid CRS to EPSG:4326 (lon, lat), made once per CRS: making one
+    takes longer than transforming a route."""
+    return Transformer.from_crs(crs, "EPSG:4326", always_xy=True)
+
+
 def route_waypoints(field: Field, cells: np.ndarray, height_m: float) -> np.ndarray:
     """(lat, lon, altitude AMSL in m) of every cell centre of a route (flat cell indices)."""
     rows, cols = np.divmod(np.asarray(cells, dtype=np.int64), field.grid.width)
     t = field.grid.transform
     xs = t.c + (cols + 0.5) * t.a
     ys = t.f + (rows + 0.5) * t.e
-    lon, lat = Transformer.from_crs(field.grid.crs, "EPSG:4326", always_xy=True).transform(xs, ys)
+    lon, lat = _to_lonlat(str(field.grid.crs)).transform(xs, ys)
     altitude = field.elevation[rows, cols].astype(float) + height_m
     return np.column_stack([lat, lon, altitude])
 

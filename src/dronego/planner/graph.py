@@ -143,8 +143,9 @@ def _settle(indptr, indices, weights, src, target_index, limit, max_hits, work, 
     """Dijkstra from node ``src`` over the CSR graph, up to ``limit`` metres and until
     ``max_hits`` targets (``target_index[node]`` >= 0) are settled: writes their target
     indices and distances, nearest first, into ``hit`` and ``hit_d`` and returns their
-    number. ``work`` = (dist, done, touched, heap_d, heap_n) is reset before returning."""
-    dist, done, touched, heap_d, heap_n = work
+    number. ``work`` = (dist, done, touched, heap_d, heap_n, pred) is reset before returning,
+    except ``pred``: the node each settled node was reached from."""
+    dist, done, touched, heap_d, heap_n, pred = work
     dist[src] = 0.0
     touched[0] = src
     n_touched = 1
@@ -167,6 +168,7 @@ def _settle(indptr, indices, weights, src, target_index, limit, max_hits, work, 
                     touched[n_touched] = v
                     n_touched += 1
                 dist[v] = nd
+                pred[v] = u
                 size = _heap_push(heap_d, heap_n, size, nd, v)
     for i in range(n_touched):
         dist[touched[i]] = np.inf
@@ -182,6 +184,7 @@ def _search_work(n_nodes, n_edges):
         np.empty(n_nodes, dtype=np.int64),
         np.empty(n_edges + 1),
         np.empty(n_edges + 1, dtype=np.int64),
+        np.full(n_nodes, -1, dtype=np.int64),
     )
 
 
@@ -229,24 +232,84 @@ def bounded_distances(graph: LandGraph, nodes: np.ndarray, limit_m: float) -> np
     )
 
 
+@njit(cache=True)
+def _leg_paths(indptr, indices, weights, sources, targets, limits):
+    """Dijkstra from each source until its target is settled (or ``limits`` metres): the
+    paths (nodes, source first), concatenated, their offsets and lengths (inf: no path)."""
+    n_nodes = indptr.shape[0] - 1
+    work = _search_work(n_nodes, indices.shape[0])
+    pred = work[5]
+    target_index = np.full(n_nodes, -1, dtype=np.int64)
+    hit = np.empty(1, dtype=np.int64)
+    hit_d = np.empty(1)
+    n_legs = sources.shape[0]
+    lengths = np.full(n_legs, np.inf)
+    offsets = np.zeros(n_legs + 1, dtype=np.int64)
+    out = np.empty(max(16, 4 * n_legs), dtype=np.int64)
+    back = np.empty(n_nodes, dtype=np.int64)
+    used = 0
+    for leg in range(n_legs):
+        src, dst = sources[leg], targets[leg]
+        target_index[dst] = 0
+        found = _settle(
+            indptr, indices, weights, src, target_index, limits[leg], 1, work, hit, hit_d
+        )
+        target_index[dst] = -1
+        steps = 0
+        if found:
+            lengths[leg] = hit_d[0]
+            # every node on the way was reached by this search, so its predecessor is this
+            # search's (the search resets distances, not predecessors)
+            node = dst
+            while node != src:
+                back[steps] = node
+                steps += 1
+                node = pred[node]
+            back[steps] = src
+            steps += 1
+        if used + steps > out.shape[0]:
+            grown = np.empty(2 * (used + steps), dtype=np.int64)
+            grown[:used] = out[:used]
+            out = grown
+        for k in range(steps):
+            out[used + k] = back[steps - 1 - k]
+        used += steps
+        offsets[leg + 1] = used
+    return out[:used], offsets, lengths
+
+
+def shortest_paths(
+    graph: LandGraph, sources: np.ndarray, targets: np.ndarray, limits_m: np.ndarray
+) -> tuple[list[np.ndarray], np.ndarray]:
+    """Over-land shortest paths from each of ``sources`` to the target of the same position
+    (graph nodes): each path's nodes (both ends included) and the lengths (m). ``limits_m``
+    (per leg) must be at least the leg's length (e.g. the length of any path between its
+    ends); they keep the searches small. One search's work arrays serve every leg, so many
+    short legs cost little; a leg with no path within its limit raises
+    :class:`InputDataError`."""
+    sources = np.asarray(sources, dtype=np.int64)
+    targets = np.asarray(targets, dtype=np.int64)
+    limits = np.broadcast_to(np.asarray(limits_m, dtype=np.float64), sources.shape).copy()
+    flat, offsets, lengths = _leg_paths(*_csr_arrays(graph.graph), sources, targets, limits)
+    missing = np.flatnonzero(~np.isfinite(lengths))
+    if len(missing):
+        leg = int(missing[0])
+        raise InputDataError(
+            f"no over-land path of at most {limits[leg]:.0f} m between cells "
+            f"{graph.cells[sources[leg]]} and {graph.cells[targets[leg]]}"
+        )
+    return [flat[offsets[i] : offsets[i + 1]] for i in range(len(sources))], lengths
+
+
 def shortest_path(
     graph: LandGraph, a: int, b: int, limit_m: float = np.inf
 ) -> tuple[list[int], float]:
     """An over-land shortest path from node ``a`` to node ``b``: its nodes (both ends
-    included) and length (m). ``limit_m``, when given, must be at least its length (e.g.
-    the length of any path between them); it keeps the search small."""
+    included) and length (m); see :func:`shortest_paths`."""
     if a == b:
         return [int(a)], 0.0
-    dist, pred = dijkstra(graph.graph, indices=a, return_predecessors=True, limit=limit_m)
-    if not np.isfinite(dist[b]):
-        raise InputDataError(
-            f"no over-land path of at most {limit_m:.0f} m between cells {graph.cells[a]} and "
-            f"{graph.cells[b]}"
-        )
-    path = [int(b)]
-    while path[-1] != a:
-        path.append(int(pred[path[-1]]))
-    return path[::-1], float(dist[b])
+    paths, lengths = shortest_paths(graph, np.array([a]), np.array([b]), np.array([limit_m]))
+    return [int(n) for n in paths[0]], float(lengths[0])
 
 
 @njit(cache=True, parallel=True)

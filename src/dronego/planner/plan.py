@@ -12,7 +12,6 @@ again on the field (coverage counts the importance of the distinct cells of all 
 
 from __future__ import annotations
 
-import itertools
 import logging
 import math
 import time
@@ -21,12 +20,13 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 import pyvrp
+from pyvrp.search import LocalSearch, PerturbationManager, compute_neighbours
 from pyvrp.stop import MaxIterations, MaxRuntime
 
 from dronego.data.field import Field
 from dronego.errors import ConfigError
 from dronego.planner.construct import branch_loop, insertion_routes, road_tree, turn_loop
-from dronego.planner.graph import LandGraph, client_distances, land_graph, shortest_path
+from dronego.planner.graph import LandGraph, client_distances, land_graph, shortest_paths
 
 log = logging.getLogger(__name__)
 
@@ -93,6 +93,10 @@ class Prepared:
     cell_m: float
     budget_m: float
     prepare_s: float
+    #: The solver's granular neighbourhood of the clients (PyVRP's compute_neighbours),
+    #: computed at the first solve and kept for the next ones: it depends on the clients and
+    #: their distances, not on the number of routes (seconds for thousands of clients).
+    neighbours: dict | None = None
 
     @property
     def clients(self) -> int:
@@ -253,19 +257,13 @@ def _trim(prepared: Prepared, visits: np.ndarray, budget: int) -> np.ndarray:
 def fly(prepared: Prepared, visits: Sequence[int]) -> tuple[np.ndarray, float]:
     """The route flown through ``visits`` (client location indices) along over-land shortest
     paths, base to base: graph nodes and 3-D length (m)."""
-    graph = prepared.graph
-    stops = [0, *visits, 0]
-    path = [graph.base]
-    length = 0.0
-    for u, v in itertools.pairwise(stops):
-        # The matrix holds the length of a flyable path, so the shortest lies within it.
-        limit = prepared.distance[u, v] / DISTANCE_SCALE + 1.0
-        leg, leg_length = shortest_path(
-            graph, int(prepared.nodes[u]), int(prepared.nodes[v]), limit
-        )
-        path.extend(leg[1:])
-        length += leg_length
-    return np.asarray(path, dtype=np.int64), length
+    stops = np.array([0, *visits, 0], dtype=np.int64)
+    # The matrix holds the length of a flyable path, so the shortest lies within it.
+    limits = prepared.distance[stops[:-1], stops[1:]] / DISTANCE_SCALE + 1.0
+    nodes = prepared.nodes[stops]
+    legs, lengths = shortest_paths(prepared.graph, nodes[:-1], nodes[1:], limits)
+    path = np.concatenate([[prepared.graph.base], *(leg[1:] for leg in legs)])
+    return path.astype(np.int64), float(lengths.sum())
 
 
 def _measure(
@@ -288,6 +286,27 @@ def _measure(
         own.append(float(importance[np.unique(path)].sum()))
     union = np.unique(np.concatenate(flown)) if flown else np.zeros(0, dtype=np.int64)
     return flown, lengths, own, float(importance[union].sum())
+
+
+def _solve(
+    data: pyvrp.ProblemData,
+    stop,
+    seed: int,
+    params: pyvrp.SolveParams,
+    initial: pyvrp.Solution,
+    neighbours: dict,
+) -> pyvrp.Result:
+    """:func:`pyvrp.solve` (PyVRP 0.14) from ``initial``, with the granular ``neighbours``
+    given instead of computed: the same search, without recomputing the neighbourhood for
+    each problem of a base."""
+    rng = pyvrp.RandomNumberGenerator(seed=seed)
+    search = LocalSearch(data, rng, neighbours, PerturbationManager(params.perturbation))
+    for operator in params.operators:
+        if operator.supports(data):
+            search.add_operator(operator(data))
+    penalties = pyvrp.PenaltyManager(params.penalty.midpoint_penalties(data), params.penalty)
+    ils = pyvrp.IteratedLocalSearch(data, penalties, search, initial, params.ils)
+    return ils.run(stop, False, False, params.display_interval)
 
 
 class _Recorder(pyvrp.IteratedLocalSearchCallbacks):
@@ -328,14 +347,9 @@ def plan_routes(
         stop = MaxRuntime(settings.time_limit_s)
     recorder = _Recorder()
     params = pyvrp.SolveParams(ils=pyvrp.IteratedLocalSearchParams(callbacks=recorder))
-    result = pyvrp.solve(
-        data,
-        stop,
-        seed=settings.seed,
-        collect_stats=False,
-        params=params,
-        initial_solution=initial,
-    )
+    if prepared.neighbours is None:
+        prepared.neighbours = compute_neighbours(data, params.neighbourhood)
+    result = _solve(data, stop, settings.seed, params, initial, prepared.neighbours)
     best = result.best if result.best.is_feasible() else initial
     flown, lengths, own, union = _measure(prepared, _visits(best))
     claimed = float(importance[prepared.nodes[[v for r in _visits(best) for v in r]]].sum())
