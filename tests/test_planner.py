@@ -10,42 +10,11 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from dronego.data.field import Field
-from dronego.data.grid import grid_for_bounds
 from dronego.errors import ConfigError
 from dronego.planner.plan import PlannerSettings, plan_routes, prepare
 
-from helpers import ALBERS
+from helpers import square_loop, toy_field
 from validators import check_route
-
-
-def toy_field(size, roads, sea=()):
-    """A flat size x size field of 100 m cells; ``roads``: {(row, col): importance};
-    ``sea``: cells at sea."""
-    grid = grid_for_bounds((0, 0, size * 100.0, size * 100.0), 100.0, 0, ALBERS)
-    land = np.ones((size, size), np.uint8)
-    for r, c in sea:
-        land[r, c] = 0
-    importance = np.zeros((size, size), np.float32)
-    for (r, c), w in roads.items():
-        importance[r, c] = w
-    importance[land == 0] = 0
-    elevation = np.zeros((size, size), np.float32)
-    return Field(grid, elevation, importance, land, np.ones_like(land))
-
-
-def square_loop(top, left, side, weight):
-    """Road cells of the outline of a side x side square with its top-left cell at (top, left)."""
-    cells = {}
-    for i in range(side):
-        for r, c in (
-            (top, left + i),
-            (top + side - 1, left + i),
-            (top + i, left),
-            (top + i, left + side - 1),
-        ):
-            cells[(r, c)] = weight
-    return cells
 
 
 def settings(budget_m, **kw):

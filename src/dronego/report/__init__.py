@@ -1,9 +1,14 @@
 """The report (docs/report.md): the paper's reference numbers (:mod:`.paper`), the tables and
-computed sentences of the notebooks (:mod:`.tables`; of the planner's section :mod:`.planner`),
+computed sentences of the notebooks (:mod:`.tables`; of the planner's section :mod:`.planner`,
+of the campaign's :mod:`.campaign`),
 data sources (:mod:`.provenance`), figures (:mod:`.images`), the offline interactive map
 (:mod:`.map`) and the rendering into one HTML file (:mod:`.render`). The notebooks use these
 names as ``report.<name>``."""
 
+from dronego.report.campaign import (
+    campaign_sentence,
+    campaign_table,
+)
 from dronego.report.images import (
     compact_image,
     show_image,
@@ -61,6 +66,8 @@ __all__ = [
     "PAPER_HEADLINES",
     "PAPER_RANGES",
     "SECTIONS",
+    "campaign_sentence",
+    "campaign_table",
     "compact_image",
     "field_background",
     "field_key_figures",

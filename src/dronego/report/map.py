@@ -153,6 +153,75 @@ def _route_traces(routes, experiment: str) -> list[dict[str, Any]]:
     return traces
 
 
+#: The menu entries of the campaigns, after the planner: "campaign: <source>".
+CAMPAIGN = "campaign: {source}"
+#: The hours of a campaign the map shows (its first day).
+CAMPAIGN_MAP_HOURS = 24.0
+
+
+def _hour_colour(hours: float, span: float) -> str:
+    """The colour of a take-off time on the viridis scale over [0, span] hours."""
+    from matplotlib import colormaps
+    from matplotlib.colors import to_hex
+
+    return to_hex(colormaps["viridis"](min(max(hours / span, 0.0), 1.0)))
+
+
+def _campaign_traces(sorties, source: str, span: float) -> list[dict[str, Any]]:
+    """Plotly traces (as dicts) of one campaign's sorties that take off within ``span`` hours
+    (results/campaign/{source}/sorties.geojson): one line per sortie coloured by its take-off
+    time, grouped in the legend by base, and an invisible marker that carries the colour
+    bar."""
+    shown = sorties[sorties["takeoff_h"] < span].sort_values(["takeoff_h", "base", "drone"])
+    traces, seen = [], set()
+    for r in shown.itertuples():
+        coords = np.round(np.asarray(r.geometry.coords)[:, :2], 5)
+        traces.append(
+            {
+                "type": "scatter",
+                "mode": "lines",
+                "x": coords[:, 0].tolist(),
+                "y": coords[:, 1].tolist(),
+                "line": {"color": _hour_colour(r.takeoff_h, span), "width": 2.0},
+                "name": f"base {int(r.base)}: {source} sorties",
+                "legendgroup": f"campaign/{source}/{int(r.base)}",
+                "showlegend": int(r.base) not in seen,
+                "visible": True,
+                "hovertemplate": (
+                    f"{source} campaign<br>base {int(r.base)}, drone {int(r.drone)}, sortie "
+                    f"{int(r.sortie)}<br>take-off {r.takeoff_h:.2f} h, landing "
+                    f"{r.landing_h:.2f} h, {r.length_km:.1f} km<br>new coverage "
+                    f"{r.new_coverage:.1f}<extra></extra>"
+                ),
+            }
+        )
+        seen.add(int(r.base))
+    if len(shown):
+        first = np.asarray(shown.iloc[0].geometry.coords)[0]
+        traces.append(
+            {
+                "type": "scatter",
+                "mode": "markers",
+                "x": [float(first[0])],
+                "y": [float(first[1])],
+                "marker": {
+                    "color": [0.0],
+                    "cmin": 0.0,
+                    "cmax": span,
+                    "colorscale": "Viridis",
+                    "showscale": True,
+                    "opacity": 0.0,
+                    "colorbar": {"title": {"text": "take-off (h)"}, "thickness": 14},
+                },
+                "hoverinfo": "skip",
+                "showlegend": False,
+                "name": f"{source} take-off times",
+                "visible": True,
+            }
+        )
+    return traces
+
+
 def interactive_map(
     field,
     bases,
@@ -161,6 +230,7 @@ def interactive_map(
     title: str = "Bases, destinations and chosen routes",
     height: int | None = None,
     planned=None,
+    campaigns: Mapping[str, Any] | None = None,
 ):
     """Plotly figure (lon/lat axes) of the bases, destinations and chosen routes over the field,
     self-contained (no map tiles): the field as a background image, each route a line with a
@@ -171,7 +241,9 @@ def interactive_map(
     ``height``: pixels (default: from the field's aspect, 400 to 800); ``planned``: the
     planner's routes (results/routes/planner/best_routes.geojson), when given the menu entry
     "planner" after the experiments, with each base's fleet routes shown and its single-route
-    plan in the legend (:func:`planned_chosen_routes`).
+    plan in the legend (:func:`planned_chosen_routes`); ``campaigns``: source ->
+    results/campaign/{source}/sorties.geojson, each a menu entry "campaign: <source>" with
+    the sorties of its first :data:`CAMPAIGN_MAP_HOURS` hours coloured by take-off time.
     """
     import plotly.graph_objects as go
 
@@ -193,8 +265,15 @@ def interactive_map(
         if PLANNER in routes:
             raise ValueError(f"an experiment is named {PLANNER!r}, the planner's menu entry")
         routes[PLANNER] = planned_chosen_routes(planned)
-    experiments = list(routes)
-    per_experiment = {e: _route_traces(routes[e].to_crs("EPSG:4326"), e) for e in experiments}
+    per_experiment = {e: _route_traces(routes[e].to_crs("EPSG:4326"), e) for e in routes}
+    for source, sorties in (campaigns or {}).items():
+        entry = CAMPAIGN.format(source=source)
+        if entry in per_experiment:
+            raise ValueError(f"an experiment is named {entry!r}, a campaign's menu entry")
+        per_experiment[entry] = _campaign_traces(
+            sorties.to_crs("EPSG:4326"), source, CAMPAIGN_MAP_HOURS
+        )
+    experiments = list(per_experiment)
     shown = {e: [t["visible"] for t in per_experiment[e]] for e in experiments}
     for experiment in experiments:
         for trace in per_experiment[experiment]:

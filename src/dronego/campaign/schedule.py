@@ -1,0 +1,240 @@
+"""The reconnaissance campaign in time (docs/model.md section 10).
+
+Every reconnaissance drone flies sorties back to back: a sortie of length L (km) is in the
+air L / V hours (V the drone's speed, km/h), then ``turnaround_min`` minutes on the ground.
+The sorties are planned in time order: the next drone to be free (ties: the lower base, then
+the lower drone number) takes, from its base's pool of candidate routes, the one that films
+the most road importance not filmed by any sortie planned before it (any drone, any base) and
+that lands within the horizon. A drone stops when no candidate that fits adds anything.
+
+A route's cells are claimed when its sortie is planned (at take-off), so two drones in the air
+never film the same cells twice; the footage counts as filmed when the drone lands, so the
+coverage curve steps up at landings.
+"""
+
+from __future__ import annotations
+
+import heapq
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+
+import numpy as np
+import pandas as pd
+
+from dronego.analysis.combine import route_cells
+from dronego.errors import ConfigError
+
+#: Columns of a campaign schedule (:func:`schedule_campaign`) and their types, docs/outputs.md.
+SCHEDULE_TYPES = {
+    "base": "int64",
+    "drone": "int64",
+    "sortie": "int64",
+    "candidate": "int64",
+    "takeoff_h": "float64",
+    "landing_h": "float64",
+    "length_km": "float64",
+    "own_coverage": "float64",
+    "new_coverage": "float64",
+}
+SCHEDULE_COLUMNS = list(SCHEDULE_TYPES)
+
+
+@dataclass(frozen=True)
+class CampaignSettings:
+    """``hours``: the horizon (h) every sortie lands within; ``turnaround_min``: minutes on
+    the ground between a landing and the next take-off of the same drone; ``speed_kmh``: the
+    reconnaissance drone's speed (km/h)."""
+
+    hours: float = 24.0
+    turnaround_min: float = 30.0
+    speed_kmh: float = 79.0
+
+    def validate(self) -> None:
+        """Raise :class:`ConfigError` naming the key of a bad setting."""
+        if not self.hours > 0:
+            raise ConfigError(f"config key campaign.hours: {self.hours} is not > 0")
+        if not self.turnaround_min >= 0:
+            raise ConfigError(
+                f"config key campaign.turnaround_min: {self.turnaround_min} is not >= 0"
+            )
+        if not self.speed_kmh > 0:
+            raise ConfigError(
+                f"the reconnaissance drone's speed must be > 0 km/h, got {self.speed_kmh}"
+            )
+
+    def sortie_hours(self, length_m: float) -> float:
+        """Time in the air (h) of a sortie of ``length_m`` metres."""
+        return length_m / 1000.0 / self.speed_kmh
+
+    def sorties_per_drone(self, budget_m: float) -> int:
+        """Sorties of at most ``budget_m`` metres one drone can always fly within the horizon
+        (the first takes off at 0 h; each later one a sortie plus a turnaround after)."""
+        flight = self.sortie_hours(budget_m)
+        cycle = flight + self.turnaround_min / 60.0
+        return max(0, int(np.floor((self.hours - flight) / cycle + 1e-9)) + 1)
+
+
+@dataclass
+class Pool:
+    """The candidate sorties of one base: ``routes`` (flat cell indices, base first and last),
+    their 3-D lengths ``length_m`` (m) and ``ids`` (the walker, or the planned route's number),
+    best first: the scheduler breaks ties by this order."""
+
+    routes: list[np.ndarray]
+    length_m: np.ndarray
+    ids: np.ndarray
+
+    def __post_init__(self) -> None:
+        self.length_m = np.asarray(self.length_m, dtype=float)
+        self.ids = np.asarray(self.ids, dtype=np.int64)
+        if not len(self.routes) == len(self.length_m) == len(self.ids):
+            raise ValueError("a pool's routes, lengths and ids differ in number")
+
+
+def filmed_cells(route: np.ndarray, width: int) -> np.ndarray:
+    """The distinct flat cells a route films: those it visits or overflies (docs/model.md
+    section 6)."""
+    return route_cells(np.asarray(route, dtype=np.int64), width)
+
+
+class _Candidates:
+    """A pool's road cells, concatenated, for the new coverage of every candidate at once."""
+
+    def __init__(self, pool: Pool, importance: np.ndarray, width: int) -> None:
+        cells = [filmed_cells(r, width) for r in pool.routes]
+        roads = [c[importance[c] > 0] for c in cells]
+        self.own = np.array([float(importance[c].sum()) for c in roads])
+        keep = np.flatnonzero([len(c) > 0 for c in roads])
+        self.index = keep
+        self.cells = np.concatenate([roads[i] for i in keep]) if len(keep) else np.zeros(0, int)
+        sizes = np.array([len(roads[i]) for i in keep], dtype=np.int64)
+        self.starts = np.concatenate([[0], np.cumsum(sizes)[:-1]]).astype(np.int64)
+        self.weights = importance[self.cells]
+        self.left = np.ones(len(keep), dtype=bool)
+
+    def gains(self, filmed: np.ndarray) -> np.ndarray:
+        """New coverage of each kept candidate given the ``filmed`` cells (bool, flat)."""
+        if not len(self.index):
+            return np.zeros(0)
+        return np.add.reduceat(np.where(filmed[self.cells], 0.0, self.weights), self.starts)
+
+
+def schedule_campaign(
+    pools: Mapping[int, Pool],
+    drones: Mapping[int, int],
+    importance: np.ndarray,
+    width: int,
+    settings: CampaignSettings,
+) -> tuple[pd.DataFrame, list[np.ndarray]]:
+    """The campaign's sorties in take-off order (see the module docstring).
+
+    ``pools``: base -> candidate sorties; ``drones``: base -> number of reconnaissance drones
+    (numbered 1, 2, ... within the base); ``importance``: road importance of every field cell
+    (flat); ``width``: the field's width in cells. Returns the schedule (columns
+    :data:`SCHEDULE_COLUMNS`: ``sortie`` counts the drone's sorties from 1, ``candidate`` is the
+    pool id of the route flown, ``own_coverage`` what it films alone, ``new_coverage`` what no
+    earlier sortie filmed) and the routes flown, in its row order."""
+    settings.validate()
+    importance = np.asarray(importance, dtype=float).ravel()
+    candidates = {b: _Candidates(pools[b], importance, width) for b in sorted(pools)}
+    filmed = np.zeros(importance.size, dtype=bool)
+    free = [(0.0, int(b), d) for b in sorted(drones) if b in pools for d in range(1, drones[b] + 1)]
+    heapq.heapify(free)
+    count: dict[tuple[int, int], int] = {}
+    rows, flown = [], []
+    while free:
+        takeoff, base, drone = heapq.heappop(free)
+        pool, cand = pools[base], candidates[base]
+        fits = pool.length_m[cand.index] <= (settings.hours - takeoff) * settings.speed_kmh * 1e3
+        gains = np.where(cand.left & fits, cand.gains(filmed), -1.0)
+        if not len(gains) or gains.max() <= 0:
+            continue  # nothing left that this drone can add in time: it stays on the ground
+        pick = int(np.argmax(gains))  # ties: the first in the pool's order
+        cand.left[pick] = False
+        route = pool.routes[cand.index[pick]]
+        filmed[filmed_cells(route, width)] = True
+        length_m = float(pool.length_m[cand.index[pick]])
+        landing = takeoff + settings.sortie_hours(length_m)
+        count[base, drone] = count.get((base, drone), 0) + 1
+        rows.append(
+            {
+                "base": base,
+                "drone": drone,
+                "sortie": count[base, drone],
+                "candidate": int(pool.ids[cand.index[pick]]),
+                "takeoff_h": takeoff,
+                "landing_h": landing,
+                "length_km": length_m / 1000.0,
+                "own_coverage": float(cand.own[cand.index[pick]]),
+                "new_coverage": float(gains[pick]),
+            }
+        )
+        flown.append(np.asarray(route, dtype=np.int64))
+        heapq.heappush(free, (landing + settings.turnaround_min / 60.0, base, drone))
+    return pd.DataFrame(rows, columns=SCHEDULE_COLUMNS).astype(SCHEDULE_TYPES), flown
+
+
+def coverage_curve(
+    schedule: pd.DataFrame,
+    routes: Sequence[np.ndarray],
+    importance: np.ndarray,
+    width: int,
+    scopes: Mapping[str, np.ndarray],
+) -> pd.DataFrame:
+    """The filmed share of each scope's road importance against hours: a point at 0 h and
+    one at every landing (columns scope, hours, filmed, total, share). ``scopes``: name ->
+    flat cells of the scope (e.g. the road cells within reach of one base, of all bases, or
+    the island's); a cell counts once it is filmed by a sortie that has landed."""
+    importance = np.asarray(importance, dtype=float).ravel()
+    order = np.argsort(schedule["landing_h"].to_numpy(), kind="stable")
+    rows = []
+    for name, cells in scopes.items():
+        member = np.zeros(importance.size, dtype=bool)
+        member[np.asarray(cells, dtype=np.int64)] = True
+        total = float(importance[member].sum())
+        filmed = np.zeros(importance.size, dtype=bool)
+        rows.append({"scope": name, "hours": 0.0, "filmed": 0.0, "total": total})
+        done = 0.0
+        for i in order:
+            cells_i = filmed_cells(routes[i], width)
+            new = cells_i[member[cells_i] & ~filmed[cells_i]]
+            filmed[new] = True
+            done += float(importance[new].sum())
+            rows.append(
+                {
+                    "scope": name,
+                    "hours": float(schedule["landing_h"].iloc[i]),
+                    "filmed": done,
+                    "total": total,
+                }
+            )
+    curve = pd.DataFrame(rows, columns=["scope", "hours", "filmed", "total"])
+    curve["share"] = np.where(curve["total"] > 0, curve["filmed"] / curve["total"], np.nan)
+    return curve
+
+
+def pool_shares(
+    pools: Mapping[int, Pool],
+    importance: np.ndarray,
+    width: int,
+    scopes: Mapping[str, np.ndarray],
+) -> dict[str, float]:
+    """The share of each scope's road importance that all candidates of all pools together
+    film: the most any campaign flying them can reach, whatever its horizon."""
+    importance = np.asarray(importance, dtype=float).ravel()
+    routes = [filmed_cells(r, width) for pool in pools.values() for r in pool.routes]
+    union = np.zeros(importance.size, dtype=bool)
+    if routes:
+        union[np.concatenate(routes)] = True
+    shares = {}
+    for name, cells in scopes.items():
+        cells = np.asarray(cells, dtype=np.int64)
+        total = float(importance[cells].sum())
+        shares[name] = float(importance[cells[union[cells]]].sum()) / total if total else np.nan
+    return shares
+
+
+def hours_to(curve: pd.DataFrame, scope: str, share: float) -> float:
+    """The first hour at which ``scope``'s filmed share reaches ``share`` (NaN: never)."""
+    points = curve[(curve["scope"] == scope) & (curve["share"] >= share - 1e-12)]
+    return float(points["hours"].min()) if len(points) else float("nan")

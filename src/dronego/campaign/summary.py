@@ -1,0 +1,53 @@
+"""The campaigns side by side (results/campaign/summary.csv): per source and scope, the share
+filmed at the horizon and the hours to each target share."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+import pandas as pd
+
+from dronego.campaign.schedule import hours_to
+
+
+def target_column(target: float) -> str:
+    """The summary column of the hours to a target share, e.g. ``hours_to_95``."""
+    return f"hours_to_{100 * target:g}".replace(".", "_")
+
+
+def campaign_summary(
+    schedules: pd.DataFrame, curves: pd.DataFrame, targets: Sequence[float], hours: float
+) -> pd.DataFrame:
+    """One row per (source, scope) of the curves (results/campaign/{source}/curve.csv, with
+    ``source``): the scope's road importance, the sorties flown (from the scope's base, or
+    all), their km, the share filmed by ``hours``, the share all the source's candidates
+    together film (``pool_share``, the ceiling of any campaign flying them) and the hours to
+    each of ``targets`` (NaN: not reached within the horizon); ``hours_ratio_<t>``: this
+    source's hours over the planner's for the same scope and target (NaN when either did not
+    reach it)."""
+    rows = []
+    for (source, scope), curve in curves.groupby(["source", "scope"], sort=False):
+        sorties = schedules[schedules["source"] == source]
+        if scope.startswith("base "):
+            sorties = sorties[sorties["base"] == int(scope.removeprefix("base "))]
+        row = {
+            "source": source,
+            "scope": scope,
+            "importance": float(curve["total"].iloc[0]),
+            "sorties": len(sorties),
+            "flown_km": float(sorties["length_km"].sum()),
+            "hours": float(hours),
+            "share": float(curve.loc[curve["hours"] <= hours + 1e-9, "share"].max()),
+            "pool_share": float(curve["pool_share"].iloc[0]),
+        }
+        for target in targets:
+            row[target_column(target)] = hours_to(curve, scope, target)
+        rows.append(row)
+    summary = pd.DataFrame(rows)
+    planner = summary[summary["source"] == "planner"].set_index("scope")
+    for target in targets:
+        column = target_column(target)
+        reference = summary["scope"].map(planner[column]) if len(planner) else np.nan
+        summary[column.replace("hours_to", "hours_ratio")] = summary[column] / reference
+    return summary
