@@ -23,6 +23,7 @@ include: "workflow/rules/bases.smk"
 include: "workflow/rules/walks.smk"
 include: "workflow/rules/analysis.smk"
 include: "workflow/rules/planner.smk"
+include: "workflow/rules/campaign.smk"
 include: "workflow/rules/learning.smk"
 include: "workflow/rules/report.smk"
 
@@ -43,5 +44,7 @@ rule all:
         rules.summarise_plans.output,
         rules.export_planned_routes.output,
         rules.export_planned_missions.output,
+        expand(rules.plan_campaign.output, source=CAMPAIGN_SOURCES),
+        rules.summarise_campaigns.output,
         rules.render_report.output,
         rules.compare_learning.output,

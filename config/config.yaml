@@ -124,3 +124,15 @@ planner:
 # Exported flight plans.
 missions:
   height_m: 50
+
+# The reconnaissance campaign over time (docs/model.md section 10): every reconnaissance drone
+# flies sorties back to back; hours until the roads within reach are filmed.
+campaign:
+  source: [planner, walk]
+  hours: 24
+  turnaround_min: 30
+  method: joint
+  time_limit_s: 15
+  iteration_limit: null
+  walk_experiment: modified
+  targets: [0.5, 0.8, 0.95]

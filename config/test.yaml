@@ -26,3 +26,8 @@ learning:
 planner:
   iteration_limit: 1000
   progress_s: [1, 2, 5]
+
+# The campaign's planner stopped by an iteration limit too (per solve), so that its candidate
+# sorties are deterministic and quick.
+campaign:
+  iteration_limit: 500

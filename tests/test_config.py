@@ -69,11 +69,30 @@ def test_defaults_equal_the_model(default):
         ({"data": {"http": {"retries": "3"}}}, r"config key data\.http\.retries: '3' is not"),
         ({"destinations": None}, r"config key destinations: None is not of type 'string'"),
         ({"learning": {"mix": 0}}, r"config key learning\.mix: 0 is less than or equal"),
+        ({"campaign": {"source": "drone"}}, r"config key campaign\.source: 'drone' is not one of"),
+        ({"campaign": {"method": "greedy"}}, r"config key campaign\.method: 'greedy' is not one"),
+        ({"campaign": {"hours": 0}}, r"config key campaign\.hours: 0 is less than or equal"),
     ],
 )
 def test_bad_values_name_the_key(default, schema, override, message):
     with pytest.raises(ConfigError, match=message):
         validate_config(merged(default, override), schema)
+
+
+def test_campaign_sources_are_one_name_or_a_list(default, schema):
+    from dronego.config import campaign_sources
+
+    assert campaign_sources(default) == ["planner", "walk"]
+    for source, expected in (("walk", ["walk"]), (["walk", "planner"], ["planner", "walk"])):
+        config = merged(default, {"campaign": {"source": source}})
+        validate_config(config, schema)
+        assert campaign_sources(config) == expected
+
+
+def test_campaign_walk_experiment_must_run(root, default):
+    config = merged(default, {"campaign": {"walk_experiment": "k13"}})
+    with pytest.raises(ConfigError, match=r"config key campaign\.walk_experiment: 'k13' is not"):
+        check_consistency(config, root)
 
 
 def test_data_source_auto(tmp_path, default):

@@ -52,10 +52,31 @@ def test_nothing_reruns_without_a_change(finished_run, tmp_path):
                 "all": 1,
             },
         ),
-        # The flight height of the missions: their exports only (the report does not read it).
+        # The flight height of the missions: their exports, and the campaigns' flight plans
+        # (written by plan_campaign, whose sorties' GeoJSON the report's map reads); no walk,
+        # no planning job.
         (
             {"missions": {"height_m": 80}},
-            {"export_missions": 4, "export_planned_missions": 1, "all": 1},
+            {
+                "export_missions": 4,
+                "export_planned_missions": 1,
+                "plan_campaign": 2,
+                "summarise_campaigns": 1,
+                "render_report": 1,
+                "all": 1,
+            },
+        ),
+        # The campaign planner's solver time: the planner's candidate sorties and the planner's
+        # campaign, not the walk's campaign nor the planner's own plans.
+        (
+            {"campaign": {"time_limit_s": 20}},
+            {
+                "plan_sorties": "bases",
+                "plan_campaign": 1,
+                "summarise_campaigns": 1,
+                "render_report": 1,
+                "all": 1,
+            },
         ),
         # The planner's solver time: the plans and what reads them, no walk.
         (
@@ -86,7 +107,15 @@ def test_nothing_reruns_without_a_change(finished_run, tmp_path):
             {"fit_sensitivity": 1, "render_report": 1, "all": 1},
         ),
     ],
-    ids=["best_routes", "height_m", "time_limit_s", "coverage_quantile", "epochs", "run"],
+    ids=[
+        "best_routes",
+        "height_m",
+        "campaign_time_limit_s",
+        "time_limit_s",
+        "coverage_quantile",
+        "epochs",
+        "run",
+    ],
 )
 def test_an_edit_reruns_only_what_reads_it(finished_run, tmp_path, override, expected):
     bases = len(pd.read_csv(finished_run / "results/bases/bases.csv"))

@@ -16,6 +16,7 @@ import rasterio
 import yaml
 from matplotlib.image import imread
 
+from browser import check_report_in_browser
 from helpers import (
     OVERPASS_ROADS,
     OVERPASS_STATUS,
@@ -51,6 +52,9 @@ RULES = [
     "summarise_plans",
     "export_planned_routes",
     "export_planned_missions",
+    "plan_sorties",
+    "plan_campaign",
+    "summarise_campaigns",
     "render_report",
 ]
 EXPERIMENTS = ["preliminary", "modified", "k4", "k12"]
@@ -586,6 +590,105 @@ def test_mission_plans_match_their_routes(test_run):
             check_plan(plan, field, cells, row.height_m)
 
 
+def test_every_campaign_sortie_is_valid_and_the_schedule_consistent(test_run):
+    """Both campaigns (docs/model.md section 10): every sortie passes the route validator
+    (base to base, K8 moves over land, 3-D length within the MFD and equal to the table's);
+    no drone flies two sorties at once and each take-off is the turnaround after the drone's
+    landing before; every sortie lands within 24 h; the new coverage and the island share are
+    recomputed here from the field in take-off and landing order; the planner flies its pools'
+    candidates and films at least the walk's share."""
+    from dronego.data.field import read_field
+
+    field = read_field(test_run / "results/field/field.tif")
+    importance = field.importance.ravel().astype(float)
+    island = float(importance[field.land.ravel() == 1].sum())
+    width = field.grid.width
+    drones = pd.read_csv(ROOT / "config/fleet/drones.csv").set_index("drone")
+    speed = drones.loc["B", "speed_kmh"]
+    mfd_m = speed * drones.loc["B", "flight_time_min"] / 60 * 1000
+    bases = pd.read_csv(test_run / "results/bases/bases.csv").set_index("base")
+    pools = pd.concat(
+        [pd.read_parquet(p) for p in (test_run / "results/campaign/planner/pool").glob("*.parquet")]
+    ).set_index(["base", "walker"])
+    shares = {}
+    for source in ("planner", "walk"):
+        folder = test_run / "results/campaign" / source
+        sorties = pd.read_parquet(folder / "sorties.parquet")
+        schedule = pd.read_csv(folder / "schedule.csv")
+        assert len(sorties) == len(schedule) > 0
+        assert sorties["takeoff_h"].is_monotonic_increasing
+        assert (sorties["landing_h"] <= 24.0 + 1e-9).all()
+        filmed: set[int] = set()
+        for row in sorties.itertuples():
+            base = bases.loc[row.base]
+            origin = int(base["row"]) * width + int(base["col"])
+            length = check_route(row.route, origin, field.land, field.elevation, 100.0, mfd_m, 8)
+            assert length == pytest.approx(row.length_km * 1000, rel=1e-6)
+            assert row.landing_h - row.takeoff_h == pytest.approx(row.length_km / speed)
+            cells = set(np.asarray(row.route).tolist())
+            assert row.new_coverage == pytest.approx(
+                sum(importance[c] for c in cells - filmed), abs=1e-3
+            )
+            assert row.new_coverage > 0
+            filmed |= cells
+            if source == "planner":
+                assert np.array_equal(pools.loc[(row.base, row.candidate), "route"], row.route)
+        for _, own in sorties.groupby(["base", "drone"]):
+            own = own.sort_values("takeoff_h")
+            assert own["sortie"].tolist() == list(range(1, len(own) + 1))
+            gaps = own["takeoff_h"].to_numpy()[1:] - own["landing_h"].to_numpy()[:-1]
+            assert (gaps >= 0.5 - 1e-9).all(), "a take-off within 30 min of the landing before"
+        # the island share once each sortie has landed, in landing order
+        landed: set[int] = set()
+        for row in sorties.sort_values("landing_h", kind="stable").itertuples():
+            landed |= set(np.asarray(row.route).tolist())
+            at = sum(importance[c] for c in landed) / island
+            assert row.cum_share_island == pytest.approx(at, rel=1e-6)
+        assert sorties["cum_share_reach"].max() <= 1.0 + 1e-9
+        curve = pd.read_csv(folder / "curve.csv")
+        every = curve[curve["scope"] == "all"]
+        assert every["share"].is_monotonic_increasing and every["share"].iloc[0] == 0
+        assert sorties["cum_share_reach"].max() == pytest.approx(every["share"].max())
+        shares[source] = every["share"].max()
+        assert (
+            schedule.drop(columns="plan").columns == sorties.drop(columns=["plan", "route"]).columns
+        ).all()
+    assert shares["planner"] >= shares["walk"]
+
+
+def test_campaign_summary_and_flight_plans(test_run):
+    """The summary's hours are the curve's first landings at the targets; one QGroundControl
+    plan per sortie matching its route, the GeoJSON and the KML with one feature each."""
+    from dronego.data.field import read_field
+
+    field = read_field(test_run / "results/field/field.tif")
+    summary = pd.read_csv(test_run / "results/campaign/summary.csv")
+    assert set(summary["source"]) == {"planner", "walk"}
+    for source in ("planner", "walk"):
+        folder = test_run / "results/campaign" / source
+        curve = pd.read_csv(folder / "curve.csv")
+        for row in summary[summary["source"] == source].itertuples():
+            points = curve[curve["scope"] == row.scope]
+            for target in (50, 80, 95):
+                reached = points.loc[points["share"] >= target / 100 - 1e-12, "hours"]
+                expected = reached.min() if len(reached) else np.nan
+                assert getattr(row, f"hours_to_{target}") == pytest.approx(expected, nan_ok=True)
+            assert row.share <= row.pool_share + 1e-9
+        sorties = pd.read_parquet(folder / "sorties.parquet")
+        features = gpd.read_file(folder / "sorties.geojson")
+        assert features.crs.to_epsg() == 4326 and len(features) == len(sorties)
+        assert (folder / "sorties.kml").read_text().count("<Placemark>") == len(sorties)
+        plans = sorted(p.name for p in (folder / "missions").glob("*.plan"))
+        assert plans == sorted(sorties["plan"])
+        for row in sorties.itertuples():
+            check_plan(
+                json.loads((folder / "missions" / row.plan).read_text()),
+                field,
+                np.asarray(row.route),
+                50.0,
+            )
+
+
 def test_report_outputs(test_run):
     """One self-contained HTML report: every section, no code, images and plotly.js inlined,
     the executed notebooks beside it."""
@@ -613,9 +716,20 @@ def test_report_outputs(test_run):
     text = soup.get_text()
     assert "© OpenStreetMap contributors, ODbL" in text
     assert "0.82" in text and "8 best, 4 worst" in text
-    for name in ("01_field_and_fleet", "02_routes", "03_analyses"):
+    # The campaign section's sentence and the campaigns' entries of the interactive map.
+    assert "The planner's campaign" in text and "The walk's campaign" in text
+    assert '"campaign: planner"' in html and '"campaign: walk"' in html
+    for name in ("01_field_and_fleet", "02_routes", "03_analyses", "04_planner", "05_campaign"):
         executed = nbformat.read(folder / f"{name}.ipynb", as_version=4)
         assert executed.metadata.papermill.parameters["root"] == str(test_run)
         assert any(c.get("outputs") for c in executed.cells if c.cell_type == "code")
     config = yaml.safe_load((folder / "config.yaml").read_text())
     assert config["run"]["name"] == "San Juan test region"
+
+
+def test_report_opens_in_a_browser_offline(test_run, tmp_path):
+    """The report in headless Chromium from file:// with the network off (tests/browser.py):
+    nothing requested over the network and no console error, the interactive map drawn (its
+    screenshot, map.png in tmp_path, not blank), and a real click on another entry of its
+    experiment menu shows that entry's traces."""
+    check_report_in_browser(test_run / "results/report/report.html", tmp_path / "map.png")

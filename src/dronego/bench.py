@@ -1,5 +1,5 @@
-"""Benchmarks that print figures: ``python -m dronego.bench packing``, ``... walks`` and
-``... planner``.
+"""Benchmarks that print figures: ``python -m dronego.bench packing``, ``... walks``,
+``... planner`` and ``... campaign``.
 
 ``walks``: the walk engine on the Puerto Rico field from base 1 (K = 8, modified model):
 walks and accepted moves per second on 1 thread and on all cores, compile time apart, and
@@ -14,6 +14,13 @@ the field), the solver's claimed coverage, the tight bound and gap, the preparat
 solver times, against the walk's best feasible single route and greedy fleet set of the
 same run (experiment ``planner.compare_experiment``). Targets: at least 5x the walk's best
 single route at every base, at least 7x the walk's fleet set on average over the bases.
+
+``campaign``: the two ways to plan the planner's candidate sorties of a base for the campaign
+(docs/model.md section 10), ``joint`` and ``sequential``, on every base of a ``make run``'s
+results with the run's config (or ``--time-limit``, the solver seconds of a base): per base and
+method the wall time, the candidates and the importance of their union (and that per second),
+and the campaign of the base's drones flying that pool alone: the share of the base's reach
+filmed in ``campaign.hours`` and the hours to each target share.
 
 ``packing``: every cargo-bay decision of the default config (targets: all under 10 s in
 total) and one container per base (target: each under 60 s). The containers are those of
@@ -356,6 +363,89 @@ def bench_planner(root: Path, time_limit_s: float | None, iteration_limit: int |
     )
 
 
+def bench_campaign(root: Path, time_limit_s: float | None, methods: list[str]) -> None:
+    """Plan every base's candidate sorties of results/ by each method; schedule each alone."""
+    import math
+
+    import yaml
+
+    from dronego.campaign.inputs import (
+        base_drones,
+        pool_settings,
+        schedule_settings,
+        sortie_budget_m,
+    )
+    from dronego.campaign.pools import planner_pool
+    from dronego.campaign.reach import reach_cells
+    from dronego.campaign.schedule import coverage_curve, hours_to, schedule_campaign
+    from dronego.data.field import read_field
+    from dronego.planner.plan import prepare
+    from dronego.walk.batch import base_origin
+
+    snapshot = root / "results" / "report" / "config.yaml"
+    config = yaml.safe_load(
+        (snapshot if snapshot.is_file() else root / "config" / "config.yaml").read_text()
+    )
+    needed = {
+        "field": root / "results/field/field.tif",
+        "bases": root / "results/bases/bases.csv",
+        "fleet": root / "results/fleet/fleet.csv",
+    }
+    missing = [f"{name} ({path})" for name, path in needed.items() if not path.is_file()]
+    if missing:
+        raise SystemExit(
+            "the campaign benchmark needs `make run` first; missing " + ", ".join(missing)
+        )
+    campaign = dict(config["campaign"])
+    if time_limit_s is not None:
+        campaign["time_limit_s"] = time_limit_s
+    field = read_field(needed["field"])
+    bases = pd.read_csv(needed["bases"])
+    fleet_table = pd.read_csv(needed["fleet"])
+    fleet = read_fleet_folder(root / "config" / "fleet")
+    budget_m = sortie_budget_m(fleet, config["walks"]["mfd_km"], config["planner"]["reserve_share"])
+    settings = schedule_settings(fleet, campaign)
+    planner = pool_settings(budget_m, config["planner"], campaign, int(config["seed"]))
+    targets = campaign["targets"]
+    importance = field.importance.ravel().astype(float)
+    width = field.grid.width
+    print(
+        f"campaign pools on {len(bases)} bases of results/ (sorties <= {budget_m / 1000:.2f} km, "
+        f"{settings.hours:g} h, turnaround {settings.turnaround_min:g} min, solver "
+        f"{campaign['time_limit_s']:g} s per base"
+        + (
+            f", {campaign['iteration_limit']} iterations per solve"
+            if campaign["iteration_limit"]
+            else ""
+        )
+        + "); each pool's campaign flown by its base's drones alone"
+    )
+    print(
+        f"{'base':>4} {'method':>10} {'drones':>6} {'asked':>5} {'routes':>6} {'wall s':>7} "
+        f"{'coverage':>8} {'per s':>6} {'share':>6} "
+        + " ".join(f"{f'h to {100 * t:g}%':>9}" for t in targets)
+    )
+    for base in bases["base"]:
+        base = int(base)
+        drones = base_drones(fleet_table, base, config["planner"]["routes"])
+        prepared = prepare(field, base_origin(bases, base), planner)
+        scope = {"reach": reach_cells(field, base_origin(bases, base), budget_m)}
+        asked = drones * settings.sorties_per_drone(budget_m)
+        for method in methods:
+            pool, facts = planner_pool(prepared, asked, planner, field.land.size, method)
+            schedule, routes = schedule_campaign(
+                {base: pool}, {base: drones}, importance, width, settings
+            )
+            curve = coverage_curve(schedule, routes, importance, width, scope)
+            hours = [hours_to(curve, "reach", t) for t in targets]
+            print(
+                f"{base:>4} {method:>10} {drones:>6} {asked:>5} {facts.routes:>6} "
+                f"{facts.wall_s:>7.1f} {facts.set_coverage:>8.1f} "
+                f"{facts.set_coverage / facts.wall_s:>6.1f} {100 * curve['share'].max():>5.1f}% "
+                + " ".join(f"{'-' if math.isnan(h) else f'{h:.2f}':>9}" for h in hours)
+            )
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(
         prog="python -m dronego.bench",
@@ -381,6 +471,16 @@ def main(argv: list[str] | None = None) -> int:
     planner.add_argument(
         "--iteration-limit", type=int, default=None, help="solver iterations per problem"
     )
+    campaign = sub.add_parser(
+        "campaign", help="the campaign's candidate sorties: joint vs sequential"
+    )
+    campaign.add_argument("--root", type=Path, default=ROOT, help="project root")
+    campaign.add_argument(
+        "--time-limit", type=float, default=None, help="solver seconds per base (config)"
+    )
+    campaign.add_argument(
+        "--methods", nargs="+", default=["joint", "sequential"], help="methods to compare"
+    )
     args = parser.parse_args(argv)
     if args.command == "packing":
         bench_packing(args.root, args.repeat)
@@ -388,6 +488,8 @@ def main(argv: list[str] | None = None) -> int:
         bench_walks(args.root, args.walkers, args.reference_walkers, args.repeat)
     elif args.command == "planner":
         bench_planner(args.root, args.time_limit, args.iteration_limit)
+    elif args.command == "campaign":
+        bench_campaign(args.root, args.time_limit, args.methods)
     return 0
 
 

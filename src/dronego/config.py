@@ -76,9 +76,18 @@ def data_source(config: Mapping[str, Any], root: str | os.PathLike[str]) -> str:
     return source
 
 
+def campaign_sources(config: Mapping[str, Any]) -> list[str]:
+    """The campaign sources that run (``campaign.source``: one name or a list), planner
+    first."""
+    source = config["campaign"]["source"]
+    chosen = {source} if isinstance(source, str) else set(source)
+    return [s for s in ("planner", "walk") if s in chosen]
+
+
 def check_consistency(config: Mapping[str, Any], root: str | os.PathLike[str]) -> None:
-    """Cross-key and cross-file rules: ``learning.experiment`` and
-    ``planner.compare_experiment`` name experiments that run (ones of ``walks.run``);
+    """Cross-key and cross-file rules: ``learning.experiment``,
+    ``planner.compare_experiment`` and ``campaign.walk_experiment`` name experiments that run
+    (ones of ``walks.run``);
     ``bases.k_max`` may exceed neither the number of destinations nor
     the number of containers available (``max_count`` of the container table)."""
     from dronego.data.destinations import read_destinations
@@ -87,6 +96,7 @@ def check_consistency(config: Mapping[str, Any], root: str | os.PathLike[str]) -
     for key, experiment in (
         ("learning.experiment", config["learning"]["experiment"]),
         ("planner.compare_experiment", config["planner"]["compare_experiment"]),
+        ("campaign.walk_experiment", config["campaign"]["walk_experiment"]),
     ):
         if experiment not in config["walks"]["run"]:
             raise ConfigError(

@@ -4,7 +4,13 @@
 # not rerun it (Snakemake's params rerun trigger).
 import re
 
-from dronego.config import check_consistency, data_source, resolve_experiments, validate_config
+from dronego.config import (
+    campaign_sources,
+    check_consistency,
+    data_source,
+    resolve_experiments,
+    validate_config,
+)
 from dronego.data.retrieve import manifest_entries
 from dronego.walk.batch import shard_walkers
 
@@ -20,11 +26,17 @@ DATA_SOURCE = data_source(config, ROOT)
 EXPERIMENT_SETTINGS = resolve_experiments(config)
 EXPERIMENTS = list(EXPERIMENT_SETTINGS)
 
+# The campaign sources that run (campaign.source: one name or a list), planner first, and the
+# walk experiment the walk source flies.
+CAMPAIGN_SOURCES = campaign_sources(config)
+CAMPAIGN_WALKS = config["campaign"]["walk_experiment"]
+
 
 wildcard_constraints:
     experiment="|".join(re.escape(e) for e in EXPERIMENTS),
     base=r"\d+",
     shard=r"\d+",
+    source="planner|walk",
     layer="land|contours",
 
 
@@ -129,6 +141,14 @@ def experiment_shards(wildcards):
 def first_batch(wildcards):
     """The walk shards of the learning experiment from one base."""
     return shards_of(config["learning"]["experiment"], [wildcards.base])
+
+
+def campaign_candidates(wildcards):
+    """The candidate sorties of a campaign source: the planner's pools of every base, or the
+    walk shards of campaign.walk_experiment."""
+    if wildcards.source == "planner":
+        return expand(rules.plan_sorties.output.pool, base=base_ids())
+    return shards_of(CAMPAIGN_WALKS, base_ids())
 
 
 def per_experiment(name):

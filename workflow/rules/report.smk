@@ -4,9 +4,11 @@
 # takes the ones its parameters cell declares; the per-experiment inputs (REPORT_PER_EXPERIMENT)
 # as {experiment: path}. The raw-input folders and the mirror's manifest come from report_data
 # and report_manifest (common.smk). The planner's inputs (planner.smk) are those of notebook
-# 04_planner, section "Planner vs walk", and the planner's routes of the interactive map.
+# 04_planner, section "Planner vs walk", and the planner's routes of the interactive map; the
+# campaign's (campaign.smk) those of 05_campaign, section "Campaign", and the campaigns'
+# sorties of the map, per source (REPORT_PER_SOURCE, as {source: path}).
 
-REPORT_NOTEBOOKS = ["01_field_and_fleet", "02_routes", "03_analyses", "04_planner"]
+REPORT_NOTEBOOKS = ["01_field_and_fleet", "02_routes", "03_analyses", "04_planner", "05_campaign"]
 
 # The report's per-experiment inputs, defined once: notebook parameter -> the rule output it
 # collects for every experiment that runs. render_report takes each as the named input of the
@@ -19,6 +21,13 @@ REPORT_PER_EXPERIMENT = {
     "fleet_routes_csv": rules.combine_routes.output.fleet_routes,
     "island_csv": rules.combine_routes.output.island,
     "chosen_routes_geojson": rules.combine_routes.output.geojson,
+}
+
+# The report's per-source inputs: notebook parameter -> the plan_campaign output it collects for
+# every campaign source that runs (campaign.source).
+REPORT_PER_SOURCE = {
+    "campaign_schedule_csv": rules.plan_campaign.output.schedule,
+    "campaign_sorties_geojson": rules.plan_campaign.output.geojson,
 }
 
 
@@ -61,6 +70,14 @@ rule render_report:
         planner_routes_png=rules.export_planned_routes.output.figure,
         planner_progress_png=rules.export_planned_routes.output.progress,
         planned_routes_geojson=rules.export_planned_routes.output.geojson,
+        campaign_summary_csv=rules.summarise_campaigns.output.summary,
+        campaign_curve_png=rules.summarise_campaigns.output.figure,
+        campaign_schedule_csv=expand(
+            REPORT_PER_SOURCE["campaign_schedule_csv"], source=CAMPAIGN_SOURCES
+        ),
+        campaign_sorties_geojson=expand(
+            REPORT_PER_SOURCE["campaign_sorties_geojson"], source=CAMPAIGN_SOURCES
+        ),
         data=report_data,
         manifest_csv=report_manifest,
     output:
@@ -78,6 +95,8 @@ rule render_report:
         run_name=config["run"]["name"],
         experiments=EXPERIMENTS,
         per_experiment=list(REPORT_PER_EXPERIMENT),
+        sources=CAMPAIGN_SOURCES,
+        per_source=list(REPORT_PER_SOURCE),
         kernel_name="python3",
     message:
         "Rendering the report of {params.run_name} into {output.html}"

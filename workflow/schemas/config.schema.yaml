@@ -9,7 +9,7 @@ description: >-
 type: object
 additionalProperties: false
 required: [run, seed, region, destinations, data, field, fleet, bases, walks, analysis, learning,
-           planner, missions]
+           planner, campaign, missions]
 properties:
   seed:
     description: >-
@@ -513,6 +513,81 @@ properties:
           The walk experiment the plans are compared with in results/plans/summary.csv and
           the report (one of walks.run; default modified).
         type: string
+  campaign:
+    description: >-
+      The reconnaissance campaign over time (docs/model.md section 10): every reconnaissance
+      drone of every base flies sorties back to back; the next free drone takes, from its
+      base's candidate sorties, the one that films the most road importance no earlier sortie
+      filmed. Outputs under results/campaign/{source}/.
+    type: object
+    additionalProperties: false
+    required: [source, hours, turnaround_min, method, time_limit_s, iteration_limit,
+               walk_experiment, targets]
+    properties:
+      source:
+        description: >-
+          Where the candidate sorties come from: planner (sorties planned on the field by the
+          planner, method campaign.method) or walk (the feasible routes of the walks of
+          campaign.walk_experiment, each re-scored on the cells not yet filmed). One source or
+          a list; each gets its own campaign (default [planner, walk], compared in the
+          report).
+        oneOf:
+          - {type: string, enum: [planner, walk]}
+          - type: array
+            items:
+              description: A campaign source.
+              type: string
+              enum: [planner, walk]
+            minItems: 1
+            uniqueItems: true
+      hours:
+        description: >-
+          The campaign's horizon (h): every sortie lands within it (default 24).
+        type: number
+        exclusiveMinimum: 0
+      turnaround_min:
+        description: >-
+          Minutes on the ground between a drone's landing and its next take-off (battery swap,
+          checks; default 30).
+        type: number
+        minimum: 0
+      method:
+        description: >-
+          How the planner's candidate sorties of a base are planned: joint (one
+          prize-collecting solve whose vehicles are all the sorties the base's drones can fly
+          within campaign.hours; default, measured better) or sequential (one single-route
+          solve per sortie on the importance the earlier ones left, the solver time shared
+          equally).
+        type: string
+        enum: [joint, sequential]
+      time_limit_s:
+        description: >-
+          Solver wall-clock time (s) of a base's candidate sorties (default 15); recorded in
+          the outputs. The planner's other keys (reserve_share, exact_radius_m, routes) apply.
+        type: number
+        exclusiveMinimum: 0
+      iteration_limit:
+        description: >-
+          Solver iterations per solve; when set, it stops the solver instead of the time
+          limit and the campaign is deterministic (default null: the time limit).
+        type: [integer, "null"]
+        minimum: 1
+      walk_experiment:
+        description: >-
+          The walk experiment whose routes the walk source flies (one of walks.run; default
+          modified).
+        type: string
+      targets:
+        description: >-
+          Shares of the road importance within reach of the bases whose hours to be filmed
+          the summary and the report give (default [0.5, 0.8, 0.95]).
+        type: array
+        items:
+          description: A share, above 0 and at most 1.
+          type: number
+          exclusiveMinimum: 0
+          maximum: 1
+        minItems: 1
   missions:
     description: The exported flight plans (GeoJSON, KML, QGroundControl).
     type: object

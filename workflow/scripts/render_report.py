@@ -29,6 +29,9 @@ def main(snakemake) -> None:
         "provenance_json": [os.path.join(folder, "provenance.json") for folder in inputs.data],
         "manifest_csv": inputs.manifest_csv[0] if len(inputs.manifest_csv) else None,
     }
+    # The per-source inputs of the campaign, as {source: path}.
+    for name in params.per_source:
+        fixed[name] = dict(zip(params.sources, inputs[name], strict=True))
     parameters = notebook_parameters(
         fixed, dict(inputs.items()), experiments, list(params.per_experiment)
     )

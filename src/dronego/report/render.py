@@ -32,6 +32,7 @@ SECTIONS: tuple[str, ...] = (
     "The paper's headline numbers and ours",
     "Data sources and licences",
     "Planner vs walk",
+    "Campaign",
 )
 
 

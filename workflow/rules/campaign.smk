@@ -1,0 +1,97 @@
+# The reconnaissance campaign over time (docs/model.md section 10): every reconnaissance drone
+# flies sorties back to back, each taking the candidate sortie of its base that films the most
+# road importance not filmed yet. The candidates of source "planner" are planned per base
+# (plan_sorties); those of source "walk" are the walks of campaign.walk_experiment.
+
+
+rule plan_sorties:
+    input:
+        unpack(fleet_inputs),
+        field=rules.build_field.output.field,
+        bases=rules.cluster_bases.output.bases,
+        fleet=rules.select_fleet.output.fleet,
+    output:
+        pool="results/campaign/planner/pool/{base}.parquet",
+    log:
+        "logs/plan_sorties/{base}.log",
+    benchmark:
+        "benchmarks/plan_sorties/{base}.tsv"
+    threads: 1
+    resources:
+        mem_mb=4000,
+        runtime=lambda wildcards, attempt: 10 * attempt,
+    params:
+        mfd_km=config["walks"]["mfd_km"],
+        planner={
+            key: config["planner"][key] for key in ("routes", "reserve_share", "exact_radius_m")
+        },
+        campaign={
+            key: config["campaign"][key]
+            for key in ("hours", "turnaround_min", "method", "time_limit_s", "iteration_limit")
+        },
+        seed=config["seed"],
+    message:
+        "Planning the candidate campaign sorties of base {wildcards.base}"
+    script:
+        "../scripts/plan_sorties.py"
+
+
+rule plan_campaign:
+    input:
+        unpack(fleet_inputs),
+        candidates=campaign_candidates,
+        field=rules.build_field.output.field,
+        bases=rules.cluster_bases.output.bases,
+        fleet=rules.select_fleet.output.fleet,
+    output:
+        schedule="results/campaign/{source}/schedule.csv",
+        curve="results/campaign/{source}/curve.csv",
+        sorties="results/campaign/{source}/sorties.parquet",
+        geojson="results/campaign/{source}/sorties.geojson",
+        kml="results/campaign/{source}/sorties.kml",
+        missions=directory("results/campaign/{source}/missions"),
+    log:
+        "logs/plan_campaign/{source}.log",
+    benchmark:
+        "benchmarks/plan_campaign/{source}.tsv"
+    resources:
+        mem_mb=3000,
+        runtime=10,
+    params:
+        mfd_km=config["walks"]["mfd_km"],
+        planner={key: config["planner"][key] for key in ("routes", "reserve_share")},
+        campaign={
+            key: config["campaign"][key]
+            for key in ("hours", "turnaround_min", "targets")
+        },
+        walk_experiment=CAMPAIGN_WALKS,
+        height_m=config["missions"]["height_m"],
+    message:
+        "Scheduling the {wildcards.source} campaign of every reconnaissance drone"
+    script:
+        "../scripts/plan_campaign.py"
+
+
+rule summarise_campaigns:
+    input:
+        schedules=expand(rules.plan_campaign.output.schedule, source=CAMPAIGN_SOURCES),
+        curves=expand(rules.plan_campaign.output.curve, source=CAMPAIGN_SOURCES),
+    output:
+        summary="results/campaign/summary.csv",
+        figure="results/campaign/coverage_curve.png",
+    log:
+        "logs/summarise_campaigns.log",
+    benchmark:
+        "benchmarks/summarise_campaigns.tsv"
+    resources:
+        mem_mb=800,
+        runtime=5,
+    params:
+        sources=CAMPAIGN_SOURCES,
+        name=config["run"]["name"],
+        hours=config["campaign"]["hours"],
+        targets=config["campaign"]["targets"],
+    message:
+        "Comparing the campaigns of {params.sources}: hours until the roads are filmed"
+    script:
+        "../scripts/summarise_campaigns.py"
