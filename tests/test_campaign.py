@@ -32,9 +32,10 @@ from dronego.campaign.summary import campaign_summary
 from dronego.errors import ConfigError
 from dronego.planner.plan import PlannerSettings, prepare
 from dronego.report.campaign import campaign_sentence, campaign_table
-from dronego.walk.engine import WalkSettings, simulate
+from dronego.walk.engine import simulate
 
 from helpers import check_plan, square_loop, toy_field
+from helpers import settings as walk_settings
 from validators import check_route
 
 SPEED = 79.0  # km/h, drone B
@@ -250,17 +251,7 @@ def test_two_loops_each_one_sortie_are_filmed_whole_in_two_sorties(method):
 
 def test_the_walk_and_the_planner_on_the_same_toy():
     field = two_loops()
-    walk = WalkSettings(
-        model="modified",
-        alpha=(0.5, 0.7),
-        beta=(0.5, 0.05),
-        K=8,
-        decay=0.5,
-        mfd_m=BUDGET,
-        gamma_distance="travelled",
-        max_proposals=2000,
-    )
-    result = simulate(field, BASE, walk, np.arange(400), seed=5)
+    result = simulate(field, BASE, walk_settings(mfd_m=BUDGET), np.arange(400), seed=5)
     walks = result.table.assign(route=[result.route(i) for i in range(len(result.table))])
     walks_pool = walk_pool(walks, BUDGET)
     assert len(walks_pool.routes) > 0

@@ -26,6 +26,7 @@ import pandas as pd
 from dronego.campaign.schedule import Pool, filmed_cells
 from dronego.errors import ConfigError
 from dronego.planner.plan import PlannerSettings, Prepared, plan_routes
+from dronego.planner.tables import SOLVER_COLUMNS
 from dronego.walk.engine import WALK_COLUMNS
 
 #: A pool's table (results/campaign/planner/pool/{base}.parquet): the walk shards' columns
@@ -38,13 +39,7 @@ POOL_COLUMNS = [
     "sorties",
     "set_coverage",
     "start_coverage",
-    "clients",
-    "prepare_s",
-    "iterations",
-    "wall_s",
-    "time_limit_s",
-    "iteration_limit",
-    "seed",
+    *SOLVER_COLUMNS,
 ]
 
 #: The ways to plan the planner's pool (config ``campaign.method``).
@@ -93,7 +88,10 @@ def planner_pool(
     if method not in METHODS:
         raise ConfigError(f"config key campaign.method: {method!r} is not one of {METHODS}")
     if sorties < 1:
-        raise ConfigError(f"the campaign has {sorties} sorties to plan at a base, not >= 1")
+        raise ConfigError(
+            f"config key campaign.hours: no sortie fits in the horizon ({sorties} sorties to "
+            "plan at a base, not >= 1); a sortie of the full budget must land within it"
+        )
     start = time.perf_counter()
     if method == "joint":
         planned = plan_routes(prepared, sorties, settings)

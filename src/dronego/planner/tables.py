@@ -14,6 +14,19 @@ from dronego.data.field import Field
 from dronego.planner.plan import PlannedSet
 from dronego.walk.engine import WALK_COLUMNS
 
+#: What a table of planned routes records of how they were planned: the base's road cells
+#: within reach and the time to prepare their distances (s), the solver's iterations, wall
+#: time (s), time limit (s) and iteration limit (-1: none), and the seed.
+SOLVER_COLUMNS = (
+    "clients",
+    "prepare_s",
+    "iterations",
+    "wall_s",
+    "time_limit_s",
+    "iteration_limit",
+    "seed",
+)
+
 #: The walk shard columns a planned route fills, then the planner's own.
 PLAN_COLUMNS = [
     *WALK_COLUMNS,
@@ -28,13 +41,7 @@ PLAN_COLUMNS = [
     "bound",
     "bound_model",
     "gap",
-    "clients",
-    "prepare_s",
-    "iterations",
-    "wall_s",
-    "time_limit_s",
-    "iteration_limit",
-    "seed",
+    *SOLVER_COLUMNS,
 ]
 
 
