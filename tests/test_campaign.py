@@ -290,11 +290,9 @@ def test_the_outputs_of_a_toy_campaign(tmp_path):
     )
     table = schedule_table(schedule, curve, "planner", "B", pools)
     assert table["cum_share_reach"].tolist() == pytest.approx([2 / 3, 1.0])
-    island = len(WEST) + len(EAST)
     assert table["cum_share_island"].tolist() == pytest.approx(
         [2 * len(WEST) / (2 * len(WEST) + len(EAST)), 1.0]
     )
-    assert island == 40
     assert table["plan"].tolist() == [
         "base_1_drone_1_sortie_01.plan",
         "base_1_drone_1_sortie_02.plan",

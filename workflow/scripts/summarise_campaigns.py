@@ -20,7 +20,9 @@ def main(snakemake) -> None:
     summary = campaign_summary(schedules, curves, params.targets, params.hours)
     for r in summary[summary["scope"] == "all"].itertuples():
         hours = ", ".join(
-            f"{100 * t:g} % in {getattr(r, target_column(t)):.2f} h" for t in params.targets
+            f"{100 * t:g} % in {h:.2f} h" if h == h else f"{100 * t:g} % not reached"
+            for t in params.targets
+            for h in [getattr(r, target_column(t))]
         )
         log.info(
             "%s: %d sorties, %.1f %% filmed in %g h; %s",
