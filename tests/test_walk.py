@@ -12,7 +12,6 @@ import pytest
 
 from dronego.errors import ConfigError, InputDataError
 from dronego.walk import kernel
-from dronego.walk.batch import shard_walkers
 from dronego.walk.engine import (
     importance_classes,
     lognormal_moments,
@@ -21,6 +20,7 @@ from dronego.walk.engine import (
 )
 from dronego.walk.kernel import OFFSETS
 from dronego.walk.reference import assert_agrees, reference_batch, summary
+from dronego.walk.shards import shard_walkers
 
 from helpers import ORIGIN, route_length_m, rugged_field, settings, small_field
 

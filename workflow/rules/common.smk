@@ -12,7 +12,7 @@ from dronego.config import (
     validate_config,
 )
 from dronego.data.retrieve import manifest_entries
-from dronego.walk.batch import shard_walkers
+from dronego.walk.shards import shard_walkers
 
 ROOT = workflow.basedir
 

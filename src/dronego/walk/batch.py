@@ -14,22 +14,10 @@ from pyproj import Transformer
 from shapely.geometry import LineString
 
 from dronego.data.grid import Grid
-from dronego.errors import ConfigError
 from dronego.fleet.ranges import max_flight_distance_km
 from dronego.fleet.selection import reconnaissance_drone
 from dronego.fleet.tables import Fleet
 from dronego.walk.engine import WalkSettings
-
-
-def shard_walkers(shard: int, walkers_per_base: int, walkers_per_shard: int) -> np.ndarray:
-    """Global walker indices of one shard: [shard * per_shard, min((shard + 1) * per_shard, N))."""
-    start = shard * walkers_per_shard
-    if shard < 0 or start >= walkers_per_base:
-        raise ConfigError(
-            f"shard {shard} does not exist: {walkers_per_base} walkers in shards of "
-            f"{walkers_per_shard}"
-        )
-    return np.arange(start, min(start + walkers_per_shard, walkers_per_base), dtype=np.int64)
 
 
 def max_flight_distance_m(walks: Mapping[str, Any], fleet: Fleet) -> float:
