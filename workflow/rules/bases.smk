@@ -47,6 +47,11 @@ rule select_fleet:
         figure="results/fleet/delivery_packings.png",
     log:
         "logs/select_fleet.log",
+    benchmark:
+        "benchmarks/select_fleet.tsv"
+    resources:
+        mem_mb=600,
+        runtime=5,
     params:
         mdc_factor=config["fleet"]["mdc_factor"],
         range_model=config["fleet"]["range_model"],

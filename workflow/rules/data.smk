@@ -2,6 +2,14 @@
 # resources/data/ with a provenance.json (source, licence, sha256, retrieved at). With
 # data.source = mirror the files are verified against the mirror's MANIFEST.csv before they are
 # copied; with download they are fetched (Overpass via osmnx, USGS 3DEP tiles, given files).
+# They are local rules: on a cluster they run on the submitting host, where the network (and
+# the mirror) is, not in SLURM jobs on compute nodes that often have neither.
+
+
+localrules:
+    retrieve_elevation,
+    retrieve_roads,
+    retrieve_layer,
 
 
 rule retrieve_elevation:

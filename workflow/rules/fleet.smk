@@ -10,6 +10,11 @@ rule compute_ranges:
         ranges="results/fleet/ranges.csv",
     log:
         "logs/compute_ranges.log",
+    benchmark:
+        "benchmarks/compute_ranges.tsv"
+    resources:
+        mem_mb=500,
+        runtime=5,
     params:
         mdc_factor=config["fleet"]["mdc_factor"],
     message:
