@@ -1,13 +1,60 @@
-# Cluster profile for SLURM: `snakemake --profile profiles/slurm`.
-# Needs the executor plugin, which is not in environment.lock:
-#   .venv/bin/pip install snakemake-executor-plugin-slurm
+# Cluster profile for SLURM (README "Running on a cluster"):
+#   .venv/bin/snakemake --profile profiles/slurm
+# The executor plugin (snakemake-executor-plugin-slurm) is in environment.lock. Every rule asks
+# SLURM for its own resources: CPUs = the rule's threads, `mem_mb` and `runtime` (minutes)
+# from the rule's `resources:` (workflow/rules/*.smk). The default-resources below only
+# apply to a rule that declares none. The retrieve rules are local rules: they run here, on
+# the submitting host, where the network is.
 executor: slurm
 jobs: 100
 latency-wait: 60
 printshellcmds: true
 show-failed-logs: true
 rerun-incomplete: true
+
+# The keys a user sets for their cluster: the partition and the account that jobs are charged
+# to (leave slurm_account out where the cluster has none). On the command line:
+#   --default-resources slurm_partition=<partition> slurm_account=<account>
+# Per rule, e.g. the planner on a partition of its own:
+#   --set-resources plan_routes:slurm_partition=<partition>
 default-resources:
-  runtime: 60        # minutes per job
-  mem_mb: 8000
-  cpus_per_task: 1
+  runtime: 30
+  mem_mb: 2000
+  # slurm_partition: <partition>
+  # slurm_account: <account>
+
+# Job status from squeue, which works with or without SLURM accounting (slurmdbd). Finished
+# jobs stay visible to squeue for MinJobAge seconds (`scontrol show config | grep MinJobAge`),
+# which must be at least 3 x slurm-init-seconds-before-status-checks (here 3 x 40 = 120 s; the
+# SLURM default is 300 s). On a cluster with accounting the plugin falls back to sacct by itself
+# when MinJobAge is shorter; there, `slurm-status-command: sacct` may also be set.
+slurm-status-command: squeue
+slurm-init-seconds-before-status-checks: 40
+
+# Small rules run together in group jobs, so that they do not each pay the start-up of a SLURM
+# job: the queue, Snakemake starting inside the job, and the status checks that see it end.
+# Connected jobs of one group go in one job. Each group here is a chain of jobs, each needing
+# the one before (one "combine" job per experiment: combine_routes, then export_missions).
+# A chain asks SLURM for the CPUs of its largest job, and the plugin runs a group's jobs one
+# after another anyway (snakemake-executor-plugin-slurm issue #469). Jobs that could run side
+# by side are left out of the groups: a group job asks for their sum but would still run them
+# one by one, holding CPUs that idle. The one exception is the report group, whose last job
+# waits for everything else. The walk shards and the heavy rules (build_field, plan_routes,
+# plan_sorties, learn_experience) stay jobs of their own.
+groups:
+  compute_ranges: cargo
+  pack_cargo_bays: cargo
+  select_fleet: fleet
+  pack_containers: fleet
+  combine_routes: combine
+  export_missions: combine
+  summarise_plans: plans
+  export_planned_routes: plans
+  compare_learning: report
+  summarise_campaigns: report
+  render_report: report
+
+# `cores` caps the CPUs that one job asks for: a rule's threads are scaled down to it, and a
+# group job stacks its jobs to fit in it. Keep it at the most threads a rule has (2:
+# simulate_walks, learn_experience), and raise it with --set-threads.
+cores: 2

@@ -102,6 +102,15 @@ def shard_count(experiment):
     return -(-settings["walkers_per_base"] // settings["walkers_per_shard"])
 
 
+def shard_mem_mb(wildcards):
+    """Memory (MB) a walk shard job asks for, which grows with its walkers: 800 MB and 1 MB per
+    200 walkers. Measured (max_rss): 370 MB for a default shard of 5 000 walkers, 1 590 MB for
+    one of 500 000 on the test region; this is about twice that."""
+    settings = EXPERIMENT_SETTINGS[wildcards.experiment]
+    walkers = min(settings["walkers_per_shard"], settings["walkers_per_base"])
+    return 800 + walkers // 200
+
+
 def shard_range(wildcards):
     """[first, last + 1] of the walker indices of one shard of an experiment."""
     settings = EXPERIMENT_SETTINGS[wildcards.experiment]

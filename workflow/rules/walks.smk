@@ -18,7 +18,7 @@ rule simulate_walks:
         "benchmarks/simulate_walks/{experiment}/{base}/shard_{shard}.tsv"
     threads: 2
     resources:
-        mem_mb=800,
+        mem_mb=shard_mem_mb,
         runtime=10,
     params:
         seed=config["seed"],
