@@ -77,7 +77,8 @@ def cpus() -> int:
 
 @pytest.fixture(scope="module")
 def local_run(tmp_path_factory, mirror):
-    """(working directory, wall seconds) of the test config run locally on 2 cores."""
+    """(working directory, wall seconds, Snakemake's output) of the test config run locally on
+    2 cores."""
     workdir = tmp_path_factory.mktemp("local")
     start = time.monotonic()
     result = run_workflow(workdir)
@@ -136,11 +137,12 @@ def cluster_run(tmp_path_factory, mirror, cpus, local_run):
     }
     local_wall = local_run[1]
     groups = sum(1 for s in subs if s.label.startswith("group_"))
+    jobs = len(finished_jobs(output))
     print(
         f"\nCluster run ({PROFILE.relative_to(ROOT) if PROFILE.is_relative_to(ROOT) else PROFILE}"
         f", --cores {cpus}): {wall:.0f} s, {len(subs)} SLURM jobs ({groups} group jobs), "
-        f"{len(finished_jobs(output))} Snakemake jobs; local run on 2 cores: {local_wall:.0f} s; "
-        f"(cluster - local) / SLURM jobs = {(wall - local_wall) / max(len(subs), 1):.1f} s"
+        f"{jobs} Snakemake jobs; local run on 2 cores: {local_wall:.0f} s; "
+        f"(cluster - local) / Snakemake jobs = {(wall - local_wall) / max(jobs, 1):.1f} s"
     )
     for line in overhead_table(subs, jobcomp, finished_jobs(output), benchmark_seconds(workdir)):
         print(line)
