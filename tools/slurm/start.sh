@@ -53,7 +53,7 @@ MEM_MB=$(awk '/^MemTotal:/ {printf "%d", $2 / 1024 * 0.85}' /proc/meminfo)
 
 mkdir -p "$STATE_DIR/slurmctld" "$STATE_DIR/slurmd" "$STATE_DIR/munge" /etc/slurm
 rm -f "$STATE_DIR"/*.pid "$STATE_DIR"/munge/*.pid
-# A clean start numbers jobs from 1 again: begin a new job-completion log.
+# One job-completion log per cluster start, so that it holds only the jobs of this cluster.
 : > "$STATE_DIR/jobcomp.log"
 # munged runs as the munge user and writes its pid file there.
 chown munge:munge "$STATE_DIR/munge"
