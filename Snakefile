@@ -1,9 +1,10 @@
 # DroneGo: drone disaster-response design workflow (Puerto Rico 2017 scenario).
 # Thin entry point: configuration, validation, rule modules and the default target. The modules
 # are included in the order of the stages, so that each rule names its inputs by reference to
-# the rules before it (rules.<rule>.output.<name>). The heavy rules declare resources (mem_mb;
-# runtime in minutes), sized from the benchmarks/ of a default run with at least 2x headroom,
-# and write a benchmark file there.
+# the rules before it (rules.<rule>.output.<name>). Every rule but the local retrieve rules
+# declares resources (mem_mb; runtime in minutes), sized from the benchmarks/ of a default run
+# with at least 2x headroom (a walk shard's memory grows with its walkers), and writes a
+# benchmark file there; on a cluster each job asks for them (profiles/slurm).
 from snakemake.utils import min_version
 
 min_version("9.0")
