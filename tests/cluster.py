@@ -35,6 +35,7 @@ ALLOWED = re.compile(r"--allowed-rules (\w+)")
 RULE_FINISHED = re.compile(r"^Finished jobid: \d+ \(Rule: (\w+)\)", re.M)
 RULE_BLOCK = re.compile(r"^(?:rule|checkpoint) (\w+):\n((?:(?: .*)?\n)*)", re.M)
 USE_RULE = re.compile(r"^use rule (\w+) as (\w+) with:\n((?:(?: .*)?\n)*)", re.M)
+LOCALRULES = re.compile(r"^localrules:\n((?:    \w+,?\n)+)", re.M)
 THREADS = re.compile(r"^    threads: (\d+)\s*$", re.M)
 
 
@@ -64,6 +65,15 @@ def rule_threads(rules_dir: Path = ROOT / "workflow" / "rules") -> dict[str, int
         return threads(parent) if parent else 1
 
     return {name: threads(name) for name in bodies}
+
+
+def local_rules(rules_dir: Path = ROOT / "workflow" / "rules") -> set[str]:
+    """The rules named in the `localrules:` of the .smk files (run on the submitting host)."""
+    names = set()
+    for path in sorted(rules_dir.glob("*.smk")):
+        for block in LOCALRULES.findall(path.read_text()):
+            names |= {name.strip(" ,") for name in block.split()}
+    return names
 
 
 @dataclass

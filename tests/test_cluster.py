@@ -26,6 +26,7 @@ from cluster import (
     SqueuePoller,
     benchmark_seconds,
     finished_jobs,
+    local_rules,
     overhead_table,
     read_jobcomp,
     rule_runs,
@@ -49,8 +50,8 @@ PROFILE = Path(os.environ.get("DRONEGO_CLUSTER_PROFILE", ROOT / "profiles" / "sl
 # keep waiting for its SLURM jobs.
 LOCAL_LIMIT_S = 1200
 CLUSTER_LIMIT_S = 1800
-# Rules that run on the submitting host (data.smk's localrules) or run nothing (all).
-LOCAL_RULES = {"retrieve_elevation", "retrieve_roads", "retrieve_layer", "all"}
+# Rules that run on the submitting host (the localrules) or run nothing (all).
+LOCAL_RULES = local_rules() | {"all"}
 # Outputs that record how long the solver took (wall_s, prepare_s): compared without those
 # columns. The planner's progress is sampled at wall-clock times, so it is not compared.
 TIMED_TABLES = ("plans/*.parquet", "plans/summary.csv", "campaign/planner/pool/*.parquet")

@@ -8,19 +8,10 @@ import re
 
 import yaml
 
-from cluster import rule_bodies, rule_threads
+from cluster import local_rules, rule_bodies, rule_threads
 from helpers import ROOT
 
 PROFILE = yaml.safe_load((ROOT / "profiles" / "slurm" / "config.yaml").read_text())
-LOCALRULES = re.compile(r"^localrules:\n((?:    \w+,?\n)+)", re.M)
-
-
-def local_rules() -> set[str]:
-    names = set()
-    for path in (ROOT / "workflow" / "rules").glob("*.smk"):
-        for block in LOCALRULES.findall(path.read_text()):
-            names |= {name.strip(" ,") for name in block.split()}
-    return names
 
 
 def declared(name: str, key: str, bodies) -> bool:
