@@ -1,13 +1,36 @@
 """The report (docs/report.md): the paper's reference numbers (:mod:`.paper`), the tables and
-computed sentences of the notebooks (:mod:`.tables`; of the planner's section :mod:`.planner`,
-of the campaign's :mod:`.campaign`),
+computed sentences of the notebooks, one module per notebook (:mod:`.field_and_fleet`,
+:mod:`.routes`, :mod:`.analyses`, :mod:`.planner`, :mod:`.campaign`; the display helpers they
+share in :mod:`.display`),
 data sources (:mod:`.provenance`), figures (:mod:`.images`), the offline interactive map
 (:mod:`.map`) and the rendering into one HTML file (:mod:`.render`). The notebooks use these
 names as ``report.<name>``."""
 
+from dronego.report.analyses import (
+    headline_table,
+    k_ranking,
+    learning_gains,
+    learning_sentence,
+    learning_table,
+    linear,
+    our_headlines,
+    p_value,
+)
 from dronego.report.campaign import (
     campaign_sentence,
     campaign_table,
+)
+from dronego.report.display import (
+    say,
+    table,
+    value_span,
+)
+from dronego.report.field_and_fleet import (
+    field_key_figures,
+    items_summary,
+    plan_summary,
+    range_comparison,
+    reach_sentence,
 )
 from dronego.report.images import (
     compact_image,
@@ -40,24 +63,8 @@ from dronego.report.render import (
     SECTIONS,
     render_notebooks,
 )
-from dronego.report.tables import (
-    field_key_figures,
-    headline_table,
-    items_summary,
-    k_ranking,
-    learning_gains,
-    learning_sentence,
-    learning_table,
-    linear,
-    our_headlines,
-    p_value,
+from dronego.report.routes import (
     pair_comparison,
-    plan_summary,
-    range_comparison,
-    reach_sentence,
-    say,
-    table,
-    value_span,
 )
 
 __all__ = [

@@ -8,7 +8,7 @@ from typing import Any
 
 import pandas as pd
 
-from dronego.report.tables import value_span
+from dronego.report.display import value_span
 
 #: summary.csv's columns shown in the report, with their headings.
 PLANNER_COLUMNS = {
