@@ -424,7 +424,9 @@ def client_distances(
     a node to one of its ``anchors`` nearest lattice cells, over the lattice
     (:func:`lattice`, every ``lattice_step``-th cell) and from a lattice cell to the other
     node. Every value is the length of a path a drone can fly, so a route priced with these
-    distances is never longer when it flies the shortest paths."""
+    distances is never longer when it flies the shortest paths. A window whose lattice holds
+    no land cell has no lattice paths: beyond the exact radius only the path through the base
+    remains."""
     nodes = np.asarray(nodes, dtype=np.int64)
     threads = max(1, numba.get_num_threads())
     near = bounded_distances(graph, nodes, exact_radius_m)
@@ -447,7 +449,11 @@ def client_distances(
     coarse_d = _bounded_distances(
         *_csr_arrays(coarse), used, coarse_target, len(used), np.inf, threads
     )
-    local = np.where(found >= 0, position[np.maximum(found, 0)], -1)
+    # a node's anchors as positions in coarse_d (-1: none); when no lattice cell is on land
+    # (a narrow strip of land between the lattice's rows and columns) no node has an anchor
+    # and the distances beyond the exact radius are those through the base
+    local = np.full_like(found, -1)
+    local[found >= 0] = position[found[found >= 0]]
     out = np.empty_like(near)
     from_base = graph.from_base[nodes]
     _combine_upper_bounds(near, from_base, local, found_d, coarse_d, out)
