@@ -3,10 +3,15 @@ notebooks (papermill and nbconvert) on tiny notebooks."""
 
 from __future__ import annotations
 
+import contextlib
 import io
 import json
+import os
 import re
+import signal
+import subprocess
 import sys
+import time
 from pathlib import Path
 
 import geopandas as gpd
@@ -611,6 +616,44 @@ def test_a_failing_notebook_names_itself_and_leaves_no_report(tmp_path):
     assert "results/missing.csv" in message and "Traceback" not in message.splitlines()[0]
     assert not html_path.exists()
     assert [p.name for p in out.iterdir()] == ["01_good.ipynb"]  # no partial 02_bad output
+
+
+def test_a_render_killed_mid_notebook_leaves_nothing_in_the_output_folder(tmp_path):
+    # papermill saves the notebook after every cell: a run killed hard (SIGKILL: no finally
+    # runs) must leave no half-written notebook in the output folder
+    work, out, scratch = tmp_path / "work", tmp_path / "out", tmp_path / "scratch"
+    for folder in (work, out, scratch):
+        folder.mkdir()
+    slow = notebook(
+        tmp_path / "01_slow.ipynb",
+        "import os\nopen('started', 'w').write(str(os.getpid()))",
+        "import time\ntime.sleep(120)",
+    )
+    (out / ".01_slow.ipynb.abc123.ipynb").write_text("left by an older run")
+    code = (
+        "from dronego.report.render import render_notebooks\n"
+        f"render_notebooks([{str(slow)!r}], {{}}, {str(out / 'report.html')!r}, "
+        f"cwd={str(work)!r})"
+    )
+    env = {**os.environ, "TMPDIR": str(scratch)}
+    run = subprocess.Popen([sys.executable, "-c", code], env=env, start_new_session=True)
+    started = work / "started"
+    try:
+        deadline = time.monotonic() + 120
+        while not started.exists() and run.poll() is None and time.monotonic() < deadline:
+            time.sleep(0.2)
+        assert started.exists(), "the notebook's first cell never ran"
+        time.sleep(1.0)  # papermill saves after the first cell
+        assert list(scratch.rglob("01_slow.ipynb")), "the partial notebook is in TMPDIR"
+        os.killpg(run.pid, signal.SIGKILL)
+        run.wait(timeout=30)
+    finally:
+        if run.poll() is None:
+            os.killpg(run.pid, signal.SIGKILL)
+        if started.exists():
+            with contextlib.suppress(ProcessLookupError, ValueError):
+                os.kill(int(started.read_text()), signal.SIGKILL)  # the orphaned kernel
+    assert sorted(p.name for p in out.iterdir()) == [], "the stale temporary is gone too"
 
 
 def test_executed_notebooks_never_overwrite_their_sources(tmp_path):

@@ -3,9 +3,11 @@ into one self-contained HTML file."""
 
 from __future__ import annotations
 
+import glob
 import logging
 import os
 import re
+import tempfile
 import time
 from collections.abc import Mapping, Sequence
 from pathlib import Path
@@ -99,12 +101,17 @@ def execute_notebook(
     cwd: str | os.PathLike[str] | None = None,
     timeout_s: float | None = None,
 ):
-    """Execute ``notebook`` with papermill into ``output`` (written atomically) and return it.
+    """Execute ``notebook`` with papermill into ``output`` and return it.
 
     Only the ``parameters`` its cell tagged ``parameters`` declares are passed. The kernel is
     ipykernel on this interpreter, recorded as ``kernel_name``; ``cwd`` is its working directory.
     A failing cell raises :class:`ReportError` naming the notebook, the cell and the error.
+
+    papermill saves the notebook after every cell, so it executes into a temporary folder
+    (``tempfile``, removed when done) and only the finished notebook is written to ``output``
+    (atomically): a run killed mid-way leaves nothing half-written beside ``output``.
     """
+    import nbformat
     import papermill
     from papermill.exceptions import PapermillExecutionError
 
@@ -113,10 +120,10 @@ def execute_notebook(
     passed = {k: v for k, v in parameters.items() if k in declared}
     start = time.perf_counter()
     try:
-        with atomic_path(output) as tmp:
+        with tempfile.TemporaryDirectory(prefix="dronego-report-") as scratch:
             nb = papermill.execute_notebook(
                 str(notebook),
-                str(tmp),
+                str(Path(scratch) / name),
                 parameters=passed,
                 kernel_name=kernel_name,
                 cwd=None if cwd is None else str(cwd),
@@ -124,6 +131,9 @@ def execute_notebook(
                 execution_timeout=timeout_s,
                 kernel_manager_class=_interpreter_kernel_manager(),
             )
+        nb.metadata.papermill["output_path"] = str(output)
+        with atomic_path(output) as tmp:
+            nbformat.write(nb, str(tmp))
     except PapermillExecutionError as error:
         trace = _ANSI.sub("", "\n".join(error.traceback))
         raise ReportError(
@@ -203,7 +213,8 @@ def render_notebooks(
     and write one self-contained HTML report to ``html_path`` (atomically).
 
     A failing notebook raises :class:`ReportError` naming it; no report is left at
-    ``html_path`` then (an older one is removed first).
+    ``html_path`` then (an older one is removed first). Temporaries an earlier run killed
+    mid-way left beside the outputs (``.<name>.*<suffix>``) are removed first too.
     """
     html_path = Path(html_path)
     folder = Path(executed_dir) if executed_dir is not None else html_path.parent
@@ -211,6 +222,10 @@ def render_notebooks(
         if (folder / Path(nb).name).resolve() == Path(nb).resolve():
             raise ValueError(f"executing {nb} into {folder} would overwrite it")
     html_path.unlink(missing_ok=True)
+    # what an earlier run killed mid-way may have left (atomic_path's temporaries)
+    for target in [html_path, *(folder / Path(nb).name for nb in notebooks)]:
+        for stale in target.parent.glob(f".{glob.escape(target.name)}.*{target.suffix}"):
+            stale.unlink()
     executed = [
         execute_notebook(nb, folder / Path(nb).name, parameters, kernel_name, cwd, timeout_s)
         for nb in notebooks
