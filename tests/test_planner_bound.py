@@ -17,8 +17,11 @@ from dronego.data.field import Field
 from dronego.data.grid import grid_for_bounds
 from dronego.planner.bound import chain_lp, gap, model_bound, nested_bound, nested_constraints
 from dronego.planner.graph import land_graph
+from dronego.planner.plan import PlannerSettings, plan_base, plan_routes, prepare
+from dronego.planner.tables import plans_table
 
 from helpers import ALBERS
+from validators import check_route
 
 CELL = 100.0
 MOVES = [(dr, dc) for dr in (-1, 0, 1) for dc in (-1, 0, 1) if (dr, dc) != (0, 0)]
@@ -323,7 +326,7 @@ def test_base_alone():
 def test_gap():
     assert gap(3.0, 4.0) == pytest.approx(0.25)
     assert gap(4.0, 4.0) == 0.0
-    assert math.isnan(gap(0.0, 0.0))
+    assert gap(0.0, 0.0) == 0.0  # nothing to film: every plan is optimal
 
 
 # ---------------------------------------------------------------------------- the chain LP
@@ -427,3 +430,62 @@ def test_large_graph_runs():
     assert int(((graph.importance > 0) & (2 * graph.from_base <= budget)).sum()) > 24_000
     nested = nested_bound(graph, budget, 3)
     assert 0 < nested <= model_bound(graph, budget, CELL, 3)
+
+
+# ---------------------------------------------------------------------------- no client
+
+
+@pytest.mark.parametrize("base_importance", [2.0, 0.0])
+def test_a_base_with_no_client_plans_the_trivial_route_and_meets_its_bound(base_importance):
+    """No road cell within reach: the plan is the trivial route (out to a neighbour and back),
+    filming the base cell alone, which is both bounds: gap 0 in the plans table, no nan."""
+    importance = np.zeros((30, 30))
+    importance[15, 15] = base_importance
+    importance[0, 29] = 1.0  # a road far beyond the 1 km budget's reach
+    field = toy_field(importance)
+    s = PlannerSettings(budget_m=1000.0, time_limit_s=30, iteration_limit=50, seed=3)
+    prepared = prepare(field, (15, 15), s)
+    assert prepared.clients == 0
+    problems = plan_base(prepared, 2, s)
+    bounds = {
+        problem: (
+            nested_bound(prepared.graph, 1000.0, n),
+            model_bound(prepared.graph, 1000.0, CELL, n),
+        )
+        for problem, n in (("single", 1), ("fleet", 2))
+    }
+    for problem, planned in problems.items():
+        (route,) = planned.routes
+        check_route(
+            route,
+            15 * 30 + 15,
+            field.land,
+            field.elevation,
+            CELL,
+            1000.0,
+            8,
+            distance_m=planned.distance_m[0],
+        )
+        assert planned.set_coverage == pytest.approx(base_importance)
+        assert bounds[problem] == pytest.approx((base_importance, base_importance))
+    facts = {"clients": 0, "prepare_s": 0.0, "iteration_limit": 50, "seed": 3}
+    table, _ = plans_table(7, problems, bounds, facts)
+    assert list(table["problem"]) == ["single", "fleet"]
+    assert (table["gap"] == 0.0).all()
+    columns = ["coverage", "set_coverage", "bound", "bound_model", "gap"]
+    assert table[columns].notna().all().all()
+
+
+def test_a_budget_shorter_than_two_steps_flies_nothing_and_films_the_base():
+    """No route fits at all: none is planned, and the set coverage is the base cell, as both
+    bounds (test_base_alone) and the exhaustive search count it."""
+    importance = np.zeros((5, 5))
+    importance[2, 2], importance[2, 3] = 2.0, 1.0
+    field = toy_field(importance)
+    s = PlannerSettings(budget_m=150.0, time_limit_s=30, iteration_limit=20, seed=3)
+    prepared = prepare(field, (2, 2), s)
+    planned = plan_routes(prepared, 1, s)
+    assert planned.routes == []
+    assert planned.set_coverage == pytest.approx(2.0)
+    assert nested_bound(prepared.graph, 150.0, 1) == pytest.approx(planned.set_coverage)
+    assert gap(planned.set_coverage, model_bound(prepared.graph, 150.0, CELL, 1)) == 0.0

@@ -9,7 +9,9 @@ distance from the base (``LandGraph.from_base``); e(c) the shortest edge into c
 (``LandGraph.entry_m``); p(c) the importance. The *candidates* are the road cells
 (p(c) > 0) other than the base with 2 D(c) <= B: a route visiting c walks at least D(c) to it
 and at least D(c) back, so no other cell can be filmed. The base is on every route: its
-importance counts once, for free, in both bounds.
+importance counts once, for free, in both bounds (staying home films it too). With no
+candidate (no road cell within reach) both bounds are p(b), what the planner's trivial route
+(out to the nearest land cell and back) films: the planned coverage meets the bound, gap 0.
 
 Cell-count bound (:func:`model_bound`). Every step is at least one cell long, w_t >= h, so a
 route has m <= k = floor(B / h) steps. Its last position v_m is the base again, so its
@@ -312,7 +314,8 @@ def nested_bound(graph: LandGraph, budget_m: float, routes: int) -> float:
 
 
 def gap(coverage: float, bound: float) -> float:
-    """Relative optimality gap 1 - coverage / bound (nan when the bound is 0)."""
+    """Relative optimality gap 1 - coverage / bound; 0 when the bound is 0: nothing within
+    reach to film (no road cell, not even the base's), so every plan, filming 0, is optimal."""
     if bound == 0:
-        return math.nan
+        return 0.0
     return 1.0 - coverage / bound

@@ -266,11 +266,27 @@ def fly(prepared: Prepared, visits: Sequence[int]) -> tuple[np.ndarray, float]:
     return path.astype(np.int64), float(lengths.sum())
 
 
+def trivial_route(graph: LandGraph, budget_m: float) -> tuple[np.ndarray, float] | None:
+    """The shortest route there is: out to the base's nearest land neighbour and back (graph
+    nodes, 3-D length in m), or None when it is longer than ``budget_m`` metres. It films the
+    base cell (and that neighbour), what every route films: the plan of a base with no road
+    cell within reach, whose bounds are the base's importance."""
+    row = slice(graph.graph.indptr[graph.base], graph.graph.indptr[graph.base + 1])
+    neighbours, steps = graph.graph.indices[row], graph.graph.data[row]
+    if len(steps) == 0 or 2 * float(steps.min()) > budget_m:
+        return None
+    nearest = int(neighbours[np.argmin(steps)])
+    return np.array([graph.base, nearest, graph.base], dtype=np.int64), 2 * float(steps.min())
+
+
 def _measure(
     prepared: Prepared, routes: list[list[int]]
 ) -> tuple[list[np.ndarray], list[float], list[float], float]:
     """Fly every route; drop visits from a route until it is within the budget. Returns the
-    routes (graph nodes), lengths (m), own coverages and the set coverage."""
+    routes (graph nodes), lengths (m), own coverages and the set coverage. When no route
+    visits a client (none within reach), the plan is the :func:`trivial_route`. The set
+    coverage counts the base cell, filmed at take-off, even when no route fits at all, as the
+    bounds (:mod:`dronego.planner.bound`) do."""
     importance = prepared.graph.importance
     flown, lengths, own = [], [], []
     for visits in routes:
@@ -284,7 +300,11 @@ def _measure(
         flown.append(path)
         lengths.append(length)
         own.append(float(importance[np.unique(path)].sum()))
-    union = np.unique(np.concatenate(flown)) if flown else np.zeros(0, dtype=np.int64)
+    trivial = None if flown else trivial_route(prepared.graph, prepared.budget_m)
+    if trivial is not None:
+        flown, lengths = [trivial[0]], [trivial[1]]
+        own = [float(importance[np.unique(trivial[0])].sum())]
+    union = np.unique(np.concatenate([[prepared.graph.base], *flown]).astype(np.int64))
     return flown, lengths, own, float(importance[union].sum())
 
 

@@ -11,6 +11,7 @@ import pandas as pd
 
 from dronego.analysis.combine import reach_importance
 from dronego.data.field import Field
+from dronego.planner.bound import gap
 from dronego.planner.plan import PlannedSet
 from dronego.walk.engine import WALK_COLUMNS
 
@@ -84,7 +85,7 @@ def plans_table(
                     "claimed": planned.claimed,
                     "bound": float(bound),
                     "bound_model": float(bound_model),
-                    "gap": 1.0 - planned.set_coverage / bound if bound > 0 else np.nan,
+                    "gap": gap(planned.set_coverage, bound),
                     "iterations": planned.iterations,
                     "wall_s": planned.wall_s,
                     "time_limit_s": planned.time_limit_s,
@@ -187,7 +188,7 @@ def compare_with_walk(
                 "reach_normalised": coverage / reach if reach > 0 else np.nan,
                 "bound": float(first["bound"]),
                 "bound_model": float(first["bound_model"]),
-                "gap": 1.0 - coverage / first["bound"] if first["bound"] > 0 else np.nan,
+                "gap": gap(coverage, float(first["bound"])),
                 "start_coverage": float(first["start_coverage"]),
                 "claimed": float(first["claimed"]),
                 "walk_experiment": experiment,
