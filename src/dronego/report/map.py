@@ -222,6 +222,26 @@ def _campaign_traces(sorties, source: str, span: float) -> list[dict[str, Any]]:
     return traces
 
 
+def _point_trace(points, name: str, marker: dict, text, position: str, hovertext):
+    """An always visible layer of labelled markers (the destinations, the bases) at the
+    lon/lat points of ``points``, each with its ``text`` label at ``position`` and its
+    hover text."""
+    import plotly.graph_objects as go
+
+    return go.Scatter(
+        x=points.geometry.x,
+        y=points.geometry.y,
+        mode="markers+text",
+        marker=marker,
+        text=text,
+        textposition=position,
+        name=name,
+        visible=True,
+        hovertext=hovertext,
+        hoverinfo="text",
+    )
+
+
 def interactive_map(
     field,
     bases,
@@ -281,51 +301,43 @@ def interactive_map(
                 trace["visible"] = False
             fig.add_trace(trace)
     fig.add_trace(
-        go.Scatter(
-            x=destinations.geometry.x,
-            y=destinations.geometry.y,
-            mode="markers+text",
-            marker={
+        _point_trace(
+            destinations,
+            "destinations",
+            {
                 "symbol": "star",
                 "size": 16,
                 "color": "#1d4ed8",
                 "line": {"color": "white", "width": 1},
             },
-            text=destinations["id"],
-            textposition="top right",
-            name="destinations",
-            visible=True,
-            hovertext=[
+            destinations["id"],
+            "top right",
+            [
                 f"<b>{d['id']}</b> {d['name']}<br>demand per day: MED1 {d['MED1']}, MED2 "
                 f"{d['MED2']}, MED3 {d['MED3']}<br>base {d['base']}, {d['distance_km']:.1f} km"
                 f"<br>{d['status']}"
                 for _, d in destinations.iterrows()
             ],
-            hoverinfo="text",
         )
     )
     fig.add_trace(
-        go.Scatter(
-            x=bases.geometry.x,
-            y=bases.geometry.y,
-            mode="markers+text",
-            marker={
+        _point_trace(
+            bases,
+            "bases",
+            {
                 "symbol": "square",
                 "size": 14,
                 "color": [base_colour(b) for b in bases["base"]],
                 "line": {"color": "black", "width": 1.5},
             },
-            text=[f"base {b}" for b in bases["base"]],
-            textposition="bottom right",
-            name="bases",
-            visible=True,
-            hovertext=[
+            [f"base {b}" for b in bases["base"]],
+            "bottom right",
+            [
                 f"<b>base {b['base']}</b> ({b['lat']:.4f}, {b['lon']:.4f})<br>destinations: "
                 f"{str(b['destinations']).replace(';', ', ')}<br>reach margins (round trip): "
                 f"{str(b['margins_round_trip_km']).replace(';', ', ')} km"
                 for _, b in bases.iterrows()
             ],
-            hoverinfo="text",
         )
     )
     fixed = 2  # destinations and bases, always shown
