@@ -23,8 +23,9 @@ from dronego.analysis.learning import (
 )
 from dronego.errors import InputDataError
 from dronego.walk.engine import replay, simulate
-from dronego.walk.kernel import OFFSETS, feature_count
+from dronego.walk.lattice import OFFSETS
 from dronego.walk.reference import assert_agrees, mean_gaps, reference_batch, summary
+from dronego.walk.steps import feature_count
 
 from helpers import ORIGIN, route_length_m, rugged_field, settings, small_field
 

@@ -11,16 +11,16 @@ import pyarrow.parquet as pq
 import pytest
 
 from dronego.errors import ConfigError, InputDataError
-from dronego.walk import kernel
 from dronego.walk.engine import (
     importance_classes,
     lognormal_moments,
     simulate,
     write_walks,
 )
-from dronego.walk.kernel import OFFSETS
+from dronego.walk.lattice import OFFSETS, PAD, FieldArrays, prepare_tables
 from dronego.walk.reference import assert_agrees, reference_batch, summary
 from dronego.walk.shards import shard_walkers
+from dronego.walk.steps import step_length
 
 from helpers import ORIGIN, route_length_m, rugged_field, settings, small_field
 
@@ -182,14 +182,15 @@ def test_step_length_is_the_3d_length_over_the_middle_cell():
         dtype=np.float32,
     )
     land = np.ones((5, 5), np.uint8)
-    tables = kernel._prepare(
-        land, np.zeros((5, 5), np.uint8), np.zeros(1), elevation, 30.0, 2, 2, 1000.0, 0.5
-    )
-    elev_p, step_offsets, mid_offsets, horizontal, wp = (tables[i] for i in (1, 5, 6, 9, 11))
+    arrays = FieldArrays(land, np.zeros((5, 5), np.uint8), np.zeros(1), elevation, 30.0, 2, 2)
+    tables = prepare_tables(arrays, 1000.0, 0.5)
+    elev_p, step_offsets, wp = tables.elevation, tables.step_offsets, tables.width
 
     def length(k, row, col):
-        q = (row + kernel.PAD) * wp + col + kernel.PAD
-        return kernel._step_length(k, q, q + step_offsets[k], elev_p, mid_offsets, horizontal, 30.0)
+        q = (row + PAD) * wp + col + PAD
+        return step_length(
+            k, q, q + step_offsets[k], elev_p, tables.mid_offsets, tables.horizontal, 30.0
+        )
 
     # K4, north from (2, 2) (100 m) to (1, 2) (40 m).
     assert length(0, 2, 2) == pytest.approx(math.sqrt(30**2 + 60**2), rel=1e-12)
@@ -222,27 +223,19 @@ def test_home_table_is_exp_of_minus_the_euclidean_distance(mfd):
     field = small_field()
     origin = (25, 3)  # far off the grid's diagonal and near its edge
     class_values, road_class = importance_classes(field)
-    tables = kernel._prepare(
-        field.land,
-        road_class,
-        class_values,
-        field.elevation,
-        100.0,
-        *origin,
-        mfd,
-        0.5,
-    )
-    home_table, wp = tables[4], tables[11]
+    arrays = FieldArrays(field.land, road_class, class_values, field.elevation, 100.0, *origin)
+    tables = prepare_tables(arrays, mfd, 0.5)
+    home_table, wp = tables.home_table, tables.width
     height, width = field.land.shape
-    padded = home_table.reshape(height + 2 * kernel.PAD, wp)
-    inner = padded[kernel.PAD : -kernel.PAD, kernel.PAD : -kernel.PAD]
+    padded = home_table.reshape(height + 2 * PAD, wp)
+    inner = padded[PAD:-PAD, PAD:-PAD]
     rows, cols = np.mgrid[0:height, 0:width]
     distance = np.hypot(rows - origin[0], cols - origin[1])
     expected = np.where(field.land == 1, np.exp(-distance), 0.0)
     reach = distance <= mfd / 100.0 + 2
     np.testing.assert_allclose(inner[reach], expected[reach], rtol=1e-14, atol=0)
     border = np.ones(padded.shape, bool)
-    border[kernel.PAD : -kernel.PAD, kernel.PAD : -kernel.PAD] = False
+    border[PAD:-PAD, PAD:-PAD] = False
     assert (padded[border] == 0).all()
     if mfd > 5000:
         assert reach.all()

@@ -213,7 +213,7 @@ def bench_walks(root: Path, walkers: int, reference_walkers: int, repeat: int) -
             f"({moves / best / threads / 1e6:.2f} M per core; best of {repeat})"
         )
     from dronego.analysis.learning import Elman
-    from dronego.walk.kernel import feature_count
+    from dronego.walk.steps import feature_count
 
     network = Elman.initial(
         feature_count(settings.K), 16, settings.K, np.random.default_rng(seed)

@@ -15,6 +15,9 @@ import pandas as pd
 from dronego.data.field import Field
 from dronego.errors import ConfigError, InputDataError
 from dronego.walk import kernel
+from dronego.walk.lattice import FieldArrays, FieldTables, prepare_tables
+from dronego.walk.rng import draw_parameters
+from dronego.walk.steps import feature_count
 
 NEIGHBOUR_RULES = (4, 8, 12)
 #: The per-walker columns of a walk table, in order (a shard adds base, experiment, route).
@@ -169,18 +172,31 @@ def importance_classes(field: Field) -> tuple[np.ndarray, np.ndarray]:
     return values, index
 
 
-def _kernel_field(field: Field, origin: tuple[int, int]) -> tuple:
-    """The kernel's first arguments: land, importance class per cell, class values,
-    elevation (float32), cell size (m), origin row and column."""
+def _kernel_tables(field: Field, origin: tuple[int, int], settings: WalkSettings) -> FieldTables:
+    """The kernel's lattice of ``field`` for walks from ``origin`` (row, col) under
+    ``settings`` (its MFD and decay)."""
     class_values, road_class = importance_classes(field)
-    return (
-        np.ascontiguousarray(field.land, dtype=np.uint8),
-        road_class,
-        class_values,
-        np.ascontiguousarray(field.elevation, dtype=np.float32),
-        float(field.grid.cell_size),
-        int(origin[0]),
-        int(origin[1]),
+    arrays = FieldArrays(
+        land=np.ascontiguousarray(field.land, dtype=np.uint8),
+        road_class=road_class,
+        class_values=class_values,
+        elevation=np.ascontiguousarray(field.elevation, dtype=np.float32),
+        cell=float(field.grid.cell_size),
+        origin_row=int(origin[0]),
+        origin_col=int(origin[1]),
+    )
+    return prepare_tables(arrays, float(settings.mfd_m), float(settings.decay))
+
+
+def _walk_params(field: Field, settings: WalkSettings, seed: int) -> kernel.WalkParams:
+    """The kernel's settings shared by all walkers of a run."""
+    return kernel.WalkParams(
+        seed=int(seed),
+        n_offsets=int(settings.K),
+        cell=float(field.grid.cell_size),
+        mfd=float(settings.mfd_m),
+        radial=settings.gamma_distance == "radial",
+        max_proposals=int(settings.max_proposals),
     )
 
 
@@ -204,10 +220,12 @@ def simulate(
     """
     settings.validate()
     check_origin(field, *origin, name=origin_name)
-    weights = _network_arrays(network, mix, settings.K)
+    weights = kernel.NetworkWeights(
+        *_network_arrays(network, mix, settings.K), mix=float(mix) if network is not None else 0.0
+    )
     walkers = np.ascontiguousarray(walkers, dtype=np.int64)
     lognormal, a_loc, a_scale, b_loc, b_scale = settings.parameter_laws()
-    alphas, betas = kernel.draw_parameters(walkers, seed, lognormal, a_loc, a_scale, b_loc, b_scale)
+    alphas, betas = draw_parameters(walkers, seed, lognormal, a_loc, a_scale, b_loc, b_scale)
     max_length = math.ceil(settings.mfd_m / field.grid.cell_size) + 2
     previous = numba.get_num_threads()
     if threads is not None:
@@ -215,20 +233,14 @@ def simulate(
     try:
         n_chunks = max(1, min(len(walkers), numba.get_num_threads()))
         out = kernel.run_walkers(
-            *_kernel_field(field, origin),
-            settings.K,
+            _kernel_tables(field, origin, settings),
+            _walk_params(field, settings, seed),
+            weights,
             walkers,
-            int(seed),
             alphas,
             betas,
-            float(settings.mfd_m),
-            float(settings.decay),
-            settings.gamma_distance == "radial",
-            int(settings.max_proposals),
             max_length,
             n_chunks,
-            *weights,
-            float(mix) if network is not None else 0.0,
         )
     finally:
         numba.set_num_threads(previous)
@@ -266,7 +278,7 @@ def _network_arrays(network: Network | None, mix: float, K: int) -> tuple[np.nda
         return (np.zeros((0, 0)), np.zeros((0, 0)), np.zeros(0), np.zeros((0, 0)), np.zeros(0))
     if not 0.0 < mix <= 1.0:
         raise ConfigError(f"config key learning.mix: {mix} is not in (0, 1]")
-    inputs = int(kernel.feature_count(K))
+    inputs = int(feature_count(K))
     U, W, b, V, c = (
         np.ascontiguousarray(a, dtype=np.float64)
         for a in (network.U, network.W, network.b, network.V, network.c)
@@ -324,14 +336,8 @@ def replay(
         else np.zeros(0, dtype=np.int64)
     )
     try:
-        out = kernel.replay_routes(
-            *_kernel_field(field, origin),
-            settings.K,
-            float(settings.mfd_m),
-            float(settings.decay),
-            offsets,
-            cells,
-        )
+        tables = _kernel_tables(field, origin, settings)
+        out = kernel.replay_routes(tables, _walk_params(field, settings, 0), offsets, cells)
     except ValueError as error:
         raise InputDataError(f"cannot replay the routes with K = {settings.K}: {error}") from None
     return Steps(*out)

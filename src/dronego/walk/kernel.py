@@ -8,14 +8,17 @@ success probability F / n, and the accepted move is j with probability f_j / F.
 Rejections leave the state unchanged, so sampling both directly gives the same
 distribution of routes as proposing one by one.
 
-Each walker draws from its own xoshiro256** stream seeded by splitmix64 from
-(seed, walker index), so a walker's route depends on nothing else: not the shard,
-the thread or the order in which walkers run.
+Each walker draws from its own random stream (:mod:`dronego.walk.rng`), so a walker's route
+depends on nothing else: not the shard, the thread or the order in which walkers run.
 
 Learned proposals (docs/model.md section 7): with a network and a mixing weight m > 0, the
 proposal is q_j = (1 - m) / n + m * net_j instead of 1 / n. A proposal is then accepted
 with probability sum_j q_j f_j and the accepted move is j with probability proportional to
 q_j f_j; the acceptance step itself is unchanged.
+
+The walk runs on the padded lattice of :mod:`dronego.walk.lattice`
+(:func:`~dronego.walk.lattice.prepare_tables`); the per-state helpers are in
+:mod:`dronego.walk.steps`.
 """
 
 from __future__ import annotations
@@ -25,133 +28,12 @@ from typing import NamedTuple
 import numpy as np
 from numba import njit, prange
 
+from dronego.walk.lattice import COUNT, PAD, SEEN
+from dronego.walk.rng import next_normal, next_uniform, seed_state
+from dronego.walk.steps import feature_count, features, network_step, step_length
+
 HOME, EXHAUSTED, TRAPPED, STALLED = 0, 1, 2, 3
 OUTCOMES = ("home", "exhausted", "trapped", "stalled")
-
-#: Neighbour offsets (row, col): K4 = edges, K8 = + diagonals, K12 = + two cells along the axes.
-OFFSETS = np.array(
-    [
-        (-1, 0),
-        (1, 0),
-        (0, -1),
-        (0, 1),
-        (-1, -1),
-        (-1, 1),
-        (1, -1),
-        (1, 1),
-        (-2, 0),
-        (2, 0),
-        (0, -2),
-        (0, 2),
-    ],
-    dtype=np.int64,
-)
-
-_GOLDEN = np.uint64(0x9E3779B97F4A7C15)
-_M1 = np.uint64(0xBF58476D1CE4E5B9)
-_M2 = np.uint64(0x94D049BB133111EB)
-_TWO53 = 1.0 / 9007199254740992.0
-
-
-@njit(cache=True, inline="always")
-def _splitmix64(x):
-    z = x + _GOLDEN
-    z = (z ^ (z >> np.uint64(30))) * _M1
-    z = (z ^ (z >> np.uint64(27))) * _M2
-    return z ^ (z >> np.uint64(31)), x + _GOLDEN
-
-
-@njit(cache=True, inline="always")
-def _rotl(x, k):
-    return (x << np.uint64(k)) | (x >> np.uint64(64 - k))
-
-
-@njit(cache=True)
-def seed_state(seed, walker, state):
-    """Fill ``state`` (4 x uint64) with the xoshiro256** state of (seed, walker)."""
-    x = np.uint64(seed) * np.uint64(0x2545F4914F6CDD1D) ^ np.uint64(walker)
-    for i in range(4):
-        value, x = _splitmix64(x)
-        state[i] = value
-    if state[0] == 0 and state[1] == 0 and state[2] == 0 and state[3] == 0:
-        state[0] = np.uint64(1)
-
-
-@njit(cache=True, inline="always")
-def next_uniform(state):
-    """Next double in [0, 1) of a xoshiro256** stream."""
-    result = _rotl(state[1] * np.uint64(5), 7) * np.uint64(9)
-    t = state[1] << np.uint64(17)
-    state[2] ^= state[0]
-    state[3] ^= state[1]
-    state[1] ^= state[2]
-    state[0] ^= state[3]
-    state[2] ^= t
-    state[3] = _rotl(state[3], 45)
-    return float(np.int64(result >> np.uint64(11))) * _TWO53
-
-
-@njit(cache=True, inline="always")
-def next_normal(state):
-    """Standard normal draw (Box-Muller, one of the pair)."""
-    u1 = 1.0 - next_uniform(state)  # (0, 1]
-    u2 = next_uniform(state)
-    return np.sqrt(-2.0 * np.log(u1)) * np.cos(2.0 * np.pi * u2)
-
-
-@njit(cache=True)
-def walker_parameters(seed, walker, lognormal, a_loc, a_scale, b_loc, b_scale):
-    """(alpha, beta) of one walker: fixed (``a_loc``, ``b_loc``) or lognormal with the
-    underlying normal's mu = loc and sigma = scale, from the walker's stream."""
-    state = np.empty(4, dtype=np.uint64)
-    seed_state(seed, walker, state)
-    z_alpha = next_normal(state)
-    z_beta = next_normal(state)
-    if lognormal:
-        return np.exp(a_loc + a_scale * z_alpha), np.exp(b_loc + b_scale * z_beta)
-    return a_loc, b_loc
-
-
-#: Cells of zero land padded around the grid, so that no neighbour lookup needs a bounds test.
-PAD = 2
-#: Bits of a walker's per-cell mark: visit count (saturating) and "counted in coverage".
-COUNT = np.uint8(127)
-SEEN = np.uint8(128)
-
-
-# The kernel's arguments come in named bundles. numba compiles a namedtuple as a tuple, so a
-# bundle costs nothing: its fields reach a jitted callee as separate values, as positional
-# arguments would (run_walkers with bundles against the former 38 positional arguments of
-# _walk, interleaved on the base 1 benchmark: within 1 % on 1 and 2 threads, uniform and
-# learned proposals).
-
-
-class FieldTables(NamedTuple):
-    """The padded, flattened field and its lookup tables (from :func:`_prepare`).
-
-    ``cell_class`` is 0 on infeasible cells and 1 + the index of the cell's importance in
-    ``class_values`` otherwise; ``value_table[class * 128 + visits]`` = importance *
-    decay^visits and ``road_table`` its exp; ``home_table[cell]`` = exp(-distance to home in
-    cells) on feasible cells within reach, else 0. Per offset k (of :data:`OFFSETS`):
-    ``step_offsets[k]`` (flat), ``mid_offsets[k]`` (to the middle cell of a two-cell move),
-    ``d_row[k]``, ``d_col[k]`` and ``horizontal[k]`` (m). ``origin`` is the padded flat home
-    cell and ``width`` the padded width. The fields keep the order of the plain tuple
-    :func:`_prepare` returned before (callers may still index it).
-    """
-
-    cell_class: np.ndarray
-    elevation: np.ndarray
-    road_table: np.ndarray
-    value_table: np.ndarray
-    home_table: np.ndarray
-    step_offsets: np.ndarray
-    mid_offsets: np.ndarray
-    d_row: np.ndarray
-    d_col: np.ndarray
-    horizontal: np.ndarray
-    origin: int
-    width: int
-    class_values: np.ndarray
 
 
 class WalkParams(NamedTuple):
@@ -200,96 +82,20 @@ class WalkOutputs(NamedTuple):
     routes: np.ndarray
 
 
-@njit(cache=True)
-def feature_count(n_offsets):
-    """Inputs of the network per step: the walker's importance of each candidate, the
-    previous move (one-hot), the row and column offset from home and the distance to home
-    (in units of the reach MFD / 2) and s / MFD."""
-    return 2 * n_offsets + 4
-
-
-@njit(cache=True, inline="always")
-def _features(x, q, marks, tables, n_offsets, prev, dr, dc, s, mfd, reach):
-    """Fill ``x`` with the network inputs of the state (cell ``q``, previous move ``prev``
-    or -1, offset (``dr``, ``dc``) cells from home, travelled distance ``s`` m)."""
-    cell_class = tables.cell_class
-    value_table = tables.value_table
-    step_offsets = tables.step_offsets
-    for k in range(n_offsets):
-        qq = np.uint64(q + step_offsets[k])
-        x[k] = value_table[
-            (np.uint64(cell_class[qq]) << np.uint64(7)) | np.uint64(marks[qq] & COUNT)
-        ]
-        x[n_offsets + k] = 1.0 if k == prev else 0.0
-    x[2 * n_offsets] = dr / reach
-    x[2 * n_offsets + 1] = dc / reach
-    x[2 * n_offsets + 2] = np.sqrt(float(dr * dr + dc * dc)) / reach
-    x[2 * n_offsets + 3] = s / mfd
-
-
-@njit(cache=True, inline="always")
-def _network_step(x, h, h_new, network, feasible, n_offsets, out):
-    """One Elman step: h_new = tanh(U x + W h + b) and ``out`` = softmax(V h_new + c) over
-    the feasible moves (0 elsewhere)."""
-    U, W, b, V, c = network.U, network.W, network.b, network.V, network.c
-    hidden = U.shape[0]
-    inputs = U.shape[1]
-    for i in range(hidden):
-        a = b[i]
-        for d in range(inputs):
-            a += U[i, d] * x[d]
-        for j in range(hidden):
-            a += W[i, j] * h[j]
-        h_new[i] = np.tanh(a)
-    top = -np.inf
-    for k in range(n_offsets):
-        if feasible[k]:
-            z = c[k]
-            for i in range(hidden):
-                z += V[k, i] * h_new[i]
-            out[k] = z
-            if z > top:
-                top = z
-    total = 0.0
-    for k in range(n_offsets):
-        if feasible[k]:
-            e = np.exp(out[k] - top)
-            out[k] = e
-            total += e
-        else:
-            out[k] = 0.0
-    for k in range(n_offsets):
-        out[k] /= total
-
-
-@njit(cache=True, inline="always")
-def _step_length(k, q, nq, elevation, mid_offsets, horizontal, cell):
-    """3-D length (m) of move ``k`` from padded cell ``q`` to ``nq``; a two-cell move goes
-    over the middle cell at constant height above ground."""
-    z0 = elevation[np.uint64(q)]
-    if k >= 8:
-        zm = elevation[np.uint64(q + mid_offsets[k])]
-        z1 = elevation[np.uint64(nq)]
-        return np.sqrt(cell * cell + (zm - z0) * (zm - z0)) + np.sqrt(
-            cell * cell + (z1 - zm) * (z1 - zm)
-        )
-    dz = elevation[np.uint64(nq)] - z0
-    return np.sqrt(horizontal[k] * horizontal[k] + dz * dz)
-
-
 @njit(cache=True, fastmath=True)
 def _walk(w, walker, alpha, beta, tables, params, network, work, out):
     """Walker ``walker`` (global index) with parameters ``alpha``, ``beta`` on the padded,
-    flattened field ``tables`` (:class:`FieldTables`), its result written to row ``w`` of
-    ``out`` (:class:`WalkOutputs`); see :func:`run_walkers`.
+    flattened field ``tables`` (:class:`~dronego.walk.lattice.FieldTables`), its result
+    written to row ``w`` of ``out`` (:class:`WalkOutputs`); see :func:`run_walkers`.
 
     ``work.marks`` holds, per cell, this walker's visit count (low 7 bits, saturating at
     127) and whether the cell counts in its coverage (bit 7); it is all zero on entry and is
     left so.
 
     With ``network.mix`` > 0 the proposal mixes uniform and the Elman network whose inputs
-    are :func:`_features` (``value_table[class * 128 + visits]`` = the walker's importance of
-    a cell); ``work.scratch`` and ``work.feasible`` are its work arrays.
+    are :func:`~dronego.walk.steps.features` (``value_table[class * 128 + visits]`` = the
+    walker's importance of a cell); ``work.scratch`` and ``work.feasible`` are its work
+    arrays.
     """
     cell_class = tables.cell_class
     class_values = tables.class_values
@@ -387,10 +193,10 @@ def _walk(w, walker, alpha, beta, tables, params, network, work, out):
             outcome = STALLED
             break
         if learned:
-            _features(net_x, q, marks, tables, n_offsets, prev, dr_home, dc_home, s, mfd, reach)
+            features(net_x, q, marks, tables, n_offsets, prev, dr_home, dc_home, s, mfd, reach)
             for j in range(n_offsets):
                 feasible[j] = p_road[j] > 0.0
-            _network_step(net_x, h, h_new, network, feasible, n_offsets, proposal)
+            network_step(net_x, h, h_new, network, feasible, n_offsets, proposal)
             # P(accept j) = q_j f_j with q_j = (1 - mix) / n + mix net_j.
             total = 0.0
             for j in range(n_offsets):
@@ -428,7 +234,7 @@ def _walk(w, walker, alpha, beta, tables, params, network, work, out):
         k = chosen
         uk = np.uint64(k)
         nq = q + step_offsets[uk]
-        step = _step_length(uk, q, nq, elevation, mid_offsets, horizontal, cell)
+        step = step_length(uk, q, nq, elevation, mid_offsets, horizontal, cell)
         if k >= 8:  # two cells along an axis: the middle cell is overflown and filmed
             mq = np.uint64(q + mid_offsets[uk])
             if marks[mq] & SEEN == 0:
@@ -478,78 +284,13 @@ def _walk(w, walker, alpha, beta, tables, params, network, work, out):
 
 
 @njit(cache=True, parallel=True)
-def _prepare(land, road_class, class_values, elevation, cell, origin_row, origin_col, mfd, decay):
-    """The padded, flattened field and the lookup tables of the kernel, as
-    :class:`FieldTables`."""
-    height, width = land.shape
-    wp = width + 2 * PAD
-    cells = (height + 2 * PAD) * wp
-    class_p = np.zeros(cells, dtype=np.uint8)
-    elev_p = np.zeros(cells, dtype=np.float32)
-    for r in prange(height):
-        for c in range(width):
-            qq = (r + PAD) * wp + c + PAD
-            if land[r, c] == 1:
-                class_p[qq] = road_class[r, c] + 1
-            elev_p[qq] = elevation[r, c]
-    # value_table[class * 128 + visits] = importance * decay^visits, road_table = its exp.
-    value_table = np.zeros((class_values.shape[0] + 1) * 128)
-    road_table = np.zeros((class_values.shape[0] + 1) * 128)
-    for i in range(class_values.shape[0]):
-        for v in range(128):
-            value_table[(i + 1) * 128 + v] = class_values[i] * decay**v
-            road_table[(i + 1) * 128 + v] = np.exp(class_values[i] * decay**v)
-    # A walker stops once s >= mfd, and its straight distance from home never exceeds s, so
-    # every candidate lies within mfd / cell + 2 cells of home.
-    radius = int(np.ceil(mfd / cell)) + 3
-    side = radius + 1
-    ring = np.empty(side * side)  # ring[|dr| * side + |dc|] = exp(-sqrt(dr^2 + dc^2))
-    for i in prange(side):
-        for j in range(side):
-            ring[i * side + j] = np.exp(-np.sqrt(float(i * i + j * j)))
-    # home_table[cell] = exp(-distance to home in cells) on feasible cells within reach, else 0.
-    home_table = np.zeros(cells)
-    for r in prange(max(0, origin_row - radius), min(height, origin_row + radius + 1)):
-        for c in range(max(0, origin_col - radius), min(width, origin_col + radius + 1)):
-            qq = (r + PAD) * wp + c + PAD
-            if class_p[qq] != 0:
-                home_table[qq] = ring[abs(r - origin_row) * side + abs(c - origin_col)]
-    step_offsets = np.empty(12, dtype=np.int64)
-    mid_offsets = np.empty(12, dtype=np.int64)
-    d_row = np.empty(12, dtype=np.int64)
-    d_col = np.empty(12, dtype=np.int64)
-    horizontal = np.empty(12)
-    for k in range(12):
-        d_row[k] = OFFSETS[k, 0]
-        d_col[k] = OFFSETS[k, 1]
-        step_offsets[k] = d_row[k] * wp + d_col[k]
-        mid_offsets[k] = (d_row[k] // 2) * wp + d_col[k] // 2
-        horizontal[k] = cell * np.sqrt(float(d_row[k] * d_row[k] + d_col[k] * d_col[k]))
-    origin = (origin_row + PAD) * wp + origin_col + PAD
-    return FieldTables(
-        cell_class=class_p,
-        elevation=elev_p,
-        road_table=road_table,
-        value_table=value_table,
-        home_table=home_table,
-        step_offsets=step_offsets,
-        mid_offsets=mid_offsets,
-        d_row=d_row,
-        d_col=d_col,
-        horizontal=horizontal,
-        origin=origin,
-        width=wp,
-        class_values=class_values,
-    )
-
-
-@njit(cache=True, parallel=True)
 def _run_chunks(walkers, alphas, betas, tables, params, network, out, n_chunks):
     """Walk ``walkers`` in ``n_chunks`` parallel chunks, each with its own work arrays.
 
     The bundles are arguments here, not results of a call: numba's parallel loops rebuild a
     namedtuple from its fields and find its class only through an argument or a constructor
-    call (a namedtuple returned by :func:`_prepare` fails to compile in a ``prange`` body).
+    call (a namedtuple returned by :func:`~dronego.walk.lattice.prepare_tables` fails to
+    compile in a ``prange`` body).
     """
     n = walkers.shape[0]
     cells = tables.cell_class.shape[0]
@@ -568,55 +309,18 @@ def _run_chunks(walkers, alphas, betas, tables, params, network, out, n_chunks):
 
 
 @njit(cache=True, parallel=True)
-def run_walkers(
-    land,
-    road_class,
-    class_values,
-    elevation,
-    cell,
-    origin_row,
-    origin_col,
-    n_offsets,
-    walkers,
-    seed,
-    alphas,
-    betas,
-    mfd,
-    decay,
-    radial,
-    max_proposals,
-    max_length,
-    n_chunks,
-    net_U,
-    net_W,
-    net_b,
-    net_V,
-    net_c,
-    mix,
-):
-    """Simulate ``walkers`` (global indices) from cell (``origin_row``, ``origin_col``).
+def run_walkers(tables, params, network, walkers, alphas, betas, max_length, n_chunks):
+    """Simulate ``walkers`` (global indices, with their ``alphas`` and ``betas``) on the
+    lattice ``tables`` (:class:`~dronego.walk.lattice.FieldTables`, from the walk's origin)
+    with the shared ``params`` (:class:`WalkParams`) and ``network``
+    (:class:`NetworkWeights`; ``mix`` = 0: uniform proposals), in ``n_chunks`` parallel
+    chunks.
 
-    ``land``, ``road_class`` (index of each cell's importance in ``class_values``, at most
-    254 distinct values) and ``elevation`` are 2-D arrays of the field. ``net_*`` are the
-    Elman network's weights and ``mix`` its weight in the proposal (0: uniform proposals;
-    the network is then not used and may have zero size). Returns outcome (int8 codes of
-    :data:`OUTCOMES`), accepted moves, proposals, distance (m), coverage, route lengths and
-    the routes: an (n, max_length) int32 array of flat cell indices (row * width + col), of
-    which the first ``length`` entries count; as :class:`WalkOutputs`.
+    Returns outcome (int8 codes of :data:`OUTCOMES`), accepted moves, proposals, distance
+    (m), coverage, route lengths and the routes: an (n, ``max_length``) int32 array of flat
+    cell indices of the field (row * width + col), of which the first ``length`` entries
+    count; as :class:`WalkOutputs`.
     """
-    width = land.shape[1]
-    tables = _prepare(
-        land, road_class, class_values, elevation, cell, origin_row, origin_col, mfd, decay
-    )
-    params = WalkParams(
-        seed=seed,
-        n_offsets=n_offsets,
-        cell=cell,
-        mfd=mfd,
-        radial=radial,
-        max_proposals=max_proposals,
-    )
-    network = NetworkWeights(U=net_U, W=net_W, b=net_b, V=net_V, c=net_c, mix=mix)
     n = walkers.shape[0]
     out = WalkOutputs(
         outcome=np.empty(n, dtype=np.int8),
@@ -632,6 +336,7 @@ def run_walkers(
     routes = out.routes
     length = out.length
     wp = tables.width
+    width = wp - 2 * PAD
     for i in prange(n):
         for j in range(length[i]):
             qq = routes[i, j]
@@ -640,36 +345,25 @@ def run_walkers(
 
 
 @njit(cache=True)
-def replay_routes(
-    land,
-    road_class,
-    class_values,
-    elevation,
-    cell,
-    origin_row,
-    origin_col,
-    n_offsets,
-    mfd,
-    decay,
-    offsets,
-    cells,
-):
+def replay_routes(tables, params, offsets, cells):
     """The network's training data of routes (CSR ``offsets`` into ``cells``, flat indices
-    row * width + col, origin first): the inputs :func:`_features` gives at every state a
-    walker passed through, the feasible moves there and the move it made.
+    row * width + col, origin first) on the lattice ``tables`` (from the routes' origin)
+    with ``params`` (:class:`WalkParams`; its seed, radial and max_proposals are not used):
+    the inputs :func:`~dronego.walk.steps.features` gives at every state a walker passed
+    through, the feasible moves there and the move it made.
 
     Returns (inputs (steps, features), feasible (steps, n_offsets) bool, move (steps,) int64,
     step offsets (CSR per route), distance (m) of each route recomputed). A jump that is not
     one of the K moves raises ValueError.
     """
-    width = land.shape[1]
-    tables = _prepare(
-        land, road_class, class_values, elevation, cell, origin_row, origin_col, mfd, decay
-    )
+    n_offsets = params.n_offsets
+    cell = params.cell
+    mfd = params.mfd
     class_p, elev_p = tables.cell_class, tables.elevation
     step_offsets, mid_offsets = tables.step_offsets, tables.mid_offsets
     d_row, d_col, horizontal = tables.d_row, tables.d_col, tables.horizontal
     origin, wp = tables.origin, tables.width
+    width = wp - 2 * PAD
     n_routes = offsets.shape[0] - 1
     steps = 0
     for i in range(n_routes):
@@ -702,13 +396,13 @@ def replay_routes(
                     k = m
             if k < 0 or class_p[padded[j + 1]] == 0:
                 raise ValueError("a route makes a move that is not one of the K moves")
-            _features(inputs[t], q, marks, tables, n_offsets, prev, dr, dc, s, mfd, reach)
+            features(inputs[t], q, marks, tables, n_offsets, prev, dr, dc, s, mfd, reach)
             for m in range(n_offsets):
                 feasible[t, m] = class_p[q + step_offsets[m]] != 0
             moves[t] = k
             t += 1
             nq = padded[j + 1]
-            s += _step_length(k, q, nq, elev_p, mid_offsets, horizontal, cell)
+            s += step_length(k, q, nq, elev_p, mid_offsets, horizontal, cell)
             dr += d_row[k]
             dc += d_col[k]
             if marks[nq] & COUNT < COUNT:
@@ -719,19 +413,6 @@ def replay_routes(
         distance[i] = s
         step_index[i + 1] = t
     return inputs, feasible, moves, step_index, distance
-
-
-@njit(cache=True, parallel=True)
-def draw_parameters(walkers, seed, lognormal, a_loc, a_scale, b_loc, b_scale):
-    """alpha and beta of every walker (see :func:`walker_parameters`)."""
-    n = walkers.shape[0]
-    alphas = np.empty(n)
-    betas = np.empty(n)
-    for i in prange(n):
-        alphas[i], betas[i] = walker_parameters(
-            seed, walkers[i], lognormal, a_loc, a_scale, b_loc, b_scale
-        )
-    return alphas, betas
 
 
 @njit(cache=True)
