@@ -13,6 +13,7 @@ from dronego.data.destinations import locate_destinations
 from dronego.data.field import Field
 from dronego.data.grid import Grid
 from dronego.errors import ConfigError
+from dronego.fleet.base_settings import BaseSettings
 from dronego.fleet.bases import (
     BaseLayout,
     base_distances,
@@ -55,7 +56,10 @@ def test_bases_reach_every_destination(pr_field, located, fleet, model):
     field, _ = pr_field
     plans = plans_for(located, fleet)
     chosen, layouts, sample = choose_bases(
-        field=field, destinations=located, plans=plans, range_model=model, **SETTINGS
+        field=field,
+        destinations=located,
+        plans=plans,
+        settings=BaseSettings(range_model=model, **SETTINGS),
     )
     assert chosen.unreachable == []
     assert [lay.k for lay in layouts] == list(range(1, chosen.k + 1))
@@ -108,7 +112,10 @@ def test_paper_model_two_bases_leave_a_destination_to_a_drone_that_misses_it(
     field, _ = pr_field
     plans = plans_for(located, fleet)
     chosen, layouts, _ = choose_bases(
-        field=field, destinations=located, plans=plans, range_model="paper", **SETTINGS
+        field=field,
+        destinations=located,
+        plans=plans,
+        settings=BaseSettings(range_model="paper", **SETTINGS),
     )
     assert chosen.k == 3 and chosen.unreachable == []
     two = layouts[1]
@@ -125,7 +132,10 @@ def test_paper_model_needs_no_more_bases_than_round_trip(pr_field, located, flee
     plans = plans_for(located, fleet)
     ks = {
         model: choose_bases(
-            field=field, destinations=located, plans=plans, range_model=model, **SETTINGS
+            field=field,
+            destinations=located,
+            plans=plans,
+            settings=BaseSettings(range_model=model, **SETTINGS),
         )[0].k
         for model in ("round_trip", "paper")
     }
@@ -142,8 +152,7 @@ def test_unservable_destination_is_reported_and_the_run_goes_on(pr_field, locate
         field=field,
         destinations=heavy,
         plans=plans,
-        range_model="round_trip",
-        **{**SETTINGS, "max_reweights": 2},
+        settings=BaseSettings(range_model="round_trip", **{**SETTINGS, "max_reweights": 2}),
     )
     # Every k leaves HPA out: the fewest unreachable, then the smallest shortfall, then the
     # smallest k wins.
@@ -163,8 +172,7 @@ def test_k_max_above_destinations_is_a_config_error(pr_field, located, fleet):
             field=field,
             destinations=two,
             plans=plans_for(two, fleet),
-            range_model="round_trip",
-            **SETTINGS,
+            settings=BaseSettings(range_model="round_trip", **SETTINGS),
         )
 
 
@@ -239,7 +247,10 @@ def test_reach_is_judged_by_the_base_delivery_drone(model):
     dests = synthetic_destinations(field, {"A": (10.5, 10.5), "B": (50.5, 10.5)})
     plans = synthetic_plans(RADII, model)
     one, layouts, _ = choose_bases(
-        field=field, destinations=dests, plans=plans, range_model=model, k_max=1, **SYNTH
+        field=field,
+        destinations=dests,
+        plans=plans,
+        settings=BaseSettings(range_model=model, k_max=1, **SYNTH),
     )
     # One base: its delivery drone is Y (the only type with plans for both), which misses A.
     assert one.k == 1 and one.unreachable == ["A"]
@@ -270,7 +281,10 @@ def test_reach_is_judged_by_the_base_delivery_drone(model):
     assert unreachable_text(one).startswith("A (base 1): out of reach by")
     # Two bases reach both, each with its own delivery drone.
     two, layouts, _ = choose_bases(
-        field=field, destinations=dests, plans=plans, range_model=model, k_max=2, **SYNTH
+        field=field,
+        destinations=dests,
+        plans=plans,
+        settings=BaseSettings(range_model=model, k_max=2, **SYNTH),
     )
     assert two.k == 2 and two.unreachable == [] and [lay.k for lay in layouts] == [1, 2]
     drones = two.assignment.set_index("destination")["delivery_drone"]
@@ -285,7 +299,10 @@ def test_k_with_fewest_unreachable_then_least_shortfall_then_smallest_k():
     dests = synthetic_destinations(field, {"A": (10.5, 10.5), "B": (50.5, 10.5), "T": (55.5, 15.5)})
     plans = synthetic_plans(RADII, "round_trip", infeasible=[("T", "X"), ("T", "Y")])
     chosen, layouts, _ = choose_bases(
-        field=field, destinations=dests, plans=plans, range_model="round_trip", k_max=3, **SYNTH
+        field=field,
+        destinations=dests,
+        plans=plans,
+        settings=BaseSettings(range_model="round_trip", k_max=3, **SYNTH),
     )
     assert [lay.k for lay in layouts] == [1, 2, 3]
     assert [sorted(lay.unreachable) for lay in layouts] == [["A", "T"], ["T"], ["T"]]
@@ -334,10 +351,9 @@ def test_tight_margins_are_flagged(threshold, tight):
         field=field,
         destinations=dests,
         plans=plans,
-        range_model="round_trip",
-        k_max=1,
-        tight_margin_km=threshold,
-        **SYNTH,
+        settings=BaseSettings(
+            range_model="round_trip", k_max=1, tight_margin_km=threshold, **SYNTH
+        ),
     )
     row = chosen.assignment.iloc[0]
     margin = row["margin_round_trip_km"]
@@ -362,3 +378,37 @@ def test_reweighting_trigger_is_out_of_reach_of_the_centroid_for_every_plan():
     # A centroid on B: Y reaches B, X reaches A 40 km away.
     short = short_of_centroids(dests, np.zeros(3, int), lon[1:2], lat[1:2], reach)
     assert short.tolist() == [False, False, False]
+
+
+def test_base_settings_are_read_from_the_config_keys():
+    """Each setting comes from its own key (distinct values, so a swapped key shows), and a
+    bad value is an error naming the key."""
+    config = {
+        "seed": 11,
+        "fleet": {"range_model": "paper", "tight_margin_km": 0.4},
+        "bases": {
+            "k_max": 2,
+            "road_points": 700,
+            "destination_weight": 1.5,
+            "weight_growth": 3.0,
+            "max_reweights": 5,
+            "kmeans_n_init": 4,
+        },
+    }
+    assert BaseSettings.from_config(config) == BaseSettings(
+        range_model="paper",
+        k_max=2,
+        road_points=700,
+        destination_weight=1.5,
+        weight_growth=3.0,
+        max_reweights=5,
+        seed=11,
+        n_init=4,
+        tight_margin_km=0.4,
+    )
+    bad = {**config, "bases": {**config["bases"], "weight_growth": 1.0}}
+    with pytest.raises(ConfigError, match=r"config key bases\.weight_growth"):
+        BaseSettings.from_config(bad)
+    bad = {**config, "fleet": {**config["fleet"], "range_model": "straight"}}
+    with pytest.raises(ConfigError, match=r"config key fleet\.range_model"):
+        BaseSettings.from_config(bad)

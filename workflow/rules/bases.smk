@@ -3,6 +3,10 @@
 # chosen here and judges its reach (margins below fleet.tight_margin_km are flagged tight).
 # Then the drones of each base and the container that carries them and the medicine.
 
+from dataclasses import asdict
+
+from dronego.fleet.base_settings import BaseSettings
+
 
 checkpoint cluster_bases:
     input:
@@ -24,12 +28,10 @@ checkpoint cluster_bases:
         runtime=5,
     params:
         name=config["run"]["name"],
-        seed=config["seed"],
-        range_model=config["fleet"]["range_model"],
-        tight_margin_km=config["fleet"]["tight_margin_km"],
-        bases=config["bases"],
+        # A dict, not the dataclass: Snakemake compares only plain values for rerun triggers.
+        settings=asdict(BaseSettings.from_config(config)),
     message:
-        "Placing up to {params.bases[k_max]} bases ({params.range_model} reach)"
+        "Placing up to {params.settings[k_max]} bases ({params.settings[range_model]} reach)"
     script:
         "../scripts/cluster_bases.py"
 

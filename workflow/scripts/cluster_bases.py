@@ -7,6 +7,7 @@ import pandas as pd
 from dronego.data.destinations import locate_destinations, read_destinations
 from dronego.data.field import read_field
 from dronego.files import atomic_path
+from dronego.fleet.base_settings import BaseSettings
 from dronego.fleet.bases import (
     bases_layers,
     bases_table,
@@ -23,7 +24,7 @@ def main(snakemake) -> None:
     setup_logging(snakemake.log[0])
     log = logging.getLogger("cluster_bases")
     inputs, params = snakemake.input, snakemake.params
-    settings = params.bases
+    settings = BaseSettings(**params.settings)
     field = read_field(inputs.field)
     destinations = locate_destinations(
         read_destinations(inputs.destinations), field.grid, field.land, source=inputs.destinations
@@ -32,15 +33,7 @@ def main(snakemake) -> None:
         field=field,
         destinations=destinations,
         plans=pd.read_csv(inputs.plans),
-        range_model=params.range_model,
-        k_max=settings["k_max"],
-        road_points=settings["road_points"],
-        destination_weight=settings["destination_weight"],
-        weight_growth=settings["weight_growth"],
-        max_reweights=settings["max_reweights"],
-        seed=params.seed,
-        n_init=settings["kmeans_n_init"],
-        tight_margin_km=params.tight_margin_km,
+        settings=settings,
     )
     if chosen.unreachable:
         log.warning(
@@ -48,7 +41,7 @@ def main(snakemake) -> None:
             "%.2f km): %s",
             chosen.k,
             len(chosen.unreachable),
-            params.range_model,
+            settings.range_model,
             chosen.total_shortfall_km,
             unreachable_text(chosen),
         )
@@ -56,8 +49,8 @@ def main(snakemake) -> None:
         log.warning(
             "k=%d: tight reach margins (below %g km) under the %s model: %s",
             chosen.k,
-            params.tight_margin_km,
-            params.range_model,
+            settings.tight_margin_km,
+            settings.range_model,
             tight_text(chosen),
         )
     assignment = chosen.assignment
@@ -78,7 +71,7 @@ def main(snakemake) -> None:
         sample,
         snakemake.output.figure,
         title=f"{params.name}: k = {chosen.k}",
-        range_model=params.range_model,
+        range_model=settings.range_model,
     )
     log.info("k=%d bases at %s", chosen.k, by_k.loc[by_k["chosen"], "bases"].iloc[0])
 

@@ -21,6 +21,7 @@ from sklearn.cluster import KMeans
 
 from dronego.data.field import Field
 from dronego.errors import ConfigError, InputDataError
+from dronego.fleet.base_settings import BaseSettings
 from dronego.fleet.ranges import reach_radius_km
 from dronego.fleet.selection import delivery_choice, drone_margins
 from dronego.fleet.tables import RANGE_MODELS
@@ -170,53 +171,49 @@ def place_bases(
     road_sample: pd.DataFrame,
     destinations: pd.DataFrame,
     plans: pd.DataFrame,
-    range_model: str,
-    destination_weight: float,
-    weight_growth: float,
-    max_reweights: int,
-    seed: int,
-    n_init: int = 10,
-    tight_margin_km: float = 1.0,
+    settings: BaseSettings,
 ) -> BaseLayout:
-    """Bases for ``k`` clusters (docs/model.md section 5).
+    """Bases for ``k`` clusters (docs/model.md section 5) under ``settings``.
 
-    Destinations are oversampled so that together they weigh ``destination_weight``
-    times all road points; k-means runs on projected coordinates; each destination
-    joins its nearest centroid. While some destination is out of reach of its centroid
-    for every feasible plan (:func:`short_of_centroids`), the destinations' weight is
-    multiplied by ``weight_growth`` (at most ``max_reweights`` times). Each base then
-    goes to the road cell nearest its centroid among those from which one drone type
-    reaches all the base's destinations, else to the nearest road cell. The base's
+    Destinations are oversampled so that together they weigh
+    ``settings.destination_weight`` times all road points; k-means runs on projected
+    coordinates; each destination joins its nearest centroid. While some destination is out
+    of reach of its centroid for every feasible plan (:func:`short_of_centroids`), the
+    destinations' weight is multiplied by ``settings.weight_growth`` (at most
+    ``settings.max_reweights`` times). Each base then goes to the road cell nearest its
+    centroid among those from which one drone type reaches all the base's destinations,
+    else to the nearest road cell. The base's
     delivery drone is chosen at that cell by :func:`dronego.fleet.selection.delivery_choice`, and
     it alone judges each destination's reach, margin (km, both range models), shortfall
-    and status; a margin below ``tight_margin_km`` (km) is flagged tight.
+    and status under ``settings.range_model``; a margin below ``settings.tight_margin_km``
+    (km) is flagged tight.
     """
-    reach = reach_table(plans, range_model)
+    reach = reach_table(plans, settings.range_model)
     planned = set(reach["destination"])
     dest_xy = destinations[["x", "y"]].to_numpy(float)
     road_xy = road_sample[["x", "y"]].to_numpy(float)
     points = np.vstack([road_xy, dest_xy])
-    weight = destination_weight * len(road_xy) / len(dest_xy)
+    weight = settings.destination_weight * len(road_xy) / len(dest_xy)
     to_lonlat = Transformer.from_crs(roads.attrs["crs"], "EPSG:4326", always_xy=True)
     rounds = 0
     while True:
         weights = np.concatenate([np.ones(len(road_xy)), np.full(len(dest_xy), weight)])
-        centroids = cluster(points, weights, k, seed, n_init)
+        centroids = cluster(points, weights, k, settings.seed, settings.n_init)
         nearest = np.argmin(((dest_xy[:, None, :] - centroids[None]) ** 2).sum(-1), axis=1)
         c_lon, c_lat = to_lonlat.transform(centroids[:, 0], centroids[:, 1])
         short = short_of_centroids(
             destinations, nearest, np.asarray(c_lon), np.asarray(c_lat), reach
         )
-        if not short.any() or rounds >= max_reweights:
+        if not short.any() or rounds >= settings.max_reweights:
             break
         rounds += 1
-        weight *= weight_growth
+        weight *= settings.weight_growth
         log.info(
             "k=%d: %s out of reach of their centroid for every feasible plan; "
             "destination weight x%g (round %d)",
             k,
             list(destinations["id"][short]),
-            weight_growth,
+            settings.weight_growth,
             rounds,
         )
 
@@ -240,10 +237,10 @@ def place_bases(
         dist = dict(
             zip(ids, geodesic_km(cell["lon"], cell["lat"], mine["lon"], mine["lat"]), strict=True)
         )
-        delivery = delivery_choice(ids, dist, plans, range_model)
+        delivery = delivery_choice(ids, dist, plans, settings.range_model)
         by_model = {
             model: delivery
-            if model == range_model
+            if model == settings.range_model
             else drone_margins(delivery.drone, ids, dist, plans, model)
             for model in RANGE_MODELS
         }
@@ -278,12 +275,12 @@ def place_bases(
                 row[f"reachable_{model}"] = bool(np.isfinite(margin) and margin >= 0)
                 radii = reach_radius_km(options["D_km"], model)
                 row[f"drones_{model}"] = ";".join(options["drone"][radii >= r].astype(str))
-            margin = row[f"margin_{range_model}_km"]
-            reached = row[f"reachable_{range_model}"]
+            margin = row[f"margin_{settings.range_model}_km"]
+            reached = row[f"reachable_{settings.range_model}"]
             row["shortfall_km"] = max(0.0, -margin) if np.isfinite(margin) else np.nan
-            row["tight"] = bool(reached and margin < tight_margin_km)
+            row["tight"] = bool(reached and margin < settings.tight_margin_km)
             row["status"] = destination_status(
-                margin, delivery.drone, d in planned, range_model, tight_margin_km
+                margin, delivery.drone, d in planned, settings.range_model, settings.tight_margin_km
             )
             assign_rows.append(row)
             if not reached:
@@ -294,7 +291,7 @@ def place_bases(
         assignment=pd.DataFrame(assign_rows),
         rounds=rounds,
         destination_weight=weight,
-        range_model=range_model,
+        range_model=settings.range_model,
         unreachable=unreachable,
     )
 
@@ -334,47 +331,33 @@ def choose_bases(
     field: Field,
     destinations: pd.DataFrame,
     plans: pd.DataFrame,
-    range_model: str,
-    k_max: int,
-    road_points: int,
-    destination_weight: float,
-    weight_growth: float,
-    max_reweights: int,
-    seed: int,
-    n_init: int = 10,
-    tight_margin_km: float = 1.0,
+    settings: BaseSettings,
 ) -> tuple[BaseLayout, list[BaseLayout], pd.DataFrame]:
-    """Try k = 1, 2, ... up to ``k_max`` and keep the first k whose bases (each judged by its
-    delivery drone) reach every destination under ``range_model``; if none does, the
-    layout of :func:`best_layout` (fewest unreachable, then smallest total shortfall in
-    km, then smallest k), whose assignment table records each shortfall.
+    """Try k = 1, 2, ... up to ``settings.k_max`` and keep the first k whose bases (each
+    judged by its delivery drone) reach every destination under ``settings.range_model``;
+    if none does, the layout of :func:`best_layout` (fewest unreachable, then smallest total
+    shortfall in km, then smallest k), whose assignment table records each shortfall.
 
     ``destinations`` must carry x, y (grid CRS, m) and lon, lat. Returns the chosen
     layout, all layouts tried, and the sampled road points.
     """
-    if k_max > len(destinations):
+    if settings.k_max > len(destinations):
         raise ConfigError(
-            f"config key bases.k_max: {k_max} bases for {len(destinations)} destination(s); "
-            "k_max must not exceed the number of destinations"
+            f"config key bases.k_max: {settings.k_max} bases for {len(destinations)} "
+            "destination(s); k_max must not exceed the number of destinations"
         )
     roads = road_cells(field)
     roads.attrs["crs"] = field.grid.crs
-    sample = sample_road_points(roads, road_points, seed)
+    sample = sample_road_points(roads, settings.road_points, settings.seed)
     layouts = []
-    for k in range(1, k_max + 1):
+    for k in range(1, settings.k_max + 1):
         layout = place_bases(
             k=k,
             roads=roads,
             road_sample=sample,
             destinations=destinations,
             plans=plans,
-            range_model=range_model,
-            destination_weight=destination_weight,
-            weight_growth=weight_growth,
-            max_reweights=max_reweights,
-            seed=seed,
-            n_init=n_init,
-            tight_margin_km=tight_margin_km,
+            settings=settings,
         )
         log.info(
             "k=%d: delivery drones %s, unreachable %s (shortfall km %s) after %d reweighting "
