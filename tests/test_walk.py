@@ -4,13 +4,16 @@ from __future__ import annotations
 
 import dataclasses
 import itertools
+import logging
 import math
 
 import numpy as np
+import pandas as pd
 import pyarrow.parquet as pq
 import pytest
 
 from dronego.errors import ConfigError, InputDataError
+from dronego.walk.batch import summarise, summary_log
 from dronego.walk.engine import (
     importance_classes,
     lognormal_moments,
@@ -376,3 +379,34 @@ def test_walk_benchmark_prints_its_figures(capsys, root, mirror, tmp_path):
     assert "engine with a learned proposal (Elman, 16 hidden units, mix 0.5)" in out
     assert "reference (plain Python), 1 thread: 5 walks" in out
     assert "x the reference per core (target >= 500)" in out
+
+
+def test_a_batch_without_feasible_routes_warns_naming_the_key_and_prints_no_nan(tmp_path):
+    """A max flight distance of 50 m, shorter than one 100 m step: no walker of base 2 comes
+    home. Its summary row counts 0 feasible routes with empty route columns (no "nan"
+    in the CSV), and its log records are a count and a WARNING naming walks.mfd_km, while
+    base 1 (2.5 km) keeps its route figures."""
+    field = small_field()
+    long = simulate(field, ORIGIN, settings(), np.arange(200), seed=5).table.assign(base=1)
+    short = simulate(field, ORIGIN, settings(mfd_m=50.0), np.arange(200), seed=5).table
+    walks = pd.concat([long, short.assign(base=2)], ignore_index=True).assign(experiment="tiny")
+    summary = summarise(walks).set_index("base")
+    assert summary.loc[2, "feasible_routes"] == 0 and summary.loc[2, "share_home"] == 0
+    assert summary.loc[1, "feasible_routes"] > 0
+    summary.reset_index().round(6).to_csv(tmp_path / "summary.csv", index=False)
+    assert "nan" not in (tmp_path / "summary.csv").read_text().lower()
+    records = summary_log(summary.reset_index(), 0.05)
+    assert not any("nan" in text.lower() for _, text in records)
+    warnings = [text for level, text in records if level == logging.WARNING]
+    assert len(warnings) == 1
+    assert "base 2" in warnings[0] and "walks.mfd_km = 0.05 km" in warnings[0]
+    exhausted = 100 * summary.loc[2, "share_exhausted"]
+    assert (
+        "no feasible route" in warnings[0]
+        and f"outcomes: exhausted {exhausted:.1f} %" in warnings[0]
+    )
+    info = [text for level, text in records if level == logging.INFO]
+    assert info[0].startswith("tiny base 1: 200 walkers") and "% trivial" in info[0]
+    assert info[1] == "tiny base 2: 200 walkers, feasible share 0.000; 0 feasible routes"
+    null = summary_log(summary.reset_index(), None)
+    assert "walks.mfd_km null: the reconnaissance drone's MFD" in null[-1][1]

@@ -44,6 +44,8 @@ rule collect_walks:
     resources:
         mem_mb=400,
         runtime=5,
+    params:
+        mfd_km=config["walks"]["mfd_km"],
     message:
         "Collecting the walks of experiment {wildcards.experiment}"
     script:

@@ -4,7 +4,7 @@ import logging
 
 from dronego.files import atomic_path
 from dronego.logs import setup_logging
-from dronego.walk.batch import TRIVIAL_MOVES, read_walks, summarise
+from dronego.walk.batch import read_walks, summarise, summary_log
 
 
 def main(snakemake) -> None:
@@ -17,20 +17,8 @@ def main(snakemake) -> None:
         walks.to_parquet(tmp, index=False)
     with atomic_path(snakemake.output.summary) as tmp:
         summary.round(6).to_csv(tmp, index=False)
-    for row in summary.itertuples():
-        log.info(
-            "%s base %s: %d walkers, feasible share %.3f; feasible routes: %.1f %% trivial "
-            "(<= %d moves), median distance %.0f m, mean coverage %.2f, best %.2f",
-            row.experiment,
-            row.base,
-            row.walkers,
-            row.feasible_share,
-            100 * row.trivial_share_feasible,
-            TRIVIAL_MOVES,
-            row.median_distance_feasible_m,
-            row.mean_coverage_feasible,
-            row.best_coverage_feasible,
-        )
+    for level, text in summary_log(summary, snakemake.params.mfd_km):
+        log.log(level, "%s", text)
 
 
 main(snakemake)

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import logging
 import os
 from collections.abc import Mapping, Sequence
 from typing import Any
@@ -100,6 +101,56 @@ def summarise(walks: pd.DataFrame) -> pd.DataFrame:
         )
         rows.append(row)
     return pd.DataFrame(rows)
+
+
+def mfd_text(mfd_km: float | None) -> str:
+    """The max flight distance in force, with its key: ``walks.mfd_km = 0.05 km`` or, when
+    the key is null, the reconnaissance drone's MFD."""
+    if mfd_km is None:
+        return "walks.mfd_km null: the reconnaissance drone's MFD"
+    return f"walks.mfd_km = {float(mfd_km):g} km"
+
+
+def summary_log(summary: pd.DataFrame, mfd_km: float | None) -> list[tuple[int, str]]:
+    """The log records of a :func:`summarise` table, one or two per experiment and base, as
+    (logging level, text). A base with no feasible route gets its count (0) and a WARNING
+    that names ``walks.mfd_km`` (``mfd_km``, km; None: null) and says what it means,
+    instead of route figures: no NaN is printed."""
+    records = []
+    for row in summary.itertuples():
+        head = (
+            f"{row.experiment} base {row.base}: {row.walkers} walkers, "
+            f"feasible share {row.feasible_share:.3f}"
+        )
+        if row.feasible_routes > 0:
+            records.append(
+                (
+                    logging.INFO,
+                    f"{head}; feasible routes: {100 * row.trivial_share_feasible:.1f} % trivial "
+                    f"(<= {TRIVIAL_MOVES} moves), median distance "
+                    f"{row.median_distance_feasible_m:.0f} m, mean coverage "
+                    f"{row.mean_coverage_feasible:.2f}, best {row.best_coverage_feasible:.2f}",
+                )
+            )
+            continue
+        shares = ", ".join(
+            f"{outcome} {100 * getattr(row, f'share_{outcome}'):.1f} %"
+            for outcome in ("exhausted", "trapped", "stalled")
+        )
+        records.append((logging.INFO, f"{head}; 0 feasible routes"))
+        records.append(
+            (
+                logging.WARNING,
+                f"experiment {row.experiment}, base {row.base}: none of the {row.walkers} "
+                f"walkers came back home within the max flight distance ({mfd_text(mfd_km)}); "
+                f"outcomes: {shares}. The batch has no feasible route: the route columns of "
+                "its summary (trivial share, distances, coverage of the feasible routes) are "
+                "left empty and it has no best route. A max flight distance shorter than a "
+                "round trip from the base does this; check walks.mfd_km, then the "
+                f"experiment's walk settings (walks.experiments.{row.experiment}).",
+            )
+        )
+    return records
 
 
 def route_lines(grid: Grid, cells: np.ndarray) -> LineString:
