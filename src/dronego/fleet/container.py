@@ -23,23 +23,18 @@ import numpy as np
 import pandas as pd
 
 from dronego.errors import InputDataError
-from dronego.fleet.packing import rotations
+from dronego.fleet.packing import Placement, rotations
 
 Cuboid = tuple[int, int, int, int, int, int]  # x, y, z, lx, ly, lz
 
 
 @dataclass(frozen=True)
-class Block:
-    """``nx * ny * nz`` identical boxes ``name`` with edges (dx, dy, dz), from corner (x, y, z)."""
+class Block(Placement):
+    """``nx * ny * nz`` identical boxes ``name`` of ``kind`` ("drone" or "package"): the
+    placement of the first box (corner (x, y, z), edges (dx, dy, dz)) repeated along the
+    axes."""
 
-    name: str
-    kind: str  # "drone" or "package"
-    x: int
-    y: int
-    z: int
-    dx: int
-    dy: int
-    dz: int
+    kind: str
     nx: int = 1
     ny: int = 1
     nz: int = 1
@@ -200,7 +195,7 @@ def _fill_gaps(
         name = min(fitting, key=lambda n: (stock[n] / wanted[n], n))
         r, c = next((r, c) for (n, r), c in corners.items() if n == name and c.any())
         x, y, z = (int(v) for v in np.unravel_index(int(np.argmax(c)), c.shape))
-        result.blocks.append(Block(name, "package", x, y, z, *r))
+        result.blocks.append(Block(name, x, y, z, *r, kind="package"))
         stock[name] += 1
         for (_, q), other in corners.items():  # corners whose box would overlap the new one
             other[
@@ -248,7 +243,7 @@ def pack_container(
                 if fit is None:
                     continue
                 _, r, (nx, ny, nz) = fit
-                block = Block(name, "drone", space[0], space[1], space[2], *r, nx, ny, nz)
+                block = Block(name, *space[:3], *r, kind="drone", nx=nx, ny=ny, nz=nz)
                 result.blocks.append(block)
                 free.remove(space)
                 free.extend(_split(space, block.size))
@@ -303,7 +298,7 @@ def pack_container(
             counts[axis], counts[others[0]], counts[others[1]] = n_layers, nb, nc
             origin = list(space[:3])
             origin[axis] += offset
-            block = Block(name, "package", *origin, *r, *counts)
+            block = Block(name, *origin, *r, "package", *counts)
             result.blocks.append(block)
             stock[name] += block.count
             slab = list(space)
