@@ -11,6 +11,8 @@ from __future__ import annotations
 
 import math
 import random
+from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -21,24 +23,27 @@ NEIGHBOURS = {
 NEIGHBOURS[12] = NEIGHBOURS[8] + [(-2, 0), (2, 0), (0, -2), (0, 2)]
 
 
+@dataclass(frozen=True)
+class ReferenceRule:
+    """The walk's settings shared by all walkers: neighbour rule ``K``, max flight distance
+    ``mfd`` (m), importance ``decay``, ``max_proposals`` before a walker is stalled, gamma
+    from the straight distance to home (``radial``) or the distance travelled, and an
+    optional ``network`` with its weight ``mix`` in the proposal."""
+
+    K: int
+    mfd: float
+    decay: float
+    max_proposals: int
+    radial: bool = False
+    network: Any = None
+    mix: float = 0.0
+
+
 def reference_walk(
-    land,
-    importance,
-    elevation,
-    cell,
-    origin,
-    K,
-    alpha,
-    beta,
-    mfd,
-    decay,
-    max_proposals,
-    rng: random.Random,
-    radial=False,
-    network=None,
-    mix=0.0,
+    land, importance, elevation, cell, origin, alpha, beta, rule: ReferenceRule, rng: random.Random
 ):
-    """One walker; returns (outcome, moves, proposals, distance_m, coverage, route).
+    """One walker under ``rule``; returns (outcome, moves, proposals, distance_m, coverage,
+    route).
 
     With a ``network`` (an object with U, W, b, V, c) and ``mix`` > 0, docs/model.md section 7:
     each proposal is candidate i with probability (1 - mix) / n + mix * net_i, where net is
@@ -46,6 +51,8 @@ def reference_walk(
     are the walker's importance of the cell (0 if infeasible) and the previous move
     (one-hot), then the row and column offset from home and the distance to home over
     MFD / 2 cells, and s / MFD. The hidden state advances on accepted moves only."""
+    K, mfd, decay, max_proposals = rule.K, rule.mfd, rule.decay, rule.max_proposals
+    radial, network, mix = rule.radial, rule.network, rule.mix
     height, width = len(land), len(land[0])
     own = {}  # the walker's copy of the importance, for cells it changed
 
@@ -160,27 +167,13 @@ def reference_batch(
     land = field.land.tolist()
     importance = field.importance.astype(float).tolist()
     elevation = field.elevation.astype(float).tolist()
+    rule = ReferenceRule(K, mfd, decay, max_proposals, radial, network, mix)
+    cell = field.grid.cell_size
     out = []
     for i, (alpha, beta) in enumerate(zip(alphas, betas, strict=True)):
         rng = random.Random(seed * 1_000_003 + i)
         out.append(
-            reference_walk(
-                land,
-                importance,
-                elevation,
-                field.grid.cell_size,
-                origin,
-                K,
-                alpha,
-                beta,
-                mfd,
-                decay,
-                max_proposals,
-                rng,
-                radial,
-                network,
-                mix,
-            )
+            reference_walk(land, importance, elevation, cell, origin, alpha, beta, rule, rng)
         )
     return out
 
