@@ -47,6 +47,16 @@ def located(pr_field, destinations):
     return locate_destinations(destinations, field.grid, field.land)
 
 
+def choose(field, destinations, plans, range_model, **settings):
+    """:func:`choose_bases` with the settings ``range_model`` and ``settings``."""
+    return choose_bases(
+        field=field,
+        destinations=destinations,
+        plans=plans,
+        settings=BaseSettings(range_model=range_model, **settings),
+    )
+
+
 def plans_for(dests, fleet):
     return cargo_bay_plans(dests, fleet, compute_ranges(dests, fleet, 1.3))[0]
 
@@ -55,12 +65,7 @@ def plans_for(dests, fleet):
 def test_bases_reach_every_destination(pr_field, located, fleet, model):
     field, _ = pr_field
     plans = plans_for(located, fleet)
-    chosen, layouts, sample = choose_bases(
-        field=field,
-        destinations=located,
-        plans=plans,
-        settings=BaseSettings(range_model=model, **SETTINGS),
-    )
+    chosen, layouts, sample = choose(field, located, plans, model, **SETTINGS)
     assert chosen.unreachable == []
     assert [lay.k for lay in layouts] == list(range(1, chosen.k + 1))
     assert len(sample) == 1500
@@ -111,12 +116,7 @@ def test_paper_model_two_bases_leave_a_destination_to_a_drone_that_misses_it(
     judges its reach (no drone type has plans reaching both CMC and PRCH from one base)."""
     field, _ = pr_field
     plans = plans_for(located, fleet)
-    chosen, layouts, _ = choose_bases(
-        field=field,
-        destinations=located,
-        plans=plans,
-        settings=BaseSettings(range_model="paper", **SETTINGS),
-    )
+    chosen, layouts, _ = choose(field, located, plans, "paper", **SETTINGS)
     assert chosen.k == 3 and chosen.unreachable == []
     two = layouts[1]
     assert two.k == 2 and "CMC" in two.unreachable
@@ -131,12 +131,7 @@ def test_paper_model_needs_no_more_bases_than_round_trip(pr_field, located, flee
     field, _ = pr_field
     plans = plans_for(located, fleet)
     ks = {
-        model: choose_bases(
-            field=field,
-            destinations=located,
-            plans=plans,
-            settings=BaseSettings(range_model=model, **SETTINGS),
-        )[0].k
+        model: choose(field, located, plans, model, **SETTINGS)[0].k
         for model in ("round_trip", "paper")
     }
     assert ks["paper"] <= ks["round_trip"]
@@ -148,11 +143,8 @@ def test_unservable_destination_is_reported_and_the_run_goes_on(pr_field, locate
     heavy.loc[heavy["id"] == "HPA", "MED3"] = 10  # 32 lb: no drone can carry it
     plans = plans_for(heavy, fleet)
     assert not plans[plans["destination"] == "HPA"]["feasible"].any()
-    chosen, layouts, _ = choose_bases(
-        field=field,
-        destinations=heavy,
-        plans=plans,
-        settings=BaseSettings(range_model="round_trip", **{**SETTINGS, "max_reweights": 2}),
+    chosen, layouts, _ = choose(
+        field, heavy, plans, "round_trip", **{**SETTINGS, "max_reweights": 2}
     )
     # Every k leaves HPA out: the fewest unreachable, then the smallest shortfall, then the
     # smallest k wins.
@@ -168,12 +160,7 @@ def test_k_max_above_destinations_is_a_config_error(pr_field, located, fleet):
     field, _ = pr_field
     two = located.iloc[:2]
     with pytest.raises(ConfigError, match=r"bases\.k_max: 3 bases for 2 destination"):
-        choose_bases(
-            field=field,
-            destinations=two,
-            plans=plans_for(two, fleet),
-            settings=BaseSettings(range_model="round_trip", **SETTINGS),
-        )
+        choose(field, two, plans_for(two, fleet), "round_trip", **SETTINGS)
 
 
 def test_road_cells_are_land_cells_with_importance(pr_field):
@@ -246,12 +233,7 @@ def test_reach_is_judged_by_the_base_delivery_drone(model):
     field = synthetic_field(60, 20)
     dests = synthetic_destinations(field, {"A": (10.5, 10.5), "B": (50.5, 10.5)})
     plans = synthetic_plans(RADII, model)
-    one, layouts, _ = choose_bases(
-        field=field,
-        destinations=dests,
-        plans=plans,
-        settings=BaseSettings(range_model=model, k_max=1, **SYNTH),
-    )
+    one, layouts, _ = choose(field, dests, plans, model, k_max=1, **SYNTH)
     # One base: its delivery drone is Y (the only type with plans for both), which misses A.
     assert one.k == 1 and one.unreachable == ["A"]
     # The reweighting trigger (docs/model.md section 5): from the centroid some plan reaches
@@ -280,12 +262,7 @@ def test_reach_is_judged_by_the_base_delivery_drone(model):
     assert by_k.loc[0, "shortfalls"] == f"A:{a['shortfall_km']:.2f}"
     assert unreachable_text(one).startswith("A (base 1): out of reach by")
     # Two bases reach both, each with its own delivery drone.
-    two, layouts, _ = choose_bases(
-        field=field,
-        destinations=dests,
-        plans=plans,
-        settings=BaseSettings(range_model=model, k_max=2, **SYNTH),
-    )
+    two, layouts, _ = choose(field, dests, plans, model, k_max=2, **SYNTH)
     assert two.k == 2 and two.unreachable == [] and [lay.k for lay in layouts] == [1, 2]
     drones = two.assignment.set_index("destination")["delivery_drone"]
     assert drones["A"] == "X" and drones["B"] == "Y"
@@ -298,12 +275,7 @@ def test_k_with_fewest_unreachable_then_least_shortfall_then_smallest_k():
     field = synthetic_field(60, 20)
     dests = synthetic_destinations(field, {"A": (10.5, 10.5), "B": (50.5, 10.5), "T": (55.5, 15.5)})
     plans = synthetic_plans(RADII, "round_trip", infeasible=[("T", "X"), ("T", "Y")])
-    chosen, layouts, _ = choose_bases(
-        field=field,
-        destinations=dests,
-        plans=plans,
-        settings=BaseSettings(range_model="round_trip", k_max=3, **SYNTH),
-    )
+    chosen, layouts, _ = choose(field, dests, plans, "round_trip", k_max=3, **SYNTH)
     assert [lay.k for lay in layouts] == [1, 2, 3]
     assert [sorted(lay.unreachable) for lay in layouts] == [["A", "T"], ["T"], ["T"]]
     assert chosen.k == 2
@@ -347,13 +319,8 @@ def test_tight_margins_are_flagged(threshold, tight):
     field = synthetic_field(30, 21, road_cols=[5])
     dests = synthetic_destinations(field, {"P": (16.5, 10.5)})
     plans = synthetic_plans({("P", "F"): 11.5}, "round_trip")
-    chosen, _, _ = choose_bases(
-        field=field,
-        destinations=dests,
-        plans=plans,
-        settings=BaseSettings(
-            range_model="round_trip", k_max=1, tight_margin_km=threshold, **SYNTH
-        ),
+    chosen, _, _ = choose(
+        field, dests, plans, "round_trip", k_max=1, tight_margin_km=threshold, **SYNTH
     )
     row = chosen.assignment.iloc[0]
     margin = row["margin_round_trip_km"]
