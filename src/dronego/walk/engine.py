@@ -220,9 +220,7 @@ def simulate(
     """
     settings.validate()
     check_origin(field, *origin, name=origin_name)
-    weights = kernel.NetworkWeights(
-        *_network_arrays(network, mix, settings.K), mix=float(mix) if network is not None else 0.0
-    )
+    weights = _network_weights(network, mix, settings.K)
     walkers = np.ascontiguousarray(walkers, dtype=np.int64)
     lognormal, a_loc, a_scale, b_loc, b_scale = settings.parameter_laws()
     alphas, betas = draw_parameters(walkers, seed, lognormal, a_loc, a_scale, b_loc, b_scale)
@@ -272,10 +270,11 @@ class Network(Protocol):
     c: np.ndarray
 
 
-def _network_arrays(network: Network | None, mix: float, K: int) -> tuple[np.ndarray, ...]:
-    """The kernel's (U, W, b, V, c); zero-size arrays without a network."""
+def _network_weights(network: Network | None, mix: float, K: int) -> kernel.NetworkWeights:
+    """The kernel's network bundle; zero-size arrays and mix 0 without a network."""
     if network is None:
-        return (np.zeros((0, 0)), np.zeros((0, 0)), np.zeros(0), np.zeros((0, 0)), np.zeros(0))
+        empty = np.zeros((0, 0))
+        return kernel.NetworkWeights(empty, empty, np.zeros(0), empty, np.zeros(0), mix=0.0)
     if not 0.0 < mix <= 1.0:
         raise ConfigError(f"config key learning.mix: {mix} is not in (0, 1]")
     inputs = int(feature_count(K))
@@ -294,7 +293,7 @@ def _network_arrays(network: Network | None, mix: float, K: int) -> tuple[np.nda
             f"the network's output weights are {V.shape} and {c.shape}; K = {K} needs "
             f"({K}, {hidden}) and ({K},)"
         )
-    return U, W, b, V, c
+    return kernel.NetworkWeights(U, W, b, V, c, mix=float(mix))
 
 
 @dataclass
