@@ -1,4 +1,4 @@
-# Cluster profile for SLURM (README "Running on a cluster"):
+# Cluster profile for SLURM (docs/cluster.md):
 #   .venv/bin/snakemake --profile profiles/slurm
 # The executor plugin (snakemake-executor-plugin-slurm) is in environment.lock. Every rule asks
 # SLURM for its own resources: CPUs = the rule's threads, `mem_mb` and `runtime` (minutes)
