@@ -46,6 +46,19 @@ def test_shipped_configs_are_valid(root, default, schema):
     validate_config(merged(default, test), schema)
 
 
+def test_reproduce_config_only_replaces_the_time_limits(root, default, schema):
+    # config/reproduce.yaml makes the default run deterministic: valid, and it changes only
+    # the planner's and the campaign's iteration limits, so every other figure is the default's.
+    reproduce = yaml.safe_load((root / "config" / "reproduce.yaml").read_text())
+    validate_config(merged(default, reproduce), schema)
+    assert reproduce == {
+        "planner": {"iteration_limit": reproduce["planner"]["iteration_limit"]},
+        "campaign": {"iteration_limit": reproduce["campaign"]["iteration_limit"]},
+    }
+    assert reproduce["planner"]["iteration_limit"] >= 1
+    assert reproduce["campaign"]["iteration_limit"] >= 1
+
+
 def test_defaults_equal_the_model(default):
     field = default["field"]
     assert field["cell_size_m"] == 100 and field["margin_m"] == 2000
