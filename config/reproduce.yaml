@@ -2,11 +2,14 @@
 # candidate sorties stopped by iteration limits instead of wall-clock time, so that every figure
 # of the run is the same on any machine and at any load:
 #   snakemake --cores 2 --configfile config/reproduce.yaml
-# The walk, field, fleet, bases and learning stages are already deterministic (one seed). With an
-# iteration limit the solver ignores the time limit (docs/model.md sections 9 and 10); the
-# limits below are about the solver effort of the default time limits (60 s per base for the
-# planner, 15 s per base for the campaign) on one free core, from the iterations that default
-# runs record (`iterations` in results/plans/summary.csv and results/campaign/planner/pools.csv).
+# docs/model.md quotes the figures of this run. The walk, field, fleet, bases and learning stages
+# are deterministic anyway (one seed). With an iteration limit the solver ignores the time limit
+# (docs/model.md sections 9 and 10), so the time limits stay as they are. The limits are about
+# the solver effort of the default time limits (60 s per base for the planner's two problems,
+# 15 s per base for the campaign's joint solve) on one free core: default runs on 2 cores at a
+# load average of about 8 (a quarter of a core per job, the benchmarks' cpu_time) made 2 158 to
+# 10 952 iterations per planner problem and 425 to 3 389 per campaign solve (`iterations` in
+# results/plans/{base}.parquet and results/campaign/planner/pool/{base}.parquet).
 # Only the solver times (wall_s, the progress checkpoints) still vary.
 planner:
   iteration_limit: 20000
