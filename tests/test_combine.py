@@ -15,10 +15,10 @@ from dronego.analysis.combine import (
     combine_base_routes,
     greedy_set,
     island_coverage,
-    reconnaissance_drones,
     road_table,
-    route_cells,
 )
+from dronego.fleet.reconnaissance import reconnaissance_drones
+from dronego.routes.geometry import route_cells
 from dronego.walk.engine import simulate
 
 from helpers import ORIGIN, settings, small_field

@@ -20,7 +20,9 @@ from dronego.data.field import Field, write_field
 from dronego.data.grid import Grid
 from dronego.plots import planner as planner_plots
 from dronego.plots.routes import zoom_box
-from dronego.walk.batch import PLANNED_ROUTE_COLUMNS, best_routes, route_lines
+from dronego.routes.columns import PLANNED_ROUTE_COLUMNS
+from dronego.routes.geometry import route_lines
+from dronego.routes.tables import best_routes
 
 from helpers import ALBERS, ROOT, check_plan, map_bases_and_destinations
 

@@ -53,7 +53,7 @@ PAPER_BASES = [
 ]
 
 
-def bench_packing(root: Path, repeat: int) -> None:
+def bench_packing(root: Path, results: Path, repeat: int) -> None:
     """Time the cargo-bay decisions and the container packings, and print the figures."""
     fleet = read_fleet_folder(root / "config" / "fleet")
     destinations = read_destinations(root / "config" / "destinations.csv")
@@ -69,10 +69,10 @@ def bench_packing(root: Path, repeat: int) -> None:
         f"(best of {repeat}; target < 10 s)"
     )
 
-    fleet_csv = root / "results" / "fleet" / "fleet.csv"
-    assignment_csv = root / "results" / "bases" / "base_destinations.csv"
+    fleet_csv = results / "fleet" / "fleet.csv"
+    assignment_csv = results / "bases" / "base_destinations.csv"
     if fleet_csv.is_file() and assignment_csv.is_file():
-        source = "results/ (make run)"
+        source = f"{results} (make run)"
         fleet_table = pd.read_csv(fleet_csv)
         assignment = pd.read_csv(assignment_csv)
     else:
@@ -105,19 +105,20 @@ def bench_packing(root: Path, repeat: int) -> None:
 PAPER_BASE_1 = (18.3147, -66.8219)
 
 
-def _walk_inputs(root: Path):
-    """Field, base 1 cell and settings for the walk benchmark (from results/ when present)."""
+def _walk_inputs(root: Path, results: Path):
+    """Field, base 1 cell and settings for the walk benchmark (from ``results`` when present)."""
     import geopandas as gpd
     import yaml
 
     from dronego.data.field import build_field, read_field
     from dronego.fleet.bases import road_cells
-    from dronego.walk.batch import base_origin, experiment_walk_settings
+    from dronego.fleet.reconnaissance import base_origin
+    from dronego.walk.batch import experiment_walk_settings
 
     config = yaml.safe_load((root / "config" / "config.yaml").read_text())
-    field_path = root / "results" / "field" / "field.tif"
+    field_path = results / "field" / "field.tif"
     if field_path.is_file():
-        field, where = read_field(field_path), str(field_path.relative_to(root))
+        field, where = read_field(field_path), str(field_path)
     else:
         mirror = root / config["data"]["mirror"]
         settings = config["field"]
@@ -134,10 +135,10 @@ def _walk_inputs(root: Path):
             contours=gpd.read_file(mirror / "elevation/contours/contprl010a_contours.gpkg"),
         )
         where = f"built from {mirror}"
-    bases_csv = root / "results" / "bases" / "bases.csv"
+    bases_csv = results / "bases" / "bases.csv"
     if bases_csv.is_file():
         origin = base_origin(pd.read_csv(bases_csv), 1)
-        base_from = str(bases_csv.relative_to(root))
+        base_from = str(bases_csv)
     else:
         cells = road_cells(field)
         x, y = field.grid.lonlat_to_xy(PAPER_BASE_1[1], PAPER_BASE_1[0])
@@ -176,14 +177,16 @@ def _cold_compile_seconds() -> float:
     return float(out.stdout.strip().splitlines()[-1])
 
 
-def bench_walks(root: Path, walkers: int, reference_walkers: int, repeat: int) -> None:
+def bench_walks(
+    root: Path, results: Path, walkers: int, reference_walkers: int, repeat: int
+) -> None:
     """Time the engine on 1 thread and all cores and the plain-Python reference; print."""
     import numba
     import numpy as np
 
     from dronego.walk.engine import simulate
 
-    field, where, origin, base_from, settings, seed = _walk_inputs(root)
+    field, where, origin, base_from, settings, seed = _walk_inputs(root, results)
     cores = numba.config.NUMBA_NUM_THREADS
     print(
         f"field: {where} ({field.grid.height} x {field.grid.width} cells); base 1 at row "
@@ -268,61 +271,79 @@ def bench_walks(root: Path, walkers: int, reference_walkers: int, repeat: int) -
     )
 
 
-def bench_planner(root: Path, time_limit_s: float | None, iteration_limit: int | None) -> None:
-    """Plan every base of results/ and compare with the walk of the same run."""
+def _run_config(results: Path, config: Path | None, root: Path) -> dict:
+    """The config of the run in ``results``: ``config`` when given, else the run's snapshot
+    (``<results>/report/config.yaml``) when present, else ``<root>/config/config.yaml``."""
     import yaml
 
-    from dronego.analysis.combine import reconnaissance_drones
-    from dronego.data.field import read_field
-    from dronego.planner.bound import gap, nested_bound
-    from dronego.planner.plan import PlannerSettings, plan_base, prepare
-    from dronego.walk.batch import base_origin, max_flight_distance_m
+    if config is None:
+        snapshot = results / "report" / "config.yaml"
+        config = snapshot if snapshot.is_file() else root / "config" / "config.yaml"
+    return yaml.safe_load(config.read_text())
 
-    snapshot = root / "results" / "report" / "config.yaml"
-    config = yaml.safe_load(
-        (snapshot if snapshot.is_file() else root / "config" / "config.yaml").read_text()
-    )
+
+def _needed(paths: dict[str, Path], what: str) -> None:
+    """Exit naming the files of ``paths`` that are missing."""
+    missing = [f"{name} ({path})" for name, path in paths.items() if not path.is_file()]
+    if missing:
+        raise SystemExit(f"{what}: run `make run` first; missing " + ", ".join(missing))
+
+
+def _out_folder(out: Path | None):
+    """``out`` (created) or a temporary folder removed afterwards, as a context manager."""
+    import contextlib
+    import tempfile
+
+    if out is None:
+        return tempfile.TemporaryDirectory(prefix="dronego-bench-")
+    out.mkdir(parents=True, exist_ok=True)
+    return contextlib.nullcontext(str(out))
+
+
+def bench_planner(
+    root: Path,
+    results: Path,
+    config_path: Path | None,
+    out: Path | None,
+    time_limit_s: float | None,
+    iteration_limit: int | None,
+) -> None:
+    """Plan every base of the run in ``results`` with :func:`dronego.planner.run.run_planner`
+    (plans written to ``out``, default a temporary folder) and compare with the run's walk."""
+    from dronego.planner.plan import PlannerSettings
+    from dronego.planner.run import run_planner
+
+    config = _run_config(results, config_path, root)
     planner = config["planner"]
     experiment = planner["compare_experiment"]
     needed = {
-        "field": root / "results/field/field.tif",
-        "bases": root / "results/bases/bases.csv",
-        "fleet": root / "results/fleet/fleet.csv",
-        "walk summary": root / f"results/walks/{experiment}/summary.csv",
-        "walk fleet routes": root / f"results/combine/{experiment}/fleet_routes.csv",
+        "field": results / "field/field.tif",
+        "bases": results / "bases/bases.csv",
+        "fleet": results / "fleet/fleet.csv",
+        "walk summary": results / f"walks/{experiment}/summary.csv",
+        "walk fleet routes": results / f"combine/{experiment}/fleet_routes.csv",
     }
-    missing = [f"{name} ({path})" for name, path in needed.items() if not path.is_file()]
-    if missing:
-        raise SystemExit(
-            "the planner benchmark compares with a run's walks: run `make run` first; missing "
-            + ", ".join(missing)
-        )
-    field = read_field(needed["field"])
+    _needed(needed, "the planner benchmark compares with a run's walks")
     bases = pd.read_csv(needed["bases"])
-    fleet_table = pd.read_csv(needed["fleet"])
     walk_best = pd.read_csv(needed["walk summary"]).set_index("base")["best_coverage_feasible"]
     walk_sets = pd.read_csv(needed["walk fleet routes"])
     fleet = read_fleet_folder(root / "config" / "fleet")
-    mfd_m = max_flight_distance_m(config["walks"], fleet)
-    budget_m = mfd_m * (1 - planner["reserve_share"])
-    limit = time_limit_s if time_limit_s is not None else float(planner["time_limit_s"])
-    iterations = iteration_limit if iteration_limit is not None else planner["iteration_limit"]
-    settings = PlannerSettings(
-        budget_m=budget_m,
-        time_limit_s=limit,
-        iteration_limit=iterations,
-        seed=int(config["seed"]),
-        exact_radius_m=float(planner["exact_radius_m"]),
-        progress_s=tuple(float(t) for t in planner["progress_s"]),
+    overrides = {}
+    if time_limit_s is not None:
+        overrides["time_limit_s"] = time_limit_s
+    if iteration_limit is not None:
+        overrides["iteration_limit"] = iteration_limit
+    settings = PlannerSettings.from_config(
+        planner, config["walks"]["mfd_km"], fleet, config["seed"], **overrides
     )
     stop = (
-        f"{iterations} iterations per problem"
-        if iterations
-        else f"{limit:g} s per base, shared by its problems 1 : n"
+        f"{settings.iteration_limit} iterations per problem"
+        if settings.iteration_limit
+        else f"{settings.time_limit_s:g} s per base, shared by its problems 1 : n"
     )
     print(
-        f"planner on {len(bases)} bases of results/ (routes <= {budget_m / 1000:.2f} km, "
-        f"solver {stop}) against the walk of experiment {experiment} "
+        f"planner on {len(bases)} bases of {results} (routes <= {settings.budget_m / 1000:.2f} "
+        f"km, solver {stop}) against the walk of experiment {experiment} "
         "(its best feasible single route; its greedy fleet set)"
     )
     header = (
@@ -332,28 +353,35 @@ def bench_planner(root: Path, time_limit_s: float | None, iteration_limit: int |
     )
     print(header)
     ratios: dict[str, list[float]] = {"single": [], "fleet": []}
-    for base in bases["base"]:
-        base = int(base)
-        n = planner["routes"] or max(1, round(reconnaissance_drones(fleet_table, base)))
-        prepared = prepare(field, base_origin(bases, base), settings)
-        problems = plan_base(prepared, n, settings)
-        walk_set = walk_sets[walk_sets["base"] == base].sort_values("order")
-        walk = {
-            "single": float(walk_best.get(base, float("nan"))),
-            "fleet": float(walk_set["union_NC"].iloc[-1]) if len(walk_set) else float("nan"),
-        }
-        for problem, planned in problems.items():
-            routes = 1 if problem == "single" else n
-            bound = nested_bound(prepared.graph, budget_m, routes)
-            ratio = planned.set_coverage / walk[problem] if walk[problem] > 0 else float("nan")
-            ratios[problem].append(ratio)
-            print(
-                f"{base:>4} {problem:>7} {routes:>2} {prepared.clients:>7} "
-                f"{prepared.prepare_s:>6.1f} {planned.start_coverage:>7.1f} "
-                f"{planned.set_coverage:>8.1f} {planned.claimed:>8.1f} {bound:>7.1f} "
-                f"{gap(planned.set_coverage, bound):>5.2f} {planned.iterations:>7} "
-                f"{planned.wall_s:>7.1f} {walk[problem]:>7.1f} {ratio:>6.2f}"
+    with _out_folder(out) as folder:
+        for base in bases["base"]:
+            base = int(base)
+            table = run_planner(
+                base,
+                needed["field"],
+                needed["bases"],
+                needed["fleet"],
+                settings,
+                planner["routes"],
+                Path(folder) / f"{base}.parquet",
+                Path(folder) / f"{base}_progress.csv",
             )
+            walk_set = walk_sets[walk_sets["base"] == base].sort_values("order")
+            walk = {
+                "single": float(walk_best.get(base, float("nan"))),
+                "fleet": float(walk_set["union_NC"].iloc[-1]) if len(walk_set) else float("nan"),
+            }
+            for problem in table["problem"].unique():
+                row = table[table["problem"] == problem].iloc[0]
+                ratio = row["set_coverage"] / walk[problem] if walk[problem] > 0 else float("nan")
+                ratios[problem].append(ratio)
+                print(
+                    f"{base:>4} {problem:>7} {row['routes']:>2} {row['clients']:>7} "
+                    f"{row['prepare_s']:>6.1f} {row['start_coverage']:>7.1f} "
+                    f"{row['set_coverage']:>8.1f} {row['claimed']:>8.1f} {row['bound']:>7.1f} "
+                    f"{row['gap']:>5.2f} {row['iterations']:>7} "
+                    f"{row['wall_s']:>7.1f} {walk[problem]:>7.1f} {ratio:>6.2f}"
+                )
     single_ok = all(r >= 5 for r in ratios["single"])
     fleet_mean = sum(ratios["fleet"]) / len(ratios["fleet"]) if ratios["fleet"] else float("nan")
     print(
@@ -363,39 +391,33 @@ def bench_planner(root: Path, time_limit_s: float | None, iteration_limit: int |
     )
 
 
-def bench_campaign(root: Path, time_limit_s: float | None, methods: list[str]) -> None:
-    """Plan every base's candidate sorties of results/ by each method; schedule each alone."""
+def bench_campaign(
+    root: Path,
+    results: Path,
+    config_path: Path | None,
+    out: Path | None,
+    time_limit_s: float | None,
+    methods: list[str],
+) -> None:
+    """Plan every base's candidate sorties of the run in ``results`` by each method with
+    :func:`dronego.campaign.run.run_sorties` (pools written to ``out``, default a temporary
+    folder); fly each pool alone with :func:`dronego.campaign.run.fly_campaign`."""
     import math
+    from dataclasses import replace
 
-    import yaml
-
-    from dronego.campaign.inputs import (
-        base_drones,
-        pool_settings,
-        schedule_settings,
-        sortie_budget_m,
-    )
-    from dronego.campaign.pools import planner_pool
-    from dronego.campaign.reach import reach_cells
-    from dronego.campaign.schedule import coverage_curve, hours_to, schedule_campaign
+    from dronego.campaign.inputs import SortieSettings
+    from dronego.campaign.run import fly_campaign, run_sorties
+    from dronego.campaign.schedule import hours_to
     from dronego.data.field import read_field
-    from dronego.planner.plan import prepare
-    from dronego.walk.batch import base_origin
+    from dronego.fleet.reconnaissance import base_drones, base_origin
 
-    snapshot = root / "results" / "report" / "config.yaml"
-    config = yaml.safe_load(
-        (snapshot if snapshot.is_file() else root / "config" / "config.yaml").read_text()
-    )
+    config = _run_config(results, config_path, root)
     needed = {
-        "field": root / "results/field/field.tif",
-        "bases": root / "results/bases/bases.csv",
-        "fleet": root / "results/fleet/fleet.csv",
+        "field": results / "field/field.tif",
+        "bases": results / "bases/bases.csv",
+        "fleet": results / "fleet/fleet.csv",
     }
-    missing = [f"{name} ({path})" for name, path in needed.items() if not path.is_file()]
-    if missing:
-        raise SystemExit(
-            "the campaign benchmark needs `make run` first; missing " + ", ".join(missing)
-        )
+    _needed(needed, "the campaign benchmark")
     campaign = dict(config["campaign"])
     if time_limit_s is not None:
         campaign["time_limit_s"] = time_limit_s
@@ -403,15 +425,14 @@ def bench_campaign(root: Path, time_limit_s: float | None, methods: list[str]) -
     bases = pd.read_csv(needed["bases"])
     fleet_table = pd.read_csv(needed["fleet"])
     fleet = read_fleet_folder(root / "config" / "fleet")
-    budget_m = sortie_budget_m(fleet, config["walks"]["mfd_km"], config["planner"]["reserve_share"])
-    settings = schedule_settings(fleet, campaign)
-    planner = pool_settings(budget_m, config["planner"], campaign, int(config["seed"]))
+    settings = SortieSettings.from_config(
+        campaign, config["planner"], config["walks"]["mfd_km"], fleet, config["seed"]
+    )
+    schedule, budget_m = settings.schedule, settings.planner.budget_m
     targets = campaign["targets"]
-    importance = field.importance.ravel().astype(float)
-    width = field.grid.width
     print(
-        f"campaign pools on {len(bases)} bases of results/ (sorties <= {budget_m / 1000:.2f} km, "
-        f"{settings.hours:g} h, turnaround {settings.turnaround_min:g} min, solver "
+        f"campaign pools on {len(bases)} bases of {results} (sorties <= {budget_m / 1000:.2f} "
+        f"km, {schedule.hours:g} h, turnaround {schedule.turnaround_min:g} min, solver "
         f"{campaign['time_limit_s']:g} s per base"
         + (
             f", {campaign['iteration_limit']} iterations per solve"
@@ -425,25 +446,53 @@ def bench_campaign(root: Path, time_limit_s: float | None, methods: list[str]) -
         f"{'coverage':>8} {'per s':>6} {'share':>6} "
         + " ".join(f"{f'h to {100 * t:g}%':>9}" for t in targets)
     )
-    for base in bases["base"]:
-        base = int(base)
-        drones = base_drones(fleet_table, base, config["planner"]["routes"])
-        prepared = prepare(field, base_origin(bases, base), planner)
-        scope = {"reach": reach_cells(field, base_origin(bases, base), budget_m)}
-        asked = drones * settings.sorties_per_drone(budget_m)
-        for method in methods:
-            pool, facts = planner_pool(prepared, asked, planner, field.land.size, method)
-            schedule, routes = schedule_campaign(
-                {base: pool}, {base: drones}, importance, width, settings
-            )
-            curve = coverage_curve(schedule, routes, importance, width, scope)
-            hours = [hours_to(curve, "reach", t) for t in targets]
-            print(
-                f"{base:>4} {method:>10} {drones:>6} {asked:>5} {facts.routes:>6} "
-                f"{facts.wall_s:>7.1f} {facts.set_coverage:>8.1f} "
-                f"{facts.set_coverage / facts.wall_s:>6.1f} {100 * curve['share'].max():>5.1f}% "
-                + " ".join(f"{'-' if math.isnan(h) else f'{h:.2f}':>9}" for h in hours)
-            )
+    with _out_folder(out) as folder:
+        for base in bases["base"]:
+            base = int(base)
+            drones = base_drones(fleet_table, base, settings.routes)
+            asked = drones * schedule.sorties_per_drone(budget_m)
+            for method in methods:
+                _, pool, facts = run_sorties(
+                    base,
+                    needed["field"],
+                    needed["bases"],
+                    needed["fleet"],
+                    replace(settings, method=method),
+                    Path(folder) / f"{base}_{method}.parquet",
+                )
+                _, _, curve = fly_campaign(
+                    {base: pool},
+                    {base: drones},
+                    field,
+                    {base: base_origin(bases, base)},
+                    schedule,
+                    budget_m,
+                )
+                reach = curve[curve["scope"] == "all"]
+                hours = [hours_to(curve, "all", t) for t in targets]
+                print(
+                    f"{base:>4} {method:>10} {drones:>6} {asked:>5} {facts.routes:>6} "
+                    f"{facts.wall_s:>7.1f} {facts.set_coverage:>8.1f} "
+                    f"{facts.set_coverage / facts.wall_s:>6.1f} "
+                    f"{100 * reach['share'].max():>5.1f}% "
+                    + " ".join(f"{'-' if math.isnan(h) else f'{h:.2f}':>9}" for h in hours)
+                )
+
+
+def _run_options(parser: argparse.ArgumentParser) -> None:
+    """The options naming a run's files: its results, its config and where to write."""
+    parser.add_argument(
+        "--results", type=Path, default=None, help="the run's results folder (<root>/results)"
+    )
+    parser.add_argument(
+        "--config",
+        type=Path,
+        default=None,
+        help="the run's config (<results>/report/config.yaml, else <root>/config/config.yaml)",
+    )
+    parser.add_argument(
+        "--out", type=Path, default=None, help="where to write the plans (a temporary folder)"
+    )
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -455,9 +504,15 @@ def main(argv: list[str] | None = None) -> int:
     sub = parser.add_subparsers(dest="command", required=True)
     packing = sub.add_parser("packing", help="cargo-bay decisions and container packings")
     packing.add_argument("--root", type=Path, default=ROOT, help="project root")
+    packing.add_argument(
+        "--results", type=Path, default=None, help="a run's results folder (<root>/results)"
+    )
     packing.add_argument("--repeat", type=int, default=3, help="repetitions of the bay timing")
     walks = sub.add_parser("walks", help="walk engine on 1 and all cores vs the reference")
     walks.add_argument("--root", type=Path, default=ROOT, help="project root")
+    walks.add_argument(
+        "--results", type=Path, default=None, help="a run's results folder (<root>/results)"
+    )
     walks.add_argument("--walkers", type=int, default=10_000, help="walkers per timing")
     walks.add_argument(
         "--reference-walkers", type=int, default=200, help="walkers for the plain-Python reference"
@@ -465,6 +520,7 @@ def main(argv: list[str] | None = None) -> int:
     walks.add_argument("--repeat", type=int, default=3, help="repetitions of each engine timing")
     planner = sub.add_parser("planner", help="planned routes of every base vs the walk")
     planner.add_argument("--root", type=Path, default=ROOT, help="project root")
+    _run_options(planner)
     planner.add_argument(
         "--time-limit", type=float, default=None, help="solver seconds per base (config)"
     )
@@ -475,6 +531,7 @@ def main(argv: list[str] | None = None) -> int:
         "campaign", help="the campaign's candidate sorties: joint vs sequential"
     )
     campaign.add_argument("--root", type=Path, default=ROOT, help="project root")
+    _run_options(campaign)
     campaign.add_argument(
         "--time-limit", type=float, default=None, help="solver seconds per base (config)"
     )
@@ -483,13 +540,33 @@ def main(argv: list[str] | None = None) -> int:
     )
     args = parser.parse_args(argv)
     if args.command == "packing":
-        bench_packing(args.root, args.repeat)
+        bench_packing(args.root, args.results or args.root / "results", args.repeat)
     elif args.command == "walks":
-        bench_walks(args.root, args.walkers, args.reference_walkers, args.repeat)
+        bench_walks(
+            args.root,
+            args.results or args.root / "results",
+            args.walkers,
+            args.reference_walkers,
+            args.repeat,
+        )
     elif args.command == "planner":
-        bench_planner(args.root, args.time_limit, args.iteration_limit)
+        bench_planner(
+            args.root,
+            args.results or args.root / "results",
+            args.config,
+            args.out,
+            args.time_limit,
+            args.iteration_limit,
+        )
     elif args.command == "campaign":
-        bench_campaign(args.root, args.time_limit, args.methods)
+        bench_campaign(
+            args.root,
+            args.results or args.root / "results",
+            args.config,
+            args.out,
+            args.time_limit,
+            args.methods,
+        )
     return 0
 
 

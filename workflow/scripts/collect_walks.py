@@ -4,7 +4,8 @@ import logging
 
 from dronego.files import atomic_path
 from dronego.logs import setup_logging
-from dronego.walk.batch import TRIVIAL_MOVES, read_walks, summarise
+from dronego.routes.tables import read_walks
+from dronego.walk.batch import TRIVIAL_MOVES, summarise
 
 
 def main(snakemake) -> None:

@@ -8,9 +8,10 @@ import pandas as pd
 from dronego.analysis.combine import combine_experiment_routes
 from dronego.data.field import read_field
 from dronego.files import atomic_path, write_geojson
+from dronego.fleet.reconnaissance import max_flight_distance_m
 from dronego.fleet.tables import read_fleet
 from dronego.logs import setup_logging
-from dronego.walk.batch import max_flight_distance_m, read_walks
+from dronego.routes.tables import read_walks
 
 
 def main(snakemake) -> None:
@@ -23,7 +24,7 @@ def main(snakemake) -> None:
         read_field(inputs.field),
         pd.read_csv(inputs.bases),
         pd.read_csv(inputs.fleet),
-        max_flight_distance_m({"mfd_km": params.mfd_km}, fleet),
+        max_flight_distance_m(params.mfd_km, fleet),
         params.top_routes,
         params.fleet_routes,
         snakemake.wildcards.experiment,

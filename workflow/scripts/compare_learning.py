@@ -8,7 +8,7 @@ from dronego.analysis.learning import compare_bases
 from dronego.files import atomic_path
 from dronego.logs import setup_logging
 from dronego.plots.learning import plot_learning
-from dronego.walk.batch import read_walks
+from dronego.routes.tables import read_walks
 
 
 def main(snakemake) -> None:

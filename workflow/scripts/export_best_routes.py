@@ -8,7 +8,7 @@ from dronego.data.field import read_field
 from dronego.files import write_geojson
 from dronego.logs import setup_logging
 from dronego.plots.routes import plot_routes
-from dronego.walk.batch import best_routes, read_walks
+from dronego.routes.tables import best_routes, read_walks
 
 
 def main(snakemake) -> None:

@@ -14,7 +14,7 @@ from dronego.files import atomic_path, write_geojson, write_json
 from dronego.fleet.selection import reconnaissance_drone
 from dronego.fleet.tables import read_fleet
 from dronego.logs import setup_logging
-from dronego.walk.batch import read_walks
+from dronego.routes.tables import read_walks
 
 
 def main(snakemake) -> None:

@@ -12,7 +12,7 @@ from dronego.fleet.selection import reconnaissance_drone
 from dronego.fleet.tables import read_fleet
 from dronego.logs import setup_logging
 from dronego.plots.planner import plot_plan_progress, plot_planner_routes
-from dronego.walk.batch import best_routes, read_walks
+from dronego.routes.tables import best_routes, read_walks
 
 
 def main(snakemake) -> None:

@@ -9,9 +9,11 @@ import pandas as pd
 from dronego.analysis.learning import experience_batches, learning_settings
 from dronego.data.field import read_field
 from dronego.files import atomic_path
+from dronego.fleet.reconnaissance import base_origin
 from dronego.fleet.tables import read_fleet
 from dronego.logs import setup_logging
-from dronego.walk.batch import base_origin, experiment_walk_settings, read_walks
+from dronego.routes.tables import read_walks
+from dronego.walk.batch import experiment_walk_settings
 from dronego.walk.engine import write_walks
 
 

@@ -8,9 +8,10 @@ import numpy as np
 import pandas as pd
 
 from dronego.data.field import read_field
+from dronego.fleet.reconnaissance import base_origin
 from dronego.fleet.tables import read_fleet
 from dronego.logs import setup_logging
-from dronego.walk.batch import base_origin, experiment_walk_settings
+from dronego.walk.batch import experiment_walk_settings
 from dronego.walk.engine import simulate, write_walks
 
 

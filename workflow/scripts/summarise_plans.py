@@ -6,10 +6,11 @@ import pandas as pd
 
 from dronego.data.field import read_field
 from dronego.files import atomic_path
+from dronego.fleet.reconnaissance import max_flight_distance_m
 from dronego.fleet.tables import read_fleet
 from dronego.logs import setup_logging
 from dronego.planner.tables import compare_with_walk
-from dronego.walk.batch import max_flight_distance_m, read_walks
+from dronego.routes.tables import read_walks
 
 
 def main(snakemake) -> None:
@@ -23,7 +24,7 @@ def main(snakemake) -> None:
         pd.read_csv(inputs.bases),
         pd.read_csv(inputs.walk_summary),
         pd.read_csv(inputs.walk_fleet_routes),
-        max_flight_distance_m({"mfd_km": snakemake.params.mfd_km}, fleet),
+        max_flight_distance_m(snakemake.params.mfd_km, fleet),
         snakemake.params.experiment,
     )
     for r in summary.itertuples():

@@ -16,18 +16,10 @@ import pandas as pd
 
 from dronego.data.field import Field
 from dronego.data.grid import Grid
-from dronego.walk.batch import route_lines
+from dronego.fleet.reconnaissance import base_drones
+from dronego.routes.geometry import route_cells, route_lines
 
 _POPCOUNT = np.array([bin(i).count("1") for i in range(256)], dtype=np.int64)
-
-
-def route_cells(route: np.ndarray, width: int) -> np.ndarray:
-    """Distinct flat cells a route visits or overflies (the middle cell of a two-cell move)."""
-    route = np.asarray(route, dtype=np.int64)
-    rows, cols = np.divmod(route, width)
-    jump = (np.abs(np.diff(rows)) == 2) | (np.abs(np.diff(cols)) == 2)
-    middles = (route[:-1][jump] + route[1:][jump]) // 2
-    return np.unique(np.concatenate([route, middles]))
 
 
 @dataclass
@@ -216,19 +208,6 @@ def combine_base_routes(
     return pairs, chosen, chosen_cells
 
 
-def reconnaissance_drones(fleet: pd.DataFrame, base: int) -> float:
-    """Reconnaissance drones of a base in ``results/fleet/fleet.csv``: a drone row serving
-    several roles ("delivery+reconnaissance") counts for each role in equal parts."""
-    rows = fleet[fleet["base"] == base]
-    return float(
-        sum(
-            r.count / (r.role.count("+") + 1)
-            for r in rows.itertuples()
-            if "reconnaissance" in r.role
-        )
-    )
-
-
 def chosen_route_features(
     walks: pd.DataFrame, pairs: pd.DataFrame, chosen: pd.DataFrame, grid: Grid, base: int
 ) -> list[dict]:
@@ -299,7 +278,7 @@ def combine_experiment_routes(
     pair_tables, set_tables, features, island_cells = [], [], [], set()
     for base in bases.itertuples():
         mine = walks[walks["base"] == base.base]
-        n_routes = fleet_routes or max(1, round(reconnaissance_drones(fleet, base.base)))
+        n_routes = base_drones(fleet, base.base, fleet_routes)
         pairs, chosen, cells = combine_base_routes(
             mine, field, (base.row, base.col), mfd_m, top, n_routes
         )

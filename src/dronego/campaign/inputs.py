@@ -1,18 +1,24 @@
-"""The campaign's settings from the configuration and the fleet (docs/model.md section 10)."""
+"""The campaign's settings from the configuration and the fleet (docs/model.md section 10).
+
+:class:`SortieSettings` are those of a base's candidate sorties (rule plan_sorties),
+:class:`CampaignRunSettings` those of a source's campaign (rule plan_campaign); each reads
+its config keys once, through :meth:`CampaignSettings.from_config
+<dronego.campaign.schedule.CampaignSettings.from_config>` (the schedule) and
+:meth:`PlannerSettings.from_config <dronego.planner.plan.PlannerSettings.from_config>` (the
+planner and the sortie budget).
+"""
 
 from __future__ import annotations
 
 from collections.abc import Mapping
+from dataclasses import dataclass
 from typing import Any
 
-import pandas as pd
-
-from dronego.analysis.combine import reconnaissance_drones
 from dronego.campaign.schedule import CampaignSettings
+from dronego.fleet.reconnaissance import route_budget_m
 from dronego.fleet.selection import reconnaissance_drone
 from dronego.fleet.tables import Fleet
 from dronego.planner.plan import PlannerSettings
-from dronego.walk.batch import max_flight_distance_m
 
 #: The planner's starting loops for a pool: one road-following weight and branch loops only
 #: (no turning-point loops). With a pool of some 40 sorties a base, the turning-point loops
@@ -21,45 +27,93 @@ POOL_THETAS = (0.8,)
 POOL_TURNS = 0
 
 
-def sortie_budget_m(fleet: Fleet, mfd_km: float | None, reserve_share: float) -> float:
-    """The longest sortie (m): MFD * (1 - ``planner.reserve_share``), MFD ``walks.mfd_km`` or
-    the reconnaissance drone's."""
-    return max_flight_distance_m({"mfd_km": mfd_km}, fleet) * (1.0 - float(reserve_share))
-
-
-def schedule_settings(fleet: Fleet, campaign: Mapping[str, Any]) -> CampaignSettings:
-    """The scheduler's settings: ``campaign.hours`` and ``turnaround_min``, the
-    reconnaissance drone's speed."""
-    drone = reconnaissance_drone(fleet)
-    settings = CampaignSettings(
-        hours=float(campaign["hours"]),
-        turnaround_min=float(campaign["turnaround_min"]),
-        speed_kmh=float(fleet.drones.loc[drone, "speed_kmh"]),
-    )
-    settings.validate()
-    return settings
-
-
-def base_drones(fleet_table: pd.DataFrame, base: int, routes: int | None) -> int:
-    """Reconnaissance drones of a base: ``planner.routes`` when set, else those of
-    results/fleet/fleet.csv (rounded, at least 1), as the planner's fleet problem."""
-    return int(routes) if routes else max(1, round(reconnaissance_drones(fleet_table, base)))
-
-
 def pool_settings(
-    budget_m: float, planner: Mapping[str, Any], campaign: Mapping[str, Any], seed: int
+    planner: Mapping[str, Any],
+    campaign: Mapping[str, Any],
+    mfd_km: float | None,
+    fleet: Fleet,
+    seed: int,
 ) -> PlannerSettings:
-    """The planner's settings for a base's pool of sorties: ``campaign.time_limit_s`` and
-    ``iteration_limit``, ``planner.exact_radius_m``, the seed; no progress checkpoints."""
-    settings = PlannerSettings(
-        budget_m=budget_m,
+    """The planner's settings for a base's pool of sorties: the sortie budget and
+    ``planner.exact_radius_m``, ``campaign.time_limit_s`` and ``iteration_limit`` (per solve),
+    the seed; no progress checkpoints; the pool's starting loops."""
+    return PlannerSettings.from_config(
+        planner,
+        mfd_km,
+        fleet,
+        seed,
         time_limit_s=float(campaign["time_limit_s"]),
         iteration_limit=campaign["iteration_limit"],
-        seed=int(seed),
-        exact_radius_m=float(planner["exact_radius_m"]),
         progress_s=(),
         thetas=POOL_THETAS,
         turns=POOL_TURNS,
     )
-    settings.validate()
-    return settings
+
+
+@dataclass(frozen=True)
+class SortieSettings:
+    """The settings of a base's candidate sorties: ``schedule`` (how many sorties a drone
+    flies in the horizon), ``planner`` (the pool's solver; its ``budget_m`` is the longest
+    sortie, m), ``method`` (``campaign.method``: joint or sequential) and ``routes``
+    (``planner.routes``: drones per base, None: those of results/fleet/fleet.csv)."""
+
+    schedule: CampaignSettings
+    planner: PlannerSettings
+    method: str
+    routes: int | None = None
+
+    @classmethod
+    def from_config(
+        cls,
+        campaign: Mapping[str, Any],
+        planner: Mapping[str, Any],
+        mfd_km: float | None,
+        fleet: Fleet,
+        seed: int,
+    ) -> SortieSettings:
+        """From the config's ``campaign`` keys (hours, turnaround_min, method, time_limit_s,
+        iteration_limit), ``planner`` keys (routes, reserve_share, exact_radius_m),
+        ``walks.mfd_km``, the fleet and the seed."""
+        return cls(
+            schedule=CampaignSettings.from_config(campaign, fleet),
+            planner=pool_settings(planner, campaign, mfd_km, fleet, seed),
+            method=str(campaign["method"]),
+            routes=planner["routes"],
+        )
+
+
+@dataclass(frozen=True)
+class CampaignRunSettings:
+    """The settings of a source's campaign: ``schedule``, ``budget_m`` (the longest sortie,
+    m: a walk candidate must fit it, and the reach of every base is judged by it), ``drone``
+    (the reconnaissance drone's name), ``routes`` (``planner.routes``), ``targets`` (shares of
+    the reach the log reports the hours to) and ``height_m`` (the flight plans' height above
+    ground, m)."""
+
+    schedule: CampaignSettings
+    budget_m: float
+    drone: str
+    routes: int | None = None
+    targets: tuple[float, ...] = ()
+    height_m: float = 50.0
+
+    @classmethod
+    def from_config(
+        cls,
+        campaign: Mapping[str, Any],
+        planner: Mapping[str, Any],
+        mfd_km: float | None,
+        fleet: Fleet,
+        height_m: float,
+    ) -> CampaignRunSettings:
+        """From the config's ``campaign`` keys (hours, turnaround_min, targets), ``planner``
+        keys (routes, reserve_share), ``walks.mfd_km``, the fleet and
+        ``missions.height_m``."""
+        return cls(
+            schedule=CampaignSettings.from_config(campaign, fleet),
+            budget_m=route_budget_m(mfd_km, fleet, planner["reserve_share"]),
+            drone=str(reconnaissance_drone(fleet)),
+            routes=planner["routes"],
+            targets=tuple(float(t) for t in campaign["targets"]),
+            height_m=float(height_m),
+        )

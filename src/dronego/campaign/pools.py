@@ -27,7 +27,7 @@ from dronego.campaign.schedule import Pool, filmed_cells
 from dronego.errors import ConfigError
 from dronego.planner.plan import PlannerSettings, Prepared, plan_routes
 from dronego.planner.tables import SOLVER_COLUMNS
-from dronego.walk.engine import WALK_COLUMNS
+from dronego.routes.columns import WALK_COLUMNS
 
 #: A pool's table (results/campaign/planner/pool/{base}.parquet): the walk shards' columns
 #: (walker: the route's id), then the pool's facts.

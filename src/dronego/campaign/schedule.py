@@ -17,12 +17,15 @@ from __future__ import annotations
 import heapq
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 import pandas as pd
 
-from dronego.analysis.combine import route_cells
 from dronego.errors import ConfigError
+from dronego.fleet.selection import reconnaissance_drone
+from dronego.fleet.tables import Fleet
+from dronego.routes.geometry import route_cells
 
 #: Columns of a campaign schedule (:func:`schedule_campaign`) and their types, docs/outputs.md.
 SCHEDULE_TYPES = {
@@ -48,6 +51,19 @@ class CampaignSettings:
     hours: float = 24.0
     turnaround_min: float = 30.0
     speed_kmh: float = 79.0
+
+    @classmethod
+    def from_config(cls, campaign: Mapping[str, Any], fleet: Fleet) -> CampaignSettings:
+        """Validated settings from ``campaign.hours`` and ``turnaround_min`` and the
+        reconnaissance drone's speed."""
+        drone = reconnaissance_drone(fleet)
+        settings = cls(
+            hours=float(campaign["hours"]),
+            turnaround_min=float(campaign["turnaround_min"]),
+            speed_kmh=float(fleet.drones.loc[drone, "speed_kmh"]),
+        )
+        settings.validate()
+        return settings
 
     def validate(self) -> None:
         """Raise :class:`ConfigError` naming the key of a bad setting."""

@@ -15,8 +15,9 @@ from __future__ import annotations
 import logging
 import math
 import time
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field, replace
+from typing import Any
 
 import numpy as np
 import pyvrp
@@ -25,6 +26,8 @@ from pyvrp.stop import MaxIterations, MaxRuntime
 
 from dronego.data.field import Field
 from dronego.errors import ConfigError
+from dronego.fleet.reconnaissance import route_budget_m
+from dronego.fleet.tables import Fleet
 from dronego.planner.construct import branch_loop, insertion_routes, road_tree, turn_loop
 from dronego.planner.graph import LandGraph, client_distances, land_graph, shortest_paths
 
@@ -61,6 +64,39 @@ class PlannerSettings:
     progress_s: tuple[float, ...] = (5.0, 10.0, 15.0, 20.0, 30.0, 40.0)
     thetas: tuple[float, ...] = (0.7, 0.8, 0.9)
     turns: int = 60
+
+    @classmethod
+    def from_config(
+        cls,
+        planner: Mapping[str, Any],
+        mfd_km: float | None,
+        fleet: Fleet,
+        seed: int,
+        **overrides: Any,
+    ) -> PlannerSettings:
+        """Validated settings from the config's ``planner`` keys, ``walks.mfd_km`` (null: the
+        reconnaissance drone's MFD), the fleet and ``seed``.
+
+        The budget is :func:`dronego.fleet.reconnaissance.route_budget_m` (``reserve_share``);
+        ``exact_radius_m`` is read here; ``time_limit_s``, ``iteration_limit`` and
+        ``progress_s`` too unless ``overrides`` gives them (the campaign's pools, a benchmark's
+        limit), as it may give ``thetas`` and ``turns``; ``planner`` needs only the keys
+        read."""
+        readers = {
+            "time_limit_s": float,
+            "iteration_limit": lambda value: value,
+            "progress_s": lambda value: tuple(float(t) for t in value),
+        }
+        values = {key: read(planner[key]) for key, read in readers.items() if key not in overrides}
+        settings = cls(
+            budget_m=route_budget_m(mfd_km, fleet, planner["reserve_share"]),
+            seed=int(seed),
+            exact_radius_m=float(planner["exact_radius_m"]),
+            **values,
+            **overrides,
+        )
+        settings.validate()
+        return settings
 
     def validate(self) -> None:
         """Raise :class:`ConfigError` naming the key of a bad setting."""

@@ -12,7 +12,7 @@ import pandas as pd
 from dronego.analysis.combine import reach_importance
 from dronego.data.field import Field
 from dronego.planner.plan import PlannedSet
-from dronego.walk.engine import WALK_COLUMNS
+from dronego.routes.columns import WALK_COLUMNS
 
 #: What a table of planned routes records of how they were planned: the base's road cells
 #: within reach and the time to prepare their distances (s), the solver's iterations, wall

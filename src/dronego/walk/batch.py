@@ -1,56 +1,27 @@
-"""Batches of walks: shards, the max flight distance, summaries and route exports."""
+"""Batches of walks: an experiment's settings and the summaries of its walks."""
 
 from __future__ import annotations
 
-import os
-from collections.abc import Mapping, Sequence
+from collections.abc import Mapping
 from typing import Any
 
-import geopandas as gpd
 import numpy as np
 import pandas as pd
-import pyarrow.parquet as pq
-from pyproj import Transformer
-from shapely.geometry import LineString
 
-from dronego.data.grid import Grid
-from dronego.fleet.ranges import max_flight_distance_km
-from dronego.fleet.selection import reconnaissance_drone
+from dronego.fleet.reconnaissance import max_flight_distance_m
 from dronego.fleet.tables import Fleet
 from dronego.walk.engine import WalkSettings
-
-
-def max_flight_distance_m(walks: Mapping[str, Any], fleet: Fleet) -> float:
-    """MFD (m) of the walks: ``walks.mfd_km`` or, when null, the reconnaissance drone's MFD."""
-    if walks.get("mfd_km") is not None:
-        return float(walks["mfd_km"]) * 1000.0
-    drone = fleet.drones.loc[reconnaissance_drone(fleet)]
-    return float(max_flight_distance_km(drone["speed_kmh"], drone["flight_time_min"])) * 1000.0
 
 
 def experiment_walk_settings(
     experiment: Mapping[str, Any], walks: Mapping[str, Any], fleet: Fleet, name: str
 ) -> WalkSettings:
     """The walk settings of one resolved experiment (``experiment``: model, alpha, beta, K,
-    decay) with the shared ``walks`` keys, at the MFD of :func:`max_flight_distance_m`."""
+    decay) with the shared ``walks`` keys, at the MFD of
+    :func:`dronego.fleet.reconnaissance.max_flight_distance_m`."""
     return WalkSettings.from_config(
-        experiment, walks, max_flight_distance_m(walks, fleet), name=name
+        experiment, walks, max_flight_distance_m(walks.get("mfd_km"), fleet), name=name
     )
-
-
-def base_origin(bases: pd.DataFrame, base: int) -> tuple[int, int]:
-    """(row, col) of ``base`` in a bases table (results/bases/bases.csv, column ``base``)."""
-    row = bases.set_index("base").loc[base]
-    return int(row["row"]), int(row["col"])
-
-
-def read_walks(paths: Sequence[str | os.PathLike[str]], routes: bool = False) -> pd.DataFrame:
-    """Concatenate shard tables (without the route column unless ``routes``)."""
-    frames = []
-    for path in paths:
-        columns = None if routes else [c for c in pq.read_schema(path).names if c != "route"]
-        frames.append(pq.read_table(path, columns=columns).to_pandas())
-    return pd.concat(frames, ignore_index=True)
 
 
 #: A feasible route with at most this many moves is trivial: it barely leaves the base
@@ -100,64 +71,3 @@ def summarise(walks: pd.DataFrame) -> pd.DataFrame:
         )
         rows.append(row)
     return pd.DataFrame(rows)
-
-
-def route_lines(grid: Grid, cells: np.ndarray) -> LineString:
-    """LineString in EPSG:4326 through the centres of flat cell indices (row * width + col)."""
-    rows, cols = np.divmod(np.asarray(cells, dtype=np.int64), grid.width)
-    t = grid.transform
-    xs = t.c + (cols + 0.5) * t.a
-    ys = t.f + (rows + 0.5) * t.e
-    lon, lat = Transformer.from_crs(grid.crs, "EPSG:4326", always_xy=True).transform(xs, ys)
-    return LineString(np.column_stack([lon, lat]))
-
-
-#: The planner's own columns of a planned route (results/plans/{base}.parquet), carried by
-#: :func:`best_routes` when present; walk shards have none of them.
-PLANNED_ROUTE_COLUMNS = ("problem", "routes", "vehicle", "set_coverage", "bound", "gap")
-
-
-def best_routes(
-    walks: pd.DataFrame,
-    grid: Grid,
-    n: int,
-    outcomes: Sequence[str] = ("home",),
-    by: Sequence[str] = ("experiment", "base"),
-) -> gpd.GeoDataFrame:
-    """The ``n`` feasible routes of highest coverage per experiment and base (per ``by``), as
-    EPSG:4326 LineStrings with their attributes. ``walks`` needs the route column.
-
-    A route is feasible when its outcome is one of ``outcomes``: ``home`` for walks (a route
-    that came back), ``planned`` for the planner's routes (results/plans/{base}.parquet, which
-    carry the walk columns plus :data:`PLANNED_ROUTE_COLUMNS`; those present are kept, after
-    the walk columns). ``rank`` counts from 1 within each ``by`` group."""
-    by = list(by)
-    feasible = walks[walks["outcome"].astype(str).isin(list(outcomes))]
-    top = (
-        feasible.sort_values(
-            [*by, "coverage", "walker"], ascending=[True] * len(by) + [False, True]
-        )
-        .groupby(by, observed=True)
-        .head(n)
-        .copy()
-    )
-    top["rank"] = top.groupby(by, observed=True).cumcount() + 1
-    geometry = [route_lines(grid, r) for r in top["route"]]
-    top["cells"] = [len(r) for r in top["route"]]
-    top["outcome"] = top["outcome"].astype(str)
-    columns = [
-        "experiment",
-        "base",
-        "rank",
-        "walker",
-        "alpha",
-        "beta",
-        "outcome",
-        "moves",
-        "proposals",
-        "distance_m",
-        "coverage",
-        "cells",
-    ]
-    columns += [c for c in PLANNED_ROUTE_COLUMNS if c in top.columns]
-    return gpd.GeoDataFrame(top[columns].reset_index(drop=True), geometry=geometry, crs="EPSG:4326")

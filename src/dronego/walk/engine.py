@@ -14,20 +14,10 @@ import pandas as pd
 
 from dronego.data.field import Field
 from dronego.errors import ConfigError, InputDataError
+from dronego.routes.columns import WALK_COLUMNS
 from dronego.walk import kernel
 
 NEIGHBOUR_RULES = (4, 8, 12)
-#: The per-walker columns of a walk table, in order (a shard adds base, experiment, route).
-WALK_COLUMNS = (
-    "walker",
-    "alpha",
-    "beta",
-    "outcome",
-    "moves",
-    "proposals",
-    "distance_m",
-    "coverage",
-)
 GAMMA_DISTANCES = ("travelled", "radial")
 
 
