@@ -18,6 +18,7 @@ from dronego.data.field import Field
 from dronego.data.grid import Grid
 from dronego.fleet.reconnaissance import base_drones
 from dronego.routes.geometry import route_cells, route_lines
+from dronego.routes.reach import reach_importance
 
 _POPCOUNT = np.array([bin(i).count("1") for i in range(256)], dtype=np.int64)
 
@@ -75,13 +76,6 @@ def box_importance(table: np.ndarray, boxes: np.ndarray) -> np.ndarray:
     """Road importance inside inclusive cell boxes (row0, col0, row1, col1), via the table."""
     r0, c0, r1, c1 = boxes.T
     return table[r1 + 1, c1 + 1] - table[r0, c1 + 1] - table[r1 + 1, c0] + table[r0, c0]
-
-
-def reach_importance(field: Field, row: int, col: int, radius_m: float) -> float:
-    """Road importance of the cells within ``radius_m`` metres (grid distance) of a cell."""
-    rows, cols = np.ogrid[: field.grid.height, : field.grid.width]
-    near = ((rows - row) ** 2 + (cols - col) ** 2) * field.grid.cell_size**2 <= radius_m**2
-    return float(field.importance[near].sum())
 
 
 def best_pairs(sets: RouteSets, table: np.ndarray) -> pd.DataFrame:
@@ -161,10 +155,12 @@ def combine_base_routes(
     Candidates are the ``top`` feasible (home) routes by coverage. Returns the pair table
     (kind, walkers, NC, A, CCR, reach-normalised NC), the greedy set of ``fleet_routes`` routes
     (order, walker, coverage, union NC, reach-normalised union) and the cell sets of that set.
+    Reach-normalised: divided by the road importance within reach of the base, over land with
+    round trips of at most ``mfd_m`` metres (:func:`dronego.routes.reach.reach_importance`).
     """
     feasible = walks[walks["outcome"] == "home"]
     candidates = feasible.sort_values(["coverage", "walker"], ascending=[False, True]).head(top)
-    reach = reach_importance(field, *base_cell, mfd_m / 2)
+    reach = reach_importance(field, base_cell, mfd_m)
     routes = [np.asarray(r) for r in candidates["route"]]
     walkers = candidates["walker"].to_numpy()
     if len(routes) < 2:

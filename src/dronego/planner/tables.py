@@ -9,10 +9,10 @@ from collections.abc import Mapping
 import numpy as np
 import pandas as pd
 
-from dronego.analysis.combine import reach_importance
 from dronego.data.field import Field
 from dronego.planner.plan import PlannedSet
 from dronego.routes.columns import WALK_COLUMNS
+from dronego.routes.reach import reach_importance
 
 #: What a table of planned routes records of how they were planned: the base's road cells
 #: within reach and the time to prepare their distances (s), the solver's iterations, wall
@@ -156,7 +156,9 @@ def compare_with_walk(
     results/combine/{experiment}/fleet_routes.csv. The single route is compared with the
     walk's best feasible route, the fleet set with the walk's greedy fleet set (section 8),
     both from the same base with the same MFD; coverage is also divided by the road
-    importance within MFD / 2 of the base (reach-normalised, as in the combine stage).
+    importance within reach of the base, over land with round trips of at most the MFD
+    (reach-normalised, :func:`dronego.routes.reach.reach_importance`, as in the combine
+    stage).
     Returns (summary, fleet_routes) in the formats of docs/outputs.md."""
     importance = field.importance.ravel().astype(float)
     origin = bases.set_index("base")
@@ -166,7 +168,7 @@ def compare_with_walk(
         group = group.sort_values("vehicle")
         base = int(base)
         reach = reach_importance(
-            field, int(origin.loc[base, "row"]), int(origin.loc[base, "col"]), mfd_m / 2
+            field, (int(origin.loc[base, "row"]), int(origin.loc[base, "col"])), mfd_m
         )
         coverage = _union(importance, group["route"])
         walk_set = walk_fleet_routes[walk_fleet_routes["base"] == base].sort_values("order")

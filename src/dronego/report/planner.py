@@ -90,7 +90,8 @@ def planner_sentence(
         + "; ".join(parts)
         + ". Coverage is the road importance of the distinct cells the routes fly over, a cell "
         "shared by two routes counted once; the share of reach divides it by the road "
-        "importance within MFD / 2 of the base."
+        "importance within reach of the base (road cells whose over-land round trip is at most "
+        "the MFD)."
     )
 
 
