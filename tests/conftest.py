@@ -49,17 +49,19 @@ def mirror() -> Path:
 @pytest.fixture(scope="session")
 def pr_field(mirror):
     """The field of the whole main island from the mirror (100 m cells) and its diagnostics."""
-    from dronego.data.field import build_field
+    from dronego.data.field import FieldSettings, build_field
 
     return build_field(
-        bbox=[-67.40, 17.85, -65.50, 18.60],
-        crs=ALBERS,
-        cell_size_m=100,
-        margin_m=2000,
+        FieldSettings(
+            bbox=(-67.40, 17.85, -65.50, 18.60),
+            crs=ALBERS,
+            cell_size_m=100,
+            margin_m=2000,
+            weights=WEIGHTS,
+            road_buffer_m=50,
+        ),
         tiles=sorted((mirror / "elevation/srtm1").glob("*.hgt.zip")),
         roads=gpd.read_file(mirror / "roads/osm/pr_osm_highways_2024.gpkg"),
-        weights=WEIGHTS,
-        road_buffer_m=50,
         land=gpd.read_file(mirror / "land/pr_osm_island.gpkg"),
         contours=gpd.read_file(mirror / "elevation/contours/contprl010a_contours.gpkg"),
     )

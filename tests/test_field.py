@@ -22,6 +22,7 @@ from dronego.data.elevation import (
 )
 from dronego.data.field import (
     BANDS,
+    FieldSettings,
     build_field,
     field_summary,
     largest_landmass,
@@ -201,14 +202,16 @@ def synthetic_field(tmp_path, with_contours: bool, cell_size_m: float = 100, mar
     """build_field on :func:`synthetic_inputs`, with or without the contour layer."""
     data = synthetic_inputs(tmp_path)
     return build_field(
-        bbox=data["bbox"],
-        crs=ALBERS,
-        cell_size_m=cell_size_m,
-        margin_m=margin_m,
+        FieldSettings(
+            bbox=tuple(data["bbox"]),
+            crs=ALBERS,
+            cell_size_m=cell_size_m,
+            margin_m=margin_m,
+            weights=WEIGHTS,
+            road_buffer_m=50,
+        ),
         tiles=data["tiles"],
         roads=data["roads"],
-        weights=WEIGHTS,
-        road_buffer_m=50,
         land=data["land"],
         contours=data["contours"] if with_contours else None,
     )
@@ -269,14 +272,16 @@ def test_build_field_derives_land_from_elevation(tmp_path):
         crs="EPSG:4326",
     )
     field, _ = build_field(
-        bbox=[-66.2, 18.3, -66.1, 18.4],
-        crs=ALBERS,
-        cell_size_m=100,
-        margin_m=0,
+        FieldSettings(
+            bbox=(-66.2, 18.3, -66.1, 18.4),
+            crs=ALBERS,
+            cell_size_m=100,
+            margin_m=0,
+            weights=WEIGHTS,
+            road_buffer_m=50,
+        ),
         tiles=[tile],
         roads=roads,
-        weights=WEIGHTS,
-        road_buffer_m=50,
     )
     xs, _ = field.grid.centres()
     x_channel, _ = field.grid.lonlat_to_xy(-66.2 + 52 / 1200, 18.35)

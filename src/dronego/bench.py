@@ -110,7 +110,7 @@ def _walk_inputs(root: Path, results: Path):
     import geopandas as gpd
     import yaml
 
-    from dronego.data.field import build_field, read_field
+    from dronego.data.field import FieldSettings, build_field, read_field
     from dronego.fleet.bases import road_cells
     from dronego.fleet.reconnaissance import base_origin
     from dronego.walk.batch import experiment_walk_settings
@@ -121,16 +121,10 @@ def _walk_inputs(root: Path, results: Path):
         field, where = read_field(field_path), str(field_path)
     else:
         mirror = root / config["data"]["mirror"]
-        settings = config["field"]
         field, _ = build_field(
-            bbox=config["region"]["bbox"],
-            crs=settings["crs"],
-            cell_size_m=settings["cell_size_m"],
-            margin_m=settings["margin_m"],
+            FieldSettings.from_config(config["field"], config["region"]["bbox"]),
             tiles=sorted((mirror / "elevation/srtm1").glob("*.hgt.zip")),
             roads=gpd.read_file(mirror / "roads/osm/pr_osm_highways_2024.gpkg"),
-            weights=settings["importance"],
-            road_buffer_m=settings["road_buffer_m"],
             land=gpd.read_file(mirror / "land/pr_osm_island.gpkg"),
             contours=gpd.read_file(mirror / "elevation/contours/contprl010a_contours.gpkg"),
         )

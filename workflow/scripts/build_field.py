@@ -3,7 +3,13 @@
 import logging
 
 from dronego.data.destinations import locate_destinations, read_destinations
-from dronego.data.field import build_field, field_summary, road_class_counts, write_field
+from dronego.data.field import (
+    FieldSettings,
+    build_field,
+    field_summary,
+    road_class_counts,
+    write_field,
+)
 from dronego.data.retrieve import dataset_files, read_dataset_layer, read_provenance
 from dronego.files import write_json
 from dronego.logs import setup_logging
@@ -13,28 +19,21 @@ from dronego.plots.field import plot_field
 def main(snakemake) -> None:
     setup_logging(snakemake.log[0])
     log = logging.getLogger("build_field")
-    settings = snakemake.params.field
+    settings = FieldSettings.from_config(snakemake.params.field, snakemake.params.bbox)
     inputs = snakemake.input
     layers = {name: name in inputs.keys() for name in ("land", "contours")}
     destinations = read_destinations(inputs.destinations)
     roads = read_dataset_layer(inputs.roads)
     field, diagnostics = build_field(
-        bbox=snakemake.params.bbox,
-        crs=settings["crs"],
-        cell_size_m=settings["cell_size_m"],
-        margin_m=settings["margin_m"],
+        settings,
         tiles=dataset_files(inputs.elevation),
         roads=roads,
-        weights=settings["importance"],
-        road_buffer_m=settings["road_buffer_m"],
         land=read_dataset_layer(inputs.land) if layers["land"] else None,
         contours=read_dataset_layer(inputs.contours) if layers["contours"] else None,
-        contour_attribute=settings["contour_attribute"],
-        fill_max_distance_m=settings["fill_max_distance_m"],
     )
     located = locate_destinations(destinations, field.grid, field.land, source=inputs.destinations)
-    summary = field_summary(field, settings["importance"], diagnostics)
-    summary["road_classes"] = road_class_counts(roads, settings["importance"])
+    summary = field_summary(field, settings.weights, diagnostics)
+    summary["road_classes"] = road_class_counts(roads, settings.weights)
     for row in summary["road_classes"]:
         if row["ways"] == 0:
             log.warning(

@@ -127,30 +127,68 @@ def road_importance(
     return out
 
 
+@dataclass(frozen=True)
+class FieldSettings:
+    """How the field is built (config ``field.*`` and ``region.bbox``).
+
+    ``bbox``: west, south, east, north (degrees, EPSG:4326); ``crs``: the equal-area grid's
+    CRS; ``cell_size_m`` and ``margin_m`` (around the land, m); ``weights``: importance of each
+    OSM road class; ``road_buffer_m``: a cell is a road cell within this distance (m) of a
+    road; ``contour_attribute``: the contour layer's elevation field;
+    ``fill_max_distance_m``: how far (m) land cells without a DEM value are filled from their
+    neighbours when there is no land outline.
+    """
+
+    bbox: tuple[float, float, float, float]
+    crs: str
+    cell_size_m: float
+    margin_m: float
+    weights: Mapping[str, float]
+    road_buffer_m: float
+    contour_attribute: str = "Contour"
+    fill_max_distance_m: float = 1000.0
+
+    @classmethod
+    def from_config(cls, field: Mapping[str, Any], bbox: Sequence[float]) -> FieldSettings:
+        """From the config's ``field`` section and ``region.bbox``."""
+        return cls(
+            bbox=tuple(bbox),
+            crs=field["crs"],
+            cell_size_m=field["cell_size_m"],
+            margin_m=field["margin_m"],
+            weights=field["importance"],
+            road_buffer_m=field["road_buffer_m"],
+            contour_attribute=field["contour_attribute"],
+            fill_max_distance_m=field["fill_max_distance_m"],
+        )
+
+
 def build_field(
+    settings: FieldSettings,
     *,
-    bbox: Sequence[float],
-    crs: str,
-    cell_size_m: float,
-    margin_m: float,
     tiles: Sequence[str | os.PathLike[str]],
     roads: gpd.GeoDataFrame,
-    weights: Mapping[str, float],
-    road_buffer_m: float,
     land: gpd.GeoDataFrame | None = None,
     contours: gpd.GeoDataFrame | None = None,
-    contour_attribute: str = "Contour",
-    fill_max_distance_m: float = 1000.0,
 ) -> tuple[Field, dict[str, Any]]:
-    """Build the field of docs/model.md section 2.
+    """Build the field of docs/model.md section 2 with ``settings``.
 
-    Land is the outline ``land`` clipped to ``bbox`` when given, otherwise the
+    Land is the outline ``land`` clipped to the bbox when given, otherwise the
     cells above 0 m that connect to the largest landmass. Elevation is the DEM
-    mosaic averaged onto the grid; land cells without a DEM value are filled by
+    mosaic (``tiles``) averaged onto the grid; land cells without a DEM value are filled by
     linear interpolation of the contour lines (coastline = 0 m) when
-    ``contours`` is given (needs ``land``), else from the surrounding values.
+    ``contours`` is given (needs ``land``), else from the surrounding values. Road
+    importance comes from ``roads`` (OSM highways).
     Returns the field and diagnostics (e.g. contour-vs-DEM agreement).
     """
+    bbox, crs, margin_m = settings.bbox, settings.crs, settings.margin_m
+    cell_size_m, weights, road_buffer_m = (
+        settings.cell_size_m,
+        settings.weights,
+        settings.road_buffer_m,
+    )
+    contour_attribute = settings.contour_attribute
+    fill_max_distance_m = settings.fill_max_distance_m
     land_geom = region_land(land, bbox) if land is not None else None
     grid = field_grid(bbox, land_geom, crs, cell_size_m, margin_m)
     log.info("grid %d rows x %d columns of %.0f m", grid.height, grid.width, grid.cell_size)
