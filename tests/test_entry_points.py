@@ -1,0 +1,136 @@
+"""The stages' entry points called with explicit paths on a small field: the planner
+(run_planner), the campaign's pools (run_sorties) and the campaign (run_campaign)."""
+
+import json
+from dataclasses import replace
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from dronego.campaign.inputs import CampaignRunSettings, SortieSettings
+from dronego.campaign.run import CampaignOutputs, run_campaign, run_sorties
+from dronego.data.field import write_field
+from dronego.planner.plan import PlannerSettings
+from dronego.planner.run import run_planner
+from dronego.routes.geometry import route_cells
+
+from helpers import small_field
+
+PLANNER = {
+    "routes": None,
+    "reserve_share": 0.1,
+    "time_limit_s": 60,
+    "iteration_limit": 50,
+    "exact_radius_m": 3000,
+    "progress_s": [100],
+}
+CAMPAIGN = {
+    "hours": 2,
+    "turnaround_min": 30,
+    "method": "joint",
+    "time_limit_s": 60,
+    "iteration_limit": 50,
+    "targets": [0.5],
+}
+MFD_KM = 2.5
+
+
+@pytest.fixture
+def project(tmp_path):
+    """Field, bases (base 1 on the east-west road, base 2 on the north-south one) and a fleet
+    table: base 1 has 3 reconnaissance drones, base 2 one drone serving two roles (0.5,
+    rounded up to 1)."""
+    field = small_field(31)
+    write_field(field, tmp_path / "field.tif")
+    pd.DataFrame({"base": [1, 2], "row": [15, 25], "col": [16, 5]}).to_csv(
+        tmp_path / "bases.csv", index=False
+    )
+    pd.DataFrame(
+        {
+            "base": [1, 2],
+            "drone": ["B", "B"],
+            "count": [3, 1],
+            "role": ["reconnaissance", "delivery+reconnaissance"],
+        }
+    ).to_csv(tmp_path / "fleet.csv", index=False)
+    paths = {name: tmp_path / f"{name}.{ext}" for name, ext in (("field", "tif"),)}
+    paths |= {name: tmp_path / f"{name}.csv" for name in ("bases", "fleet")}
+    return field, paths
+
+
+def test_run_planner_writes_the_plans_of_a_base(project, fleet, tmp_path):
+    field, paths = project
+    settings = PlannerSettings.from_config(PLANNER, MFD_KM, fleet, 3)
+    assert settings.budget_m == pytest.approx(2250.0)
+    out = tmp_path / "plans.parquet"
+    table = run_planner(
+        1, paths["field"], paths["bases"], paths["fleet"], settings, None, out, tmp_path / "p.csv"
+    )
+    written = pd.read_parquet(out)
+    assert written.drop(columns="route").equals(table)
+    assert set(table["problem"]) == {"single", "fleet"}
+    fleet_rows = table[table["problem"] == "fleet"]
+    # base 1's three drones of fleet.csv: up to 3 routes, and the base's solver time shared
+    # 1 : 3 between its problems
+    assert len(fleet_rows) <= 3 and (fleet_rows["time_limit_s"] == 45.0).all()
+    assert (table["distance_m"] <= settings.budget_m + 1e-6).all()
+    base_cell = 15 * field.grid.width + 16
+    assert all(r[0] == base_cell and r[-1] == base_cell for r in written["route"])
+    # planner.routes overrides the fleet table
+    again = run_planner(
+        1, paths["field"], paths["bases"], paths["fleet"], settings, 2, out, tmp_path / "p.csv"
+    )
+    assert (again.loc[again["problem"] == "fleet", "time_limit_s"] == 40.0).all()
+
+
+def test_run_sorties_and_run_campaign(project, fleet, tmp_path):
+    field, paths = project
+    sorties = SortieSettings.from_config(CAMPAIGN, PLANNER, MFD_KM, fleet, 3)
+    per_drone = sorties.schedule.sorties_per_drone(sorties.planner.budget_m)
+    assert per_drone >= 2
+    pools = []
+    for base, drones in ((1, 3), (2, 1)):
+        pool_path = tmp_path / f"pool_{base}.parquet"
+        table, pool, facts = run_sorties(
+            base, paths["field"], paths["bases"], paths["fleet"], sorties, pool_path
+        )
+        assert facts.sorties == drones * per_drone
+        assert len(pd.read_parquet(pool_path)) == len(pool.routes) == len(table)
+        pools.append(pool_path)
+    settings = CampaignRunSettings.from_config(CAMPAIGN, PLANNER, MFD_KM, fleet, 50)
+    assert settings.budget_m == sorties.planner.budget_m
+    outputs = CampaignOutputs.in_folder(tmp_path / "campaign")
+    schedule = run_campaign(
+        "planner", pools, paths["field"], paths["bases"], paths["fleet"], settings, outputs
+    )
+    assert pd.read_csv(outputs.schedule)["sortie"].tolist() == schedule["sortie"].tolist()
+    # the drones of fleet.csv fly, and no more: up to 3 at base 1, 1 at base 2 (a drone
+    # stops when nothing it can fly adds coverage)
+    drones = schedule.groupby("base")["drone"]
+    assert 2 <= drones.max()[1] <= 3 and drones.max()[2] == 1
+    assert (schedule["landing_h"] <= CAMPAIGN["hours"] + 1e-9).all()
+    one = run_campaign(
+        "planner",
+        pools,
+        paths["field"],
+        paths["bases"],
+        paths["fleet"],
+        replace(settings, routes=1),
+        CampaignOutputs.in_folder(tmp_path / "one"),
+    )
+    assert (one["drone"] == 1).all() and (one["base"] == 1).any()
+    plans = sorted(outputs.missions.iterdir())
+    assert len(plans) == len(schedule)
+    assert json.loads(plans[0].read_text())["fileType"] == "Plan"
+    # the curve's "all" scope ends at the share of the road importance within reach filmed
+    curve = pd.read_csv(outputs.curve)
+    sorties_table = pd.read_parquet(outputs.sorties)
+    filmed = np.unique(
+        np.concatenate([route_cells(r, field.grid.width) for r in sorties_table["route"]])
+    )
+    last = curve[curve["scope"] == "island"].iloc[-1]
+    island = (field.importance.ravel() > 0) & (field.land.ravel() == 1)
+    assert last["filmed"] == pytest.approx(
+        float(field.importance.ravel()[filmed][island[filmed]].sum())
+    )
