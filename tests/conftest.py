@@ -12,7 +12,7 @@ from pathlib import Path
 import geopandas as gpd
 import pytest
 
-from helpers import ALBERS, MIRROR, ROOT, WEIGHTS
+from helpers import MIRROR, ROOT, field_settings
 
 # Tests write figures to files: the non-interactive backend, as the workflow's jobs use.
 os.environ.setdefault("MPLBACKEND", "Agg")
@@ -49,17 +49,10 @@ def mirror() -> Path:
 @pytest.fixture(scope="session")
 def pr_field(mirror):
     """The field of the whole main island from the mirror (100 m cells) and its diagnostics."""
-    from dronego.data.field import FieldSettings, build_field
+    from dronego.data.field import build_field
 
     return build_field(
-        FieldSettings(
-            bbox=(-67.40, 17.85, -65.50, 18.60),
-            crs=ALBERS,
-            cell_size_m=100,
-            margin_m=2000,
-            weights=WEIGHTS,
-            road_buffer_m=50,
-        ),
+        field_settings((-67.40, 17.85, -65.50, 18.60), margin_m=2000),
         tiles=sorted((mirror / "elevation/srtm1").glob("*.hgt.zip")),
         roads=gpd.read_file(mirror / "roads/osm/pr_osm_highways_2024.gpkg"),
         land=gpd.read_file(mirror / "land/pr_osm_island.gpkg"),

@@ -88,6 +88,15 @@ OVERPASS_STATUS = (
     "time limit, start time):\n"
 )
 
+
+def field_settings(bbox, cell_size_m=100.0, margin_m=0.0):
+    """Field settings on ``bbox`` (west, south, east, north) in :data:`ALBERS` with the
+    default road weights (:data:`WEIGHTS`) and a 50 m road buffer."""
+    from dronego.data.field import FieldSettings
+
+    return FieldSettings(tuple(bbox), ALBERS, cell_size_m, margin_m, WEIGHTS, 50.0)
+
+
 # ---------------------------------------------------------------------------- walk fields
 
 

@@ -22,7 +22,6 @@ from dronego.data.elevation import (
 )
 from dronego.data.field import (
     BANDS,
-    FieldSettings,
     build_field,
     field_summary,
     largest_landmass,
@@ -35,7 +34,7 @@ from dronego.data.field import (
 from dronego.data.grid import Grid, grid_for_bounds
 from dronego.errors import InputDataError
 
-from helpers import ALBERS, WEIGHTS, write_tile
+from helpers import ALBERS, WEIGHTS, field_settings, write_tile
 
 # ---------------------------------------------------------------------------- grid
 
@@ -202,14 +201,7 @@ def synthetic_field(tmp_path, with_contours: bool, cell_size_m: float = 100, mar
     """build_field on :func:`synthetic_inputs`, with or without the contour layer."""
     data = synthetic_inputs(tmp_path)
     return build_field(
-        FieldSettings(
-            bbox=tuple(data["bbox"]),
-            crs=ALBERS,
-            cell_size_m=cell_size_m,
-            margin_m=margin_m,
-            weights=WEIGHTS,
-            road_buffer_m=50,
-        ),
+        field_settings(data["bbox"], cell_size_m, margin_m),
         tiles=data["tiles"],
         roads=data["roads"],
         land=data["land"],
@@ -272,14 +264,7 @@ def test_build_field_derives_land_from_elevation(tmp_path):
         crs="EPSG:4326",
     )
     field, _ = build_field(
-        FieldSettings(
-            bbox=(-66.2, 18.3, -66.1, 18.4),
-            crs=ALBERS,
-            cell_size_m=100,
-            margin_m=0,
-            weights=WEIGHTS,
-            road_buffer_m=50,
-        ),
+        field_settings((-66.2, 18.3, -66.1, 18.4)),
         tiles=[tile],
         roads=roads,
     )

@@ -26,22 +26,12 @@ from dronego.routes.tables import best_routes
 
 from helpers import ALBERS, ROOT, check_plan, map_bases_and_destinations
 
-#: Columns of a walk route export (results/routes/{experiment}/best_routes.geojson).
-WALK_EXPORT = [
-    "experiment",
-    "base",
-    "rank",
-    "walker",
-    "alpha",
-    "beta",
-    "outcome",
-    "moves",
-    "proposals",
-    "distance_m",
-    "coverage",
-    "cells",
-    "geometry",
-]
+#: Columns of a walk route export (results/routes/{experiment}/best_routes.geojson), as
+#: docs/outputs.md gives them.
+WALK_EXPORT = (
+    "experiment base rank walker alpha beta outcome moves proposals distance_m coverage cells "
+    "geometry"
+).split()
 
 
 def island_field(height: int = 700, width: int = 1800) -> Field:

@@ -332,19 +332,8 @@ def test_shard_parquet_has_the_walker_table_and_routes(tmp_path):
     result = simulate(small_field(), ORIGIN, settings(), np.arange(50), seed=2)
     write_walks(result, tmp_path / "shard.parquet", base=1, experiment="modified")
     table = pq.read_table(tmp_path / "shard.parquet")
-    assert {
-        "walker",
-        "base",
-        "alpha",
-        "beta",
-        "outcome",
-        "moves",
-        "proposals",
-        "distance_m",
-        "coverage",
-        "route",
-        "experiment",
-    } <= set(table.column_names)
+    shard_columns = "walker base alpha beta outcome moves proposals distance_m coverage route"
+    assert {*shard_columns.split(), "experiment"} <= set(table.column_names)
     routes = table.column("route").to_pylist()
     assert routes[7] == result.route(7).tolist()
     with pytest.raises(ConfigError, match="shard 3 does not exist"):

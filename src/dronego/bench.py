@@ -7,24 +7,31 @@ the plain-Python reference (:mod:`dronego.walk.reference`) on a small sample, wi
 Targets: 10 000 walks in at most 1 s on 2 cores, at least 10 million accepted moves per
 second per core, at least 500 times the reference per core.
 
-``planner``: the planner (docs/model.md section 9) on every base of a ``make run``'s results,
-with the run's config (or ``--time-limit``, the solver seconds of a base, shared by its
-problems as in the workflow): per base and problem the coverage (measured on
-the field), the solver's claimed coverage, the tight bound and gap, the preparation and
-solver times, against the walk's best feasible single route and greedy fleet set of the
-same run (experiment ``planner.compare_experiment``). Targets: at least 5x the walk's best
-single route at every base, at least 7x the walk's fleet set on average over the bases.
+``planner``: the planner (docs/model.md section 9) on every base of a ``make run``'s results
+by the workflow's entry point :func:`dronego.planner.run.run_planner`, with the run's config
+(or ``--time-limit``, the solver seconds of a base, shared by its problems as in the workflow;
+``--iteration-limit``): per base and problem the coverage (measured on the field), the
+solver's claimed coverage, the tight bound and gap, the preparation and solver times, against
+the walk's best feasible single route and greedy fleet set of the same run (experiment
+``planner.compare_experiment``). Targets: at least 5x the walk's best single route at every
+base, at least 7x the walk's fleet set on average over the bases.
 
 ``campaign``: the two ways to plan the planner's candidate sorties of a base for the campaign
 (docs/model.md section 10), ``joint`` and ``sequential``, on every base of a ``make run``'s
-results with the run's config (or ``--time-limit``, the solver seconds of a base): per base and
-method the wall time, the candidates and the importance of their union (and that per second),
-and the campaign of the base's drones flying that pool alone: the share of the base's reach
-filmed in ``campaign.hours`` and the hours to each target share.
+results by the entry point :func:`dronego.campaign.run.run_sorties`, with the run's config (or
+``--time-limit``, the solver seconds of a base): per base and method the wall time, the
+candidates and the importance of their union (and that per second), and the campaign of the
+base's drones flying that pool alone (:func:`dronego.campaign.run.fly_campaign`): the share of
+the base's reach filmed in ``campaign.hours`` and the hours to each target share.
+
+Both read the run from ``--results`` (default ``<root>/results``) and its config from
+``--config`` (default ``<results>/report/config.yaml``, else ``<root>/config/config.yaml``),
+and write their plans to ``--out`` (default a temporary folder, removed afterwards).
 
 ``packing``: every cargo-bay decision of the default config (targets: all under 10 s in
 total) and one container per base (target: each under 60 s). The containers are those of
-``results/`` when ``make run`` has produced them, else the paper's three configurations.
+``--results`` (``results/``) when ``make run`` has produced them, else the paper's three
+configurations.
 """
 
 from __future__ import annotations
@@ -533,12 +540,13 @@ def main(argv: list[str] | None = None) -> int:
         "--methods", nargs="+", default=["joint", "sequential"], help="methods to compare"
     )
     args = parser.parse_args(argv)
+    results = args.results or args.root / "results"
     if args.command == "packing":
-        bench_packing(args.root, args.results or args.root / "results", args.repeat)
+        bench_packing(args.root, results, args.repeat)
     elif args.command == "walks":
         bench_walks(
             args.root,
-            args.results or args.root / "results",
+            results,
             args.walkers,
             args.reference_walkers,
             args.repeat,
@@ -546,7 +554,7 @@ def main(argv: list[str] | None = None) -> int:
     elif args.command == "planner":
         bench_planner(
             args.root,
-            args.results or args.root / "results",
+            results,
             args.config,
             args.out,
             args.time_limit,
@@ -555,7 +563,7 @@ def main(argv: list[str] | None = None) -> int:
     elif args.command == "campaign":
         bench_campaign(
             args.root,
-            args.results or args.root / "results",
+            results,
             args.config,
             args.out,
             args.time_limit,
