@@ -36,6 +36,11 @@ CAMPAIGN = {
 MFD_KM = 2.5
 
 
+def _keys(section, names):
+    """The keys ``names`` (space-separated) of a config section, as a rule passes them."""
+    return {name: section[name] for name in names.split()}
+
+
 @pytest.fixture
 def project(tmp_path):
     """Field, bases (base 1 on the east-west road, base 2 on the north-south one) and a fleet
@@ -86,7 +91,16 @@ def test_run_planner_writes_the_plans_of_a_base(project, fleet, tmp_path):
 
 def test_run_sorties_and_run_campaign(project, fleet, tmp_path):
     field, paths = project
-    sorties = SortieSettings.from_config(CAMPAIGN, PLANNER, MFD_KM, fleet, 3)
+    # each settings object reads only the keys its rule passes (workflow/rules/campaign.smk)
+    sorties = SortieSettings.from_config(
+        _keys(CAMPAIGN, "hours turnaround_min method time_limit_s iteration_limit"),
+        _keys(PLANNER, "routes reserve_share exact_radius_m"),
+        MFD_KM,
+        fleet,
+        3,
+    )
+    assert sorties.planner.time_limit_s == CAMPAIGN["time_limit_s"]
+    assert sorties.planner.progress_s == ()
     per_drone = sorties.schedule.sorties_per_drone(sorties.planner.budget_m)
     assert per_drone >= 2
     pools = []
@@ -98,7 +112,13 @@ def test_run_sorties_and_run_campaign(project, fleet, tmp_path):
         assert facts.sorties == drones * per_drone
         assert len(pd.read_parquet(pool_path)) == len(pool.routes) == len(table)
         pools.append(pool_path)
-    settings = CampaignRunSettings.from_config(CAMPAIGN, PLANNER, MFD_KM, fleet, 50)
+    settings = CampaignRunSettings.from_config(
+        _keys(CAMPAIGN, "hours turnaround_min targets"),
+        _keys(PLANNER, "routes reserve_share"),
+        MFD_KM,
+        fleet,
+        50,
+    )
     assert settings.budget_m == sorties.planner.budget_m
     outputs = CampaignOutputs.in_folder(tmp_path / "campaign")
     schedule = run_campaign(
