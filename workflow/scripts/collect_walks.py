@@ -4,7 +4,8 @@ import logging
 
 from dronego.files import atomic_path
 from dronego.logs import setup_logging
-from dronego.walk.batch import read_walks, summarise, summary_log
+from dronego.routes.tables import read_walks
+from dronego.walk.batch import summarise, summary_log
 
 
 def main(snakemake) -> None:
