@@ -122,4 +122,3 @@ def summary_log(summary: pd.DataFrame, mfd_km: float | None) -> list[tuple[int, 
             )
         )
     return records
-
