@@ -70,7 +70,7 @@ def test_run_planner_writes_the_plans_of_a_base(project, fleet, tmp_path):
     assert settings.budget_m == pytest.approx(2250.0)
     out = tmp_path / "plans.parquet"
     table = run_planner(
-        1, paths["field"], paths["bases"], paths["fleet"], settings, None, out, tmp_path / "p.csv"
+        1, paths["field"], paths["bases"], paths["fleet"], settings, out, tmp_path / "p.csv"
     )
     written = pd.read_parquet(out)
     assert written.drop(columns="route").equals(table)
@@ -84,7 +84,13 @@ def test_run_planner_writes_the_plans_of_a_base(project, fleet, tmp_path):
     assert all(r[0] == base_cell and r[-1] == base_cell for r in written["route"])
     # planner.routes overrides the fleet table
     again = run_planner(
-        1, paths["field"], paths["bases"], paths["fleet"], settings, 2, out, tmp_path / "p.csv"
+        1,
+        paths["field"],
+        paths["bases"],
+        paths["fleet"],
+        replace(settings, routes=2),
+        out,
+        tmp_path / "p.csv",
     )
     assert (again.loc[again["problem"] == "fleet", "time_limit_s"] == 40.0).all()
 

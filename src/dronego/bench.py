@@ -363,7 +363,6 @@ def bench_planner(
                 needed["bases"],
                 needed["fleet"],
                 settings,
-                planner["routes"],
                 Path(folder) / f"{base}.parquet",
                 Path(folder) / f"{base}_progress.csv",
             )
@@ -450,7 +449,7 @@ def bench_campaign(
     with _out_folder(out) as folder:
         for base in bases["base"]:
             base = int(base)
-            drones = base_drones(fleet_table, base, settings.routes)
+            drones = base_drones(fleet_table, base, settings.planner.routes)
             asked = drones * schedule.sorties_per_drone(budget_m)
             for method in methods:
                 _, pool, facts = run_sorties(

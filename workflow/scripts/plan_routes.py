@@ -17,7 +17,6 @@ def main(snakemake) -> None:
         inputs.bases,
         inputs.fleet,
         PlannerSettings.from_config(params.planner, params.mfd_km, fleet, params.seed),
-        params.planner["routes"],
         snakemake.output.plans,
         snakemake.output.progress,
     )

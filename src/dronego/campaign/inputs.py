@@ -54,13 +54,12 @@ def pool_settings(
 class SortieSettings:
     """The settings of a base's candidate sorties: ``schedule`` (how many sorties a drone
     flies in the horizon), ``planner`` (the pool's solver; its ``budget_m`` is the longest
-    sortie, m), ``method`` (``campaign.method``: joint or sequential) and ``routes``
-    (``planner.routes``: drones per base, None: those of results/fleet/fleet.csv)."""
+    sortie, m; its ``routes`` the drones per base, ``planner.routes``) and ``method``
+    (``campaign.method``: joint or sequential)."""
 
     schedule: CampaignSettings
     planner: PlannerSettings
     method: str
-    routes: int | None = None
 
     @classmethod
     def from_config(
@@ -78,7 +77,6 @@ class SortieSettings:
             schedule=CampaignSettings.from_config(campaign, fleet),
             planner=pool_settings(planner, campaign, mfd_km, fleet, seed),
             method=str(campaign["method"]),
-            routes=planner["routes"],
         )
 
 

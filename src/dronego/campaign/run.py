@@ -51,7 +51,7 @@ def run_sorties(
     walk shards' format). Inputs: the field GeoTIFF, results/bases/bases.csv and
     results/fleet/fleet.csv. Returns the pool's table, the pool and how it was made."""
     schedule, planner = settings.schedule, settings.planner
-    drones = base_drones(pd.read_csv(fleet_path), base, settings.routes)
+    drones = base_drones(pd.read_csv(fleet_path), base, planner.routes)
     sorties = drones * schedule.sorties_per_drone(planner.budget_m)
     field = read_field(field_path)
     prepared = prepare(field, base_origin(pd.read_csv(bases_path), base), planner)

@@ -53,7 +53,9 @@ class PlannerSettings:
     ``progress_s``: solver times (s) at which the best solution so far is measured;
     ``thetas``: how strongly the starting loops follow roads (0: shortest paths, towards 1:
     roads only); ``turns``: turning points drawn per road-following loop; the best loop
-    over these is kept.
+    over these is kept; ``routes``: routes a base flies at once (``planner.routes``; None: one
+    per reconnaissance drone of results/fleet/fleet.csv,
+    :func:`dronego.fleet.reconnaissance.base_drones`).
     """
 
     budget_m: float
@@ -64,6 +66,7 @@ class PlannerSettings:
     progress_s: tuple[float, ...] = (5.0, 10.0, 15.0, 20.0, 30.0, 40.0)
     thetas: tuple[float, ...] = (0.7, 0.8, 0.9)
     turns: int = 60
+    routes: int | None = None
 
     @classmethod
     def from_config(
@@ -78,7 +81,7 @@ class PlannerSettings:
         reconnaissance drone's MFD), the fleet and ``seed``.
 
         The budget is :func:`dronego.fleet.reconnaissance.route_budget_m` (``reserve_share``);
-        ``exact_radius_m`` is read here; ``time_limit_s``, ``iteration_limit`` and
+        ``exact_radius_m`` and ``routes`` are read here; ``time_limit_s``, ``iteration_limit`` and
         ``progress_s`` too unless ``overrides`` gives them (the campaign's pools, a benchmark's
         limit), as it may give ``thetas`` and ``turns``; ``planner`` needs only the keys
         read."""
@@ -92,6 +95,7 @@ class PlannerSettings:
             budget_m=route_budget_m(mfd_km, fleet, planner["reserve_share"]),
             seed=int(seed),
             exact_radius_m=float(planner["exact_radius_m"]),
+            routes=None if planner["routes"] is None else int(planner["routes"]),
             **values,
             **overrides,
         )

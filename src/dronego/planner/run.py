@@ -27,17 +27,16 @@ def run_planner(
     bases_path: StrPath,
     fleet_path: StrPath,
     settings: PlannerSettings,
-    routes: int | None,
     plans_path: StrPath,
     progress_path: StrPath,
 ) -> pd.DataFrame:
-    """Plan ``base``'s routes: one route, and one per reconnaissance drone (``routes``, the
-    config's ``planner.routes``, or those of results/fleet/fleet.csv). Inputs: the field
+    """Plan ``base``'s routes: one route, and one per reconnaissance drone (``settings.routes``,
+    the config's ``planner.routes``, or those of results/fleet/fleet.csv). Inputs: the field
     GeoTIFF, results/bases/bases.csv and results/fleet/fleet.csv. Writes the plans
     (Parquet, the walk shards' format) and the solver's progress (CSV); returns the plans'
     table (:func:`~dronego.planner.tables.plans_table`, without routes)."""
     budget_m = settings.budget_m
-    fleet_routes = base_drones(pd.read_csv(fleet_path), base, routes)
+    fleet_routes = base_drones(pd.read_csv(fleet_path), base, settings.routes)
     field = read_field(field_path)
     prepared = prepare(field, base_origin(pd.read_csv(bases_path), base), settings)
     log.info(
