@@ -53,16 +53,6 @@ def main(snakemake) -> None:
         log.info(
             "base %d: map zoomed to %.1f x %.1f km", base, (xmax - xmin) / 1e3, (ymax - ymin) / 1e3
         )
-    for r in summary.itertuples():
-        log.info(
-            "base %d, %s problem (%d routes): coverage %.2f, walk %.2f, ratio %.2f",
-            r.base,
-            r.problem,
-            r.routes,
-            r.coverage,
-            r.walk_coverage,
-            r.ratio,
-        )
     progress = pd.concat([pd.read_csv(p) for p in inputs.progress], ignore_index=True)
     plot_plan_progress(
         progress,
