@@ -16,9 +16,9 @@ from scipy.optimize import linprog
 from dronego.data.field import Field
 from dronego.data.grid import grid_for_bounds
 from dronego.planner.bound import chain_lp, gap, model_bound, nested_bound, nested_constraints
-from dronego.planner.graph import land_graph
 from dronego.planner.plan import PlannerSettings, plan_base, plan_routes, prepare
 from dronego.planner.tables import plans_table
+from dronego.routes.graph import land_graph
 
 from helpers import ALBERS
 from validators import check_route

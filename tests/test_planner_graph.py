@@ -9,8 +9,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from scipy.sparse.csgraph import dijkstra
 
-from dronego.planner.graph import client_distances, land_graph, lattice
 from dronego.planner.plan import PlannerSettings, plan_routes, prepare
+from dronego.routes.graph import client_distances, land_graph, lattice
 
 from helpers import toy_field
 from validators import check_route

@@ -75,7 +75,7 @@ import math
 import numpy as np
 from numba import njit
 
-from dronego.planner.graph import LandGraph
+from dronego.routes.graph import LandGraph
 
 #: Relative slack (and absolute, in metres) on the budget where it decides an integer or a
 #: reachability test: only ever makes a bound larger.

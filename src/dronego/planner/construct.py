@@ -19,7 +19,7 @@ import scipy.sparse as sp
 from numba import njit
 from scipy.sparse.csgraph import dijkstra
 
-from dronego.planner.graph import LandGraph, shortest_path
+from dronego.routes.graph import LandGraph, shortest_path
 
 
 @njit(cache=True)

@@ -2,7 +2,7 @@
 
 The routes of n drones from one base are a team orienteering problem on the walk's field:
 road cells within reach are optional clients whose prize is their importance, distances are
-over-land 3-D shortest paths (:mod:`dronego.planner.graph`), every route at most the budget
+over-land 3-D shortest paths (:mod:`dronego.routes.graph`), every route at most the budget
 MFD * (1 - reserve share). PyVRP's iterated local search solves it as a prize-collecting VRP,
 started from road-following loops filled by cheapest insertion
 (:mod:`dronego.planner.construct`). The solution is flown along the shortest paths between the
@@ -29,7 +29,7 @@ from dronego.errors import ConfigError
 from dronego.fleet.reconnaissance import route_budget_m
 from dronego.fleet.tables import Fleet
 from dronego.planner.construct import branch_loop, insertion_routes, road_tree, turn_loop
-from dronego.planner.graph import LandGraph, client_distances, land_graph, shortest_paths
+from dronego.routes.graph import LandGraph, client_distances, land_graph, shortest_paths
 
 log = logging.getLogger(__name__)
 

@@ -11,7 +11,7 @@ from __future__ import annotations
 import numpy as np
 
 from dronego.data.field import Field
-from dronego.planner.graph import land_graph
+from dronego.routes.graph import land_graph
 
 
 def reach_cells(field: Field, origin: tuple[int, int], limit_m: float) -> np.ndarray:
