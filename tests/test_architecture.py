@@ -85,3 +85,37 @@ def test_the_library_modules_of_each_script_are_those_it_imports():
                 f"docs/architecture.md, rule {rule} ({rule_file}): the script imports "
                 + ", ".join(f"`{m}`" for m in sorted(imported))
             )
+
+
+LIBRARY = ROOT / "src" / "dronego"
+PACKAGE_IMPORT = re.compile(r"^\s*(?:from|import) dronego\.(\w+)", re.MULTILINE)
+
+
+def package_imports() -> dict[str, set[str]]:
+    """Each top-level package or module of the library -> the others it imports."""
+    graph: dict[str, set[str]] = {}
+    for path in LIBRARY.rglob("*.py"):
+        package = path.relative_to(LIBRARY).parts[0].removesuffix(".py")
+        imported = set(PACKAGE_IMPORT.findall(path.read_text())) - {package}
+        graph.setdefault(package, set()).update(imported)
+    return graph
+
+
+def test_the_library_packages_import_one_another_without_a_cycle():
+    graph = package_imports()
+    for start in graph:
+        stack, seen = [(start, [start])], set()
+        while stack:
+            package, path = stack.pop()
+            for imported in graph.get(package, ()):
+                assert imported != start, "import cycle: " + " -> ".join([*path, start])
+                if imported not in seen:
+                    seen.add(imported)
+                    stack.append((imported, [*path, imported]))
+
+
+def test_planner_and_campaign_use_the_route_layer_not_the_walk_or_analysis():
+    graph = package_imports()
+    for package in ("planner", "campaign", "routes"):
+        assert not graph[package] & {"walk", "analysis"}, (package, sorted(graph[package]))
+    assert not graph["routes"] & {"planner", "campaign", "fleet"}, sorted(graph["routes"])
