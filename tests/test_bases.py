@@ -3,14 +3,15 @@ modes."""
 
 from __future__ import annotations
 
+import geopandas as gpd
 import numpy as np
 import pandas as pd
 import pytest
 from affine import Affine
-from pyproj import Transformer
+from pyproj import Geod, Transformer
 
 from dronego.data.destinations import locate_destinations
-from dronego.data.field import Field
+from dronego.data.field import Field, write_field
 from dronego.data.grid import Grid
 from dronego.errors import ConfigError
 from dronego.fleet.base_settings import BaseSettings
@@ -27,6 +28,7 @@ from dronego.fleet.bases import (
 )
 from dronego.fleet.cargo import cargo_bay_plans
 from dronego.fleet.ranges import compute_ranges, reach_radius_km
+from dronego.fleet.run import BasesOutputs, run_bases
 
 from helpers import ALBERS
 
@@ -285,6 +287,60 @@ def test_k_with_fewest_unreachable_then_least_shortfall_then_smallest_k():
     assert by_k.loc[1, "shortfalls"] == "T:no plan"
     t = chosen.assignment.set_index("destination").loc["T"]
     assert t["status"] == "no drone can carry its daily demand" and np.isnan(t["shortfall_km"])
+
+
+def test_run_bases_writes_tables_and_layers_that_agree(tmp_path, caplog):
+    """The entry point of rule cluster_bases, with explicit paths, on the case above: its
+    files are read back and checked against one another and against the plans' radii."""
+    field = synthetic_field(60, 20)
+    dests = synthetic_destinations(field, {"A": (10.5, 10.5), "B": (50.5, 10.5), "T": (55.5, 15.5)})
+    write_field(field, tmp_path / "field.tif")
+    dests.assign(name=dests["id"], MED1=1, MED2=0, MED3=0)[
+        ["id", "name", "lat", "lon", "MED1", "MED2", "MED3"]
+    ].to_csv(tmp_path / "destinations.csv", index=False)
+    synthetic_plans(RADII, "round_trip", infeasible=[("T", "X"), ("T", "Y")]).to_csv(
+        tmp_path / "plans.csv", index=False
+    )
+    outputs = BasesOutputs.in_folder(tmp_path / "bases")
+    with caplog.at_level("WARNING", logger="dronego.fleet.run"):
+        run_bases(
+            tmp_path / "field.tif",
+            tmp_path / "destinations.csv",
+            tmp_path / "plans.csv",
+            BaseSettings(range_model="round_trip", k_max=3, **SYNTH),
+            outputs,
+        )
+    bases = pd.read_csv(outputs.bases)
+    assignment = pd.read_csv(outputs.assignment)
+    by_k = pd.read_csv(outputs.by_k)
+    # Two bases (k = 3 leaves out T as k = 2 does), every destination assigned to one of them.
+    assert bases["k"].tolist() == [2, 2] and bases["base"].is_unique
+    assert sorted(assignment["destination"]) == ["A", "B", "T"]
+    assert assignment["base"].isin(bases["base"]).all()
+    assert by_k["k"].tolist() == [1, 2, 3] and by_k["chosen"].tolist() == [False, True, False]
+    # A and B are within their delivery drone's radius of their base (geodesic, WGS84).
+    rows = assignment.set_index("destination")
+    base_at = bases.set_index("base").loc[rows["base"], ["lon", "lat"]].to_numpy()
+    dest_at = dests.set_index("id").loc[rows.index, ["lon", "lat"]].to_numpy()
+    _, _, metres = Geod(ellps="WGS84").inv(*base_at.T, *dest_at.T)
+    km = pd.Series(metres / 1000, index=rows.index)
+    assert np.allclose(km, rows["distance_km"], atol=0.02)
+    for d in ("A", "B"):
+        assert km[d] <= RADII[(d, rows.loc[d, "delivery_drone"])]
+        assert rows.loc[d, "status"] == "reachable"
+    assert rows.loc["T", "status"] == "no drone can carry its daily demand"
+    warned = [r.getMessage() for r in caplog.records]
+    assert len(warned) == 1 and warned[0].startswith("k=2 leaves 1 destination(s) out of reach")
+    assert "T (base " in warned[0]
+    # The GeoPackage: both layers in EPSG:4326, as many points as the CSVs' rows, where they say.
+    assert [name for name, _ in gpd.list_layers(outputs.gpkg).values] == ["bases", "destinations"]
+    points = gpd.read_file(outputs.gpkg, layer="bases")
+    dest_points = gpd.read_file(outputs.gpkg, layer="destinations")
+    assert points.crs.to_epsg() == 4326 and dest_points.crs.to_epsg() == 4326
+    assert len(points) == len(bases) and len(dest_points) == len(assignment)
+    assert np.allclose(points.geometry.x, bases["lon"], atol=1e-4)
+    assert np.allclose(points.geometry.y, bases["lat"], atol=1e-4)
+    assert dest_points.set_index("id")["base"].to_dict() == rows["base"].to_dict()
 
 
 def layout(k: int, shortfalls: dict[str, float]) -> BaseLayout:
