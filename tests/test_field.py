@@ -2,12 +2,14 @@
 
 from __future__ import annotations
 
+import json
 import math
 
 import geopandas as gpd
 import numpy as np
 import pytest
 import rasterio
+import rasterio.warp
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from shapely.geometry import LineString, box
@@ -32,6 +34,7 @@ from dronego.data.field import (
     write_field,
 )
 from dronego.data.grid import Grid, grid_for_bounds
+from dronego.data.run import FieldInputs, FieldOutputs, run_field
 from dronego.errors import InputDataError
 
 from helpers import ALBERS, WEIGHTS, field_settings, write_tile
@@ -285,6 +288,93 @@ def test_field_geotiff_round_trip_with_band_names(tmp_path):
     for name in BANDS:
         assert np.array_equal(back.band(name), field.band(name))
     assert isinstance(back.grid, Grid) and back.grid.shape == field.grid.shape
+
+
+def retrieved_folder(folder, name, data, role):
+    """A retrieve rule's folder: ``data`` (a GeoDataFrame, written as GeoPackage, or the path
+    of a file, moved in) and its provenance.json, whose record is returned."""
+    folder.mkdir(parents=True)
+    if isinstance(data, gpd.GeoDataFrame):
+        data.to_file(folder / name, driver="GPKG")
+    else:
+        data.rename(folder / name)
+    record = {"role": role, "source": f"unit test {role}"}
+    (folder / "provenance.json").write_text(json.dumps(record))
+    return record
+
+
+#: Destinations on the synthetic island: on its DEM half (east), on its contour half (west,
+#: land only with the outline: without it, land is where the DEM is above 0 m).
+ISLAND_DESTINATIONS = {
+    "EAST": "East clinic,18.36,-66.12,1,0,1",
+    "WEST": "West clinic,18.34,-66.18,0,2,0",
+}
+
+
+@pytest.mark.parametrize("outline", [True, False])
+def test_run_field_writes_the_field_and_its_summary(tmp_path, caplog, outline):
+    """The entry point of rule build_field, on synthetic retrieved folders: with the land
+    outline and contours, or with neither (land from the DEM)."""
+    data = synthetic_inputs(tmp_path)
+    provenance = [
+        retrieved_folder(tmp_path / "elevation", "east.tif", data["tiles"][0], "elevation"),
+        retrieved_folder(tmp_path / "roads", "roads.gpkg", data["roads"], "roads"),
+    ]
+    # Contours as line strings: GPKG writers do not take the inputs' linear rings.
+    data["contours"] = data["contours"].set_geometry(
+        [LineString(ring.coords) for ring in data["contours"].geometry]
+    )
+    folders = {}
+    if outline:
+        for role in ("land", "contours"):
+            provenance.append(retrieved_folder(tmp_path / role, f"{role}.gpkg", data[role], role))
+            folders[role] = tmp_path / role
+    ids = ["EAST", "WEST"] if outline else ["EAST"]
+    (tmp_path / "destinations.csv").write_text(
+        "id,name,lat,lon,MED1,MED2,MED3\n" + "".join(f"{d},{ISLAND_DESTINATIONS[d]}\n" for d in ids)
+    )
+    outputs = FieldOutputs.in_folder(tmp_path / "results" / "field")
+    settings = field_settings(data["bbox"], cell_size_m=100, margin_m=500)
+    with caplog.at_level("WARNING", logger="dronego.data.run"):
+        run = run_field(
+            FieldInputs(
+                elevation=tmp_path / "elevation",
+                roads=tmp_path / "roads",
+                destinations=tmp_path / "destinations.csv",
+                **folders,
+            ),
+            settings,
+            outputs,
+        )
+    assert outputs.field == tmp_path / "results" / "field" / "field.tif"
+    with rasterio.open(outputs.field) as src:
+        assert src.descriptions == BANDS
+        assert src.res == (100.0, 100.0)
+        land = src.read(BANDS.index("land") + 1)
+        importance = src.read(BANDS.index("importance") + 1)
+        sources = src.read(BANDS.index("elevation_source") + 1)
+        transform, crs = src.transform, src.crs
+    assert np.array_equal(land, run.field.land)
+    summary = json.loads(outputs.summary.read_text())
+    assert summary["land_cells"] == int((land == 1).sum()) > 0
+    assert summary["road_cells"] == int((importance > 0).sum()) > 0
+    on_land = land == 1
+    shares = summary["elevation_source_share"]
+    for code, name in ((SOURCE_DEM, "dem_tile"), (SOURCE_CONTOURS, "contour_interpolation")):
+        assert shares[name] == pytest.approx((sources[on_land] == code).mean(), abs=1e-4)
+    assert (shares["contour_interpolation"] > 0) == outline
+    assert summary["provenance"] == provenance  # every dataset read, in order
+    # Each destination lies in the cell of the GeoTIFF that holds its point.
+    assert [d["id"] for d in summary["destinations"]] == ids
+    for d in summary["destinations"]:
+        (x,), (y,) = rasterio.warp.transform("EPSG:4326", crs, [d["lon"]], [d["lat"]])
+        assert (d["row"], d["col"]) == rasterio.transform.rowcol(transform, x, y)
+        assert land[d["row"], d["col"]] == 1
+    # The roads carry a primary and a motorway: the other weighted classes are warned of.
+    ways = {row["class"]: row["ways"] for row in summary["road_classes"]}
+    assert ways == {"motorway": 1, "trunk": 0, "primary": 1, "secondary": 0}
+    warned = sorted(r.getMessage().split()[4] for r in caplog.records)
+    assert warned == ["secondary", "trunk"]
 
 
 # ---------------------------------------------------------------------------- real data

@@ -1,60 +1,23 @@
 """Build the field GeoTIFF, its quick-look map and summary from the retrieved inputs."""
 
-import logging
-
-from dronego.data.destinations import locate_destinations, read_destinations
-from dronego.data.field import (
-    FieldSettings,
-    build_field,
-    field_summary,
-    road_class_counts,
-    write_field,
-)
-from dronego.data.retrieve import dataset_files, read_dataset_layer, read_provenance
-from dronego.files import write_json
+from dronego.data.field import FieldSettings
+from dronego.data.run import FieldInputs, FieldOutputs, run_field
 from dronego.logs import setup_logging
 from dronego.plots.field import plot_field
+
+#: The inputs of rule build_field that name a retrieved dataset or the destinations.
+INPUTS = ("elevation", "roads", "destinations", "land", "contours")
 
 
 def main(snakemake) -> None:
     setup_logging(snakemake.log[0])
-    log = logging.getLogger("build_field")
-    settings = FieldSettings.from_config(snakemake.params.field, snakemake.params.bbox)
-    inputs = snakemake.input
-    layers = {name: name in inputs.keys() for name in ("land", "contours")}
-    destinations = read_destinations(inputs.destinations)
-    roads = read_dataset_layer(inputs.roads)
-    field, diagnostics = build_field(
-        settings,
-        tiles=dataset_files(inputs.elevation),
-        roads=roads,
-        land=read_dataset_layer(inputs.land) if layers["land"] else None,
-        contours=read_dataset_layer(inputs.contours) if layers["contours"] else None,
+    inputs, output, params = snakemake.input, snakemake.output, snakemake.params
+    run = run_field(
+        FieldInputs(**{name: inputs[name] for name in INPUTS if name in inputs.keys()}),
+        FieldSettings.from_config(params.field, params.bbox),
+        FieldOutputs(field=output.field, summary=output.summary),
     )
-    located = locate_destinations(destinations, field.grid, field.land, source=inputs.destinations)
-    summary = field_summary(field, settings.weights, diagnostics)
-    summary["road_classes"] = road_class_counts(roads, settings.weights)
-    for row in summary["road_classes"]:
-        if row["ways"] == 0:
-            log.warning(
-                "no road of class %s (weight %g) in the roads input: nothing carries its weight",
-                row["class"],
-                row["weight"],
-            )
-    summary["destinations"] = located[["id", "lat", "lon", "row", "col"]].to_dict(orient="records")
-    summary["provenance"] = [
-        read_provenance(inputs[name])
-        for name in ("elevation", "roads", "land", "contours")
-        if name in inputs.keys()
-    ]
-    write_field(field, snakemake.output.field)
-    plot_field(
-        field, located, snakemake.output.quicklook, title=f"DroneGo field: {snakemake.params.name}"
-    )
-    write_json(snakemake.output.summary, summary)
-    log.info(
-        "field %d x %d, %d land cells", field.grid.height, field.grid.width, summary["land_cells"]
-    )
+    plot_field(run.field, run.destinations, output.quicklook, title=f"DroneGo field: {params.name}")
 
 
 main(snakemake)
