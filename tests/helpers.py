@@ -9,8 +9,10 @@ from __future__ import annotations
 
 import hashlib
 import math
+import shutil
 import subprocess
 import sys
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -240,6 +242,36 @@ def run_workflow(workdir: Path, *configfiles: Path, extra: tuple[str, ...] = ())
     ``pytestmark = pytest.mark.e2e``)."""
     command = workflow_command(workdir, *configfiles, extra=extra)
     return subprocess.run(command, capture_output=True, text=True, timeout=1200, check=False)
+
+
+@dataclass(frozen=True)
+class FinishedRun:
+    """A finished run of the workflow: its working directory, its wall time (s) and
+    Snakemake's output (stdout then stderr)."""
+
+    workdir: Path
+    wall_s: float
+    output: str
+
+
+def file_states(folder: Path) -> dict[str, tuple[int, int]]:
+    """{path relative to ``folder``: (size in bytes, modification time in ns)} of every file
+    under ``folder`` (links not followed)."""
+    states = {}
+    for path in folder.rglob("*"):
+        if not path.is_dir() or path.is_symlink():
+            stat = path.lstat()
+            states[str(path.relative_to(folder))] = (stat.st_size, stat.st_mtime_ns)
+    return states
+
+
+def copy_run(workdir: Path, target: Path) -> Path:
+    """A copy of the finished run in ``workdir`` at ``target``, with the files' modification
+    times, so that Snakemake in the copy finds the same jobs done as in the original (its
+    metadata in .snakemake names the outputs by their paths relative to the working
+    directory)."""
+    shutil.copytree(workdir, target, symlinks=True)
+    return target
 
 
 def dry_run(workdir: Path, *configfiles: Path):

@@ -1,6 +1,7 @@
 """Rerun hygiene: after a run of config/test.yaml, editing one config key reruns only the jobs
 that read it (and those downstream of them), under Snakemake's default rerun triggers (params
-included). One run is shared by every case; each case is a dry run with one override file."""
+included). Every case reads one copy of the session's shared run (tests/conftest.py); each case
+is a dry run with one override file."""
 
 from __future__ import annotations
 
@@ -9,18 +10,16 @@ import re
 import pandas as pd
 import pytest
 
-from helpers import job_counts, run_workflow, write_yaml
+from helpers import copy_run, job_counts, run_workflow, write_yaml
 
 pytestmark = pytest.mark.e2e
 
 
 @pytest.fixture(scope="module")
-def finished_run(tmp_path_factory, mirror):
-    """The working directory of a finished run of the test config."""
-    workdir = tmp_path_factory.mktemp("rerun")
-    result = run_workflow(workdir)
-    assert result.returncode == 0, result.stderr[-4000:]
-    return workdir
+def finished_run(tmp_path_factory, shared_run):
+    """The working directory of a finished run of the test config: a copy of the session's
+    shared run (the dry runs leave it as it was, but a copy keeps it safe from them)."""
+    return copy_run(shared_run, tmp_path_factory.mktemp("rerun") / "run")
 
 
 def planned(workdir, tmp_path, override: dict | None = None) -> tuple[dict[str, int], str]:

@@ -1,9 +1,14 @@
-"""End-to-end: the Snakemake workflow on config/test.yaml, in temporary working directories."""
+"""End-to-end: the Snakemake workflow on config/test.yaml, in temporary working directories.
+
+The tests that read a plain run of config/test.yaml read the session's shared run
+(``shared_run``, tests/conftest.py) and never change it; the others run their own variant:
+another config, a failure, or a rerun in a copy of the shared run."""
 
 from __future__ import annotations
 
 import json
 import re
+import shutil
 
 import geopandas as gpd
 import nbformat
@@ -22,6 +27,7 @@ from helpers import (
     OVERPASS_STATUS,
     ROOT,
     check_plan,
+    copy_run,
     run_workflow,
     write_tile,
     write_yaml,
@@ -60,28 +66,20 @@ RULES = [
 EXPERIMENTS = ["preliminary", "modified", "k4", "k12"]
 
 
-@pytest.fixture(scope="module")
-def test_run(tmp_path_factory, mirror):
-    workdir = tmp_path_factory.mktemp("e2e")
-    result = run_workflow(workdir)
-    assert result.returncode == 0, result.stderr[-4000:]
-    return workdir
-
-
-def test_every_rule_ran_and_logged(test_run):
+def test_every_rule_ran_and_logged(shared_run):
     for rule in RULES:
-        log = test_run / "logs" / f"{rule}.log"
-        logs = [log] if log.is_file() else list((test_run / "logs" / rule).rglob("*.log"))
+        log = shared_run / "logs" / f"{rule}.log"
+        logs = [log] if log.is_file() else list((shared_run / "logs" / rule).rglob("*.log"))
         assert logs and all(p.stat().st_size > 0 for p in logs), f"no log for {rule}"
 
 
-def test_field_outputs(test_run):
-    with rasterio.open(test_run / "results/field/field.tif") as src:
+def test_field_outputs(shared_run):
+    with rasterio.open(shared_run / "results/field/field.tif") as src:
         assert src.descriptions == ("elevation", "importance", "land", "elevation_source")
         assert src.res == (100.0, 100.0)
         land = src.read(3)
         source = src.read(4)
-    summary = json.loads((test_run / "results/field/summary.json").read_text())
+    summary = json.loads((shared_run / "results/field/summary.json").read_text())
     assert summary["shape"] == {"rows": land.shape[0], "columns": land.shape[1]}
     assert summary["land_cells"] == int(land.sum()) > 10_000
     # The test region straddles 66 W: both SRTM and contour-filled cells.
@@ -91,7 +89,7 @@ def test_field_outputs(test_run):
     roles = {p["role"]: p for p in summary["provenance"]}
     assert set(roles) == {"elevation_tile", "roads", "land", "contours"}
     assert all(f["sha256"] and f["licence"] for p in roles.values() for f in p["files"])
-    picture = imread(test_run / "results/field/field.png")
+    picture = imread(shared_run / "results/field/field.png")
     assert picture.shape[0] > 500 and picture.shape[1] > 500
     assert picture[..., :3].std() > 0.05  # not blank
 
@@ -139,8 +137,17 @@ def test_corrupt_mirror_fails_before_copying(tmp_path, mirror):
     assert not (work / "resources/data/elevation").exists()
 
 
-def test_download_mode_against_local_servers(tmp_path, httpserver, mirror):
-    """data.source = download: tiles, Overpass and a land file, all served on 127.0.0.1."""
+@pytest.fixture(scope="module")
+def download_run(tmp_path_factory, make_httpserver, mirror):
+    """The working directory of one finished run of two variants of the test config merged:
+    data.source = download, with tiles, Overpass and a land file all served on 127.0.0.1; and a
+    destination that no drone can serve (T1's daily MED3 demand raised to 9) with one
+    reweighting of the bases. Each test of it checks what its own change makes: the downloads
+    the field's data and provenance, the raised demand the drones' plans and the assignment."""
+    tmp_path = tmp_path_factory.mktemp("download")
+    httpserver = make_httpserver
+    httpserver.clear()
+    default_status = httpserver.no_handler_status_code
     httpserver.no_handler_status_code = 404
     for name, west in (("n19w067", -67.0), ("n19w066", -66.0)):
         tile = write_tile(tmp_path / f"{name}.tif", west=west, north=19.0, size=120, res=1 / 120)
@@ -153,6 +160,15 @@ def test_download_mode_against_local_servers(tmp_path, httpserver, mirror):
     )
     httpserver.expect_request("/land/island.gpkg").respond_with_data(
         (mirror / "land/pr_osm_island.gpkg").read_bytes()
+    )
+    dests = tmp_path / "dest.csv"
+    dests.write_text(
+        (ROOT / "config/test/destinations.csv")
+        .read_text()
+        .replace(
+            'T1,"Test point (Guaynabo), not a real destination",18.36,-66.11,1,0,1',
+            'T1,"Test point (Guaynabo), not a real destination",18.36,-66.11,1,0,9',
+        )
     )
     config = write_yaml(
         tmp_path / "download.yaml",
@@ -167,12 +183,24 @@ def test_download_mode_against_local_servers(tmp_path, httpserver, mirror):
                     "overpass_url": httpserver.url_for("/api"),
                     "use_cache": False,
                 },
-            }
+            },
+            "destinations": str(dests),
+            "bases": {"max_reweights": 1},
         },
     )
     work = tmp_path / "work"
-    result = run_workflow(work, config)
+    try:
+        result = run_workflow(work, config)
+    finally:
+        httpserver.clear()
+        httpserver.no_handler_status_code = default_status
     assert result.returncode == 0, result.stderr[-4000:]
+    return work
+
+
+def test_download_mode_against_local_servers(download_run):
+    """data.source = download: tiles, Overpass and a land file, all served on 127.0.0.1."""
+    work = download_run
     summary = json.loads((work / "results/field/summary.json").read_text())
     assert summary["elevation_source_share"]["dem_tile"] == 1.0
     assert {c for r in summary["road_cells_per_weight"] for c in r["classes"]} == {
@@ -186,8 +214,8 @@ def test_download_mode_against_local_servers(tmp_path, httpserver, mirror):
     assert not (work / "resources/data/contours").exists()
 
 
-def test_fleet_outputs(test_run):
-    plans = pd.read_csv(test_run / "results/fleet/drone_plans.csv")
+def test_fleet_outputs(shared_run):
+    plans = pd.read_csv(shared_run / "results/fleet/drone_plans.csv")
     assert set(plans["destination"]) == {"HPS", "PRCH", "T1"}
     assert {
         "destination",
@@ -201,7 +229,7 @@ def test_fleet_outputs(test_run):
         "feasible",
         "reason",
     } <= set(plans.columns)
-    placements = json.loads((test_run / "results/fleet/bay_placements.json").read_text())
+    placements = json.loads((shared_run / "results/fleet/bay_placements.json").read_text())
     for by_drone in placements.values():
         for placement in by_drone.values():
             check_placements(
@@ -211,19 +239,19 @@ def test_fleet_outputs(test_run):
                     for b in placement["boxes"]
                 ],
             )
-    fleet = pd.read_csv(test_run / "results/fleet/fleet.csv")
+    fleet = pd.read_csv(shared_run / "results/fleet/fleet.csv")
     assert "reconnaissance" in " ".join(fleet["role"]) and "delivery" in " ".join(fleet["role"])
     assert (fleet.loc[fleet["role"] == "tethered", "count"] == 2).all()
     for name in ("bay_packings.png", "delivery_packings.png"):
-        assert imread(test_run / "results/fleet" / name)[..., :3].std() > 0.02
+        assert imread(shared_run / "results/fleet" / name)[..., :3].std() > 0.02
 
 
-def test_bases_outputs(test_run):
-    layers = dict(pyogrio.list_layers(test_run / "results/bases/bases.gpkg"))
+def test_bases_outputs(shared_run):
+    layers = dict(pyogrio.list_layers(shared_run / "results/bases/bases.gpkg"))
     assert layers == {"bases": "Point", "destinations": "Point"}
-    bases = gpd.read_file(test_run / "results/bases/bases.gpkg", layer="bases")
+    bases = gpd.read_file(shared_run / "results/bases/bases.gpkg", layer="bases")
     assert bases.crs.to_epsg() == 4326 and len(bases) == bases["k"].iloc[0]
-    table = pd.read_csv(test_run / "results/bases/bases.csv")
+    table = pd.read_csv(shared_run / "results/bases/bases.csv")
     assert {
         "base",
         "lat",
@@ -235,16 +263,16 @@ def test_bases_outputs(test_run):
         "margins_round_trip_km",
         "margins_paper_km",
     } <= set(table.columns)
-    assignment = pd.read_csv(test_run / "results/bases/base_destinations.csv")
+    assignment = pd.read_csv(shared_run / "results/bases/base_destinations.csv")
     assert assignment["status"].str.startswith("reachable").all()
-    by_k = pd.read_csv(test_run / "results/bases/bases_by_k.csv")
+    by_k = pd.read_csv(shared_run / "results/bases/bases_by_k.csv")
     assert by_k["chosen"].sum() == 1
     # Every margin is the one of the drone that delivers there (docs/model.md section 5), from its
     # plan's D(l): round trip 2 r <= D, paper r <= D; the fleet flies that same drone.
-    plans = pd.read_csv(test_run / "results/fleet/drone_plans.csv").set_index(
+    plans = pd.read_csv(shared_run / "results/fleet/drone_plans.csv").set_index(
         ["destination", "drone"]
     )
-    fleet = pd.read_csv(test_run / "results/fleet/fleet.csv")
+    fleet = pd.read_csv(shared_run / "results/fleet/fleet.csv")
     delivery = fleet[fleet["role"].str.contains("delivery")].set_index("base")["drone"]
     for row in assignment.itertuples():
         assert row.delivery_drone == delivery.loc[row.base]
@@ -254,9 +282,9 @@ def test_bases_outputs(test_run):
         assert bool(row.tight) == (row.margin_round_trip_km < 1.0)  # fleet.tight_margin_km
 
 
-def test_container_outputs(test_run):
-    summary = pd.read_csv(test_run / "results/containers/containers.csv")
-    items = pd.read_csv(test_run / "results/containers/items.csv")
+def test_container_outputs(shared_run):
+    summary = pd.read_csv(shared_run / "results/containers/containers.csv")
+    items = pd.read_csv(shared_run / "results/containers/items.csv")
     assert (summary["fill_ratio"] >= 0.85).all()
     assert (summary["supporting_days"] <= summary["supporting_days_volume_bound"]).all()
     for base, group in items.groupby("base"):
@@ -277,45 +305,33 @@ def test_k_max_above_destinations_stops_the_run(tmp_path):
     assert not (tmp_path / "results").exists()
 
 
-def test_unservable_destination_is_reported_and_the_run_finishes(tmp_path, mirror):
-    dests = tmp_path / "dest.csv"
-    dests.write_text(
-        (ROOT / "config/test/destinations.csv")
-        .read_text()
-        .replace(
-            'T1,"Test point (Guaynabo), not a real destination",18.36,-66.11,1,0,1',
-            'T1,"Test point (Guaynabo), not a real destination",18.36,-66.11,1,0,9',
-        )
-    )
-    config = write_yaml(
-        tmp_path / "c.yaml", {"destinations": str(dests), "bases": {"max_reweights": 1}}
-    )
-    result = run_workflow(tmp_path, config)
-    assert result.returncode == 0, result.stderr[-3000:]
-    plans = pd.read_csv(tmp_path / "results/fleet/drone_plans.csv")
+def test_unservable_destination_is_reported_and_the_run_finishes(download_run):
+    """T1's daily demand (MED3 = 9) fits no drone: its plans are infeasible, its assignment
+    says so, and the run finishes (download_run) with the containers packed."""
+    plans = pd.read_csv(download_run / "results/fleet/drone_plans.csv")
     assert not plans.loc[plans["destination"] == "T1", "feasible"].any()
-    assignment = pd.read_csv(tmp_path / "results/bases/base_destinations.csv").set_index(
+    assignment = pd.read_csv(download_run / "results/bases/base_destinations.csv").set_index(
         "destination"
     )
     assert assignment.loc["T1", "status"] == "no drone can carry its daily demand"
-    assert (tmp_path / "results/containers/containers.csv").is_file()
+    assert (download_run / "results/containers/containers.csv").is_file()
 
 
-def test_walk_outputs(test_run):
-    bases = pd.read_csv(test_run / "results/bases/bases.csv")
+def test_walk_outputs(shared_run):
+    bases = pd.read_csv(shared_run / "results/bases/bases.csv")
     for experiment in EXPERIMENTS:
         for base in bases["base"]:
-            shards = sorted((test_run / f"results/walks/{experiment}/{base}").glob("*.parquet"))
+            shards = sorted((shared_run / f"results/walks/{experiment}/{base}").glob("*.parquet"))
             assert [p.name for p in shards] == [f"shard_{i}.parquet" for i in range(3)]
             walkers = [pq.read_table(p, columns=["walker"]).column(0).to_pylist() for p in shards]
             assert walkers == [list(range(0, 250)), list(range(250, 500)), list(range(500, 600))]
             assert (
-                test_run / f"benchmarks/simulate_walks/{experiment}/{base}/shard_0.tsv"
+                shared_run / f"benchmarks/simulate_walks/{experiment}/{base}/shard_0.tsv"
             ).is_file()
-        walks = pd.read_parquet(test_run / f"results/walks/{experiment}/walks.parquet")
+        walks = pd.read_parquet(shared_run / f"results/walks/{experiment}/walks.parquet")
         assert len(walks) == 600 * len(bases)
         assert set(walks["outcome"].astype(str)) <= {"home", "exhausted", "trapped", "stalled"}
-        summary = pd.read_csv(test_run / f"results/walks/{experiment}/summary.csv")
+        summary = pd.read_csv(shared_run / f"results/walks/{experiment}/summary.csv")
         assert len(summary) == len(bases) and summary["feasible_share"].between(0, 1).all()
         for row in summary.itertuples():
             home = walks[(walks["base"] == row.base) & (walks["outcome"] == "home")]
@@ -326,7 +342,7 @@ def test_walk_outputs(test_run):
             assert row.median_distance_feasible_m == pytest.approx(
                 home["distance_m"].median(), rel=1e-6
             )
-        routes = gpd.read_file(test_run / f"results/routes/{experiment}/best_routes.geojson")
+        routes = gpd.read_file(shared_run / f"results/routes/{experiment}/best_routes.geojson")
         assert routes.crs.to_epsg() == 4326 and len(routes) > 0
         assert set(routes.geometry.geom_type) == {"LineString"}
         assert {"base", "rank", "walker", "alpha", "beta", "coverage", "distance_m"} <= set(
@@ -338,32 +354,31 @@ def test_walk_outputs(test_run):
         assert routes.geometry.iloc[0].coords[-1] == start  # feasible routes end at home
         best = walks[walks["outcome"] == "home"]["coverage"].max()
         assert routes["coverage"].max() == pytest.approx(best)
-        assert (
-            imread(test_run / f"results/routes/{experiment}/best_routes.png")[..., :3].std() > 0.02
-        )
+        picture = imread(shared_run / f"results/routes/{experiment}/best_routes.png")
+        assert picture[..., :3].std() > 0.02
 
 
-def test_every_feasible_route_is_a_valid_route_within_mfd(test_run):
+def test_every_feasible_route_is_a_valid_route_within_mfd(shared_run):
     """Every feasible route the run wrote (every experiment's shards and the learning second
     batches) goes base to base by K moves over land, with its recorded distance equal to an
     independent 3-D length and at most MFD (docs/model.md section 6 step 7)."""
     from dronego.data.field import read_field
 
-    field = read_field(test_run / "results/field/field.tif")
+    field = read_field(shared_run / "results/field/field.tif")
     drones = pd.read_csv(ROOT / "config/fleet/drones.csv").set_index("drone")
     mfd_m = drones.loc["B", "speed_kmh"] * drones.loc["B", "flight_time_min"] / 60 * 1000
-    bases = pd.read_csv(test_run / "results/bases/bases.csv").set_index("base")
+    bases = pd.read_csv(shared_run / "results/bases/bases.csv").set_index("base")
     # the configuration the run used, experiments resolved (walks.defaults + overrides)
-    config = yaml.safe_load((test_run / "results/report/config.yaml").read_text())
+    config = yaml.safe_load((shared_run / "results/report/config.yaml").read_text())
     settings = config["walks"]["experiments"]
     learned_k = settings[config["learning"]["experiment"]]["K"]
     tables = [
         (settings[e]["K"], path)
         for e in EXPERIMENTS
-        for path in (test_run / f"results/walks/{e}").glob("*/shard_*.parquet")
+        for path in (shared_run / f"results/walks/{e}").glob("*/shard_*.parquet")
     ]
     tables += [
-        (learned_k, p) for p in (test_run / "results/learning").glob("*/second_batch.parquet")
+        (learned_k, p) for p in (shared_run / "results/learning").glob("*/second_batch.parquet")
     ]
     checked = 0
     for K, path in tables:
@@ -386,8 +401,9 @@ def test_every_feasible_route_is_a_valid_route_within_mfd(test_run):
     assert checked > 1000
 
 
-def test_same_walks_with_other_shards_and_cores(test_run, tmp_path):
-    """Re-running modified with one shard of 600 on one core gives the same walks."""
+def test_same_walks_with_other_shards_and_cores(shared_run, tmp_path):
+    """Re-running modified with one shard of 600 on one core gives the same walks (in a copy
+    of the shared run, the walks of modified deleted: one shard per base walks again)."""
     config = write_yaml(
         tmp_path / "c.yaml",
         {
@@ -396,20 +412,27 @@ def test_same_walks_with_other_shards_and_cores(test_run, tmp_path):
             }
         },
     )
-    work = tmp_path / "work"
+    # In a copy of the shared run without modified's walks: the field and the bases are the
+    # shared run's, the walks are walked again.
+    work = copy_run(shared_run, tmp_path / "work")
+    shutil.rmtree(work / "results/walks/modified")
     result = run_workflow(
         work, config, extra=("--cores", "1", "results/walks/modified/walks.parquet")
     )
     assert result.returncode == 0, result.stderr[-3000:]
+    output = result.stdout + result.stderr
+    walked = re.findall(r"Walking shard (\d+) of experiment (\S+) from base", output)
+    bases = pd.read_csv(shared_run / "results/bases/bases.csv")
+    assert sorted(walked) == [("0", "modified")] * len(bases)
     again = pd.read_parquet(work / "results/walks/modified/walks.parquet")
-    first = pd.read_parquet(test_run / "results/walks/modified/walks.parquet")
+    first = pd.read_parquet(shared_run / "results/walks/modified/walks.parquet")
     pd.testing.assert_frame_equal(again, first)
 
 
-def test_combine_outputs(test_run):
-    bases = pd.read_csv(test_run / "results/bases/bases.csv")
+def test_combine_outputs(shared_run):
+    bases = pd.read_csv(shared_run / "results/bases/bases.csv")
     for experiment in EXPERIMENTS:
-        folder = test_run / f"results/combine/{experiment}"
+        folder = shared_run / f"results/combine/{experiment}"
         pairs = pd.read_csv(folder / "pairs.csv")
         assert set(pairs["kind"]) == {"max_ccr", "max_nc"}
         assert (pairs["CCR"] <= 1 + 1e-9).all() and (pairs["NC"] > 0).all()
@@ -430,8 +453,8 @@ def test_combine_outputs(test_run):
         assert set(routes["role"]) == {"max_ccr_pair", "max_nc_pair", "fleet"}
 
 
-def test_sensitivity_outputs(test_run):
-    folder = test_run / "results/sensitivity"
+def test_sensitivity_outputs(shared_run):
+    folder = shared_run / "results/sensitivity"
     regression = pd.read_csv(folder / "regression.csv")
     assert set(regression["experiment"]) == {"modified", "k4", "k12"}  # alpha, beta vary
     assert set(regression["parameter"]) == {"alpha", "beta"}
@@ -444,7 +467,7 @@ def test_sensitivity_outputs(test_run):
     assert (rules["feasible_share_lo"] <= rules["feasible_share"]).all()
     # recomputed from the walk tables, feasible routes only
     for experiment in EXPERIMENTS:
-        walks = pd.read_parquet(test_run / f"results/walks/{experiment}/walks.parquet")
+        walks = pd.read_parquet(shared_run / f"results/walks/{experiment}/walks.parquet")
         home = walks[walks["outcome"] == "home"]
         row = rules.loc[experiment]
         assert row["feasible_routes"] == len(home)
@@ -457,24 +480,24 @@ def test_sensitivity_outputs(test_run):
     assert imread(folder / "sensitivity.png")[..., :3].std() > 0.02
 
 
-def test_geojson_layers_are_named_after_their_files(test_run):
+def test_geojson_layers_are_named_after_their_files(shared_run):
     """GIS tools show the GeoJSON ``name`` as the layer name: not the temporary file's."""
-    paths = sorted((test_run / "results").rglob("*.geojson"))
+    paths = sorted((shared_run / "results").rglob("*.geojson"))
     assert len(paths) >= 3 * len(EXPERIMENTS)
     for path in paths:
         assert json.loads(path.read_text())["name"] == path.stem, path
 
 
-def test_learning_outputs(test_run):
+def test_learning_outputs(shared_run):
     """Per base a network, a training history and a second batch walked by new walkers
     (after the first batch's 600) three times; the comparison pairs them."""
     from dronego.analysis.learning import Elman
 
-    bases = pd.read_csv(test_run / "results/bases/bases.csv")
-    comparison = pd.read_csv(test_run / "results/learning/comparison.csv")
+    bases = pd.read_csv(shared_run / "results/bases/bases.csv")
+    comparison = pd.read_csv(shared_run / "results/learning/comparison.csv")
     assert len(comparison) == 3 * len(bases)
     for base in bases["base"]:
-        folder = test_run / f"results/learning/{base}"
+        folder = shared_run / f"results/learning/{base}"
         for name in ("network.npz", "control_network.npz"):
             network = Elman.load(folder / name)
             assert network.shape == (20, 16, 8)  # K = 8 of experiment modified
@@ -496,23 +519,23 @@ def test_learning_outputs(test_run):
             feasible["coverage"].mean()
         )
         assert mine.loc["without", "best_coverage_feasible_hi"] <= feasible["coverage"].max()
-    assert imread(test_run / "results/learning/learning.png")[..., :3].std() > 0.02
+    assert imread(shared_run / "results/learning/learning.png")[..., :3].std() > 0.02
 
 
-def test_every_planned_route_is_valid_and_measured_on_the_field(test_run):
+def test_every_planned_route_is_valid_and_measured_on_the_field(shared_run):
     """Every planned route (docs/model.md section 9) passes the walk's route validator with
     K = 8 and the MFD, its coverage is the importance of its distinct cells and each
     problem's set coverage that of the union, recomputed here from the field."""
     from dronego.data.field import read_field
 
-    field = read_field(test_run / "results/field/field.tif")
+    field = read_field(shared_run / "results/field/field.tif")
     importance = field.importance.ravel().astype(float)
     drones = pd.read_csv(ROOT / "config/fleet/drones.csv").set_index("drone")
     mfd_m = drones.loc["B", "speed_kmh"] * drones.loc["B", "flight_time_min"] / 60 * 1000
-    bases = pd.read_csv(test_run / "results/bases/bases.csv").set_index("base")
-    fleet = pd.read_csv(test_run / "results/fleet/fleet.csv")
+    bases = pd.read_csv(shared_run / "results/bases/bases.csv").set_index("base")
+    fleet = pd.read_csv(shared_run / "results/fleet/fleet.csv")
     plans = pd.concat(
-        [pd.read_parquet(p) for p in sorted((test_run / "results/plans").glob("*.parquet"))]
+        [pd.read_parquet(p) for p in sorted((shared_run / "results/plans").glob("*.parquet"))]
     )
     assert set(plans["base"]) == set(bases.index)
     assert (plans["outcome"] == "planned").all() and (plans["experiment"] == "planner").all()
@@ -537,17 +560,17 @@ def test_every_planned_route_is_valid_and_measured_on_the_field(test_run):
         assert len(group) == expected, (base, problem)
 
 
-def test_the_planner_beats_the_walk_on_the_test_region(test_run):
+def test_the_planner_beats_the_walk_on_the_test_region(shared_run):
     """With an iteration limit (config/test.yaml) the plans are deterministic: at every base
     the single route covers more than the walk's best feasible route and the fleet set more
     than the walk's greedy set; the summary's figures are those of the plans and the walk's
     own tables."""
-    summary = pd.read_csv(test_run / "results/plans/summary.csv")
+    summary = pd.read_csv(shared_run / "results/plans/summary.csv")
     plans = pd.concat(
-        [pd.read_parquet(p) for p in sorted((test_run / "results/plans").glob("*.parquet"))]
+        [pd.read_parquet(p) for p in sorted((shared_run / "results/plans").glob("*.parquet"))]
     )
-    walk = pd.read_csv(test_run / "results/walks/modified/summary.csv").set_index("base")
-    walk_sets = pd.read_csv(test_run / "results/combine/modified/fleet_routes.csv")
+    walk = pd.read_csv(shared_run / "results/walks/modified/summary.csv").set_index("base")
+    walk_sets = pd.read_csv(shared_run / "results/combine/modified/fleet_routes.csv")
     assert set(summary["problem"]) == {"single", "fleet"}
     for row in summary.itertuples():
         mine = plans[(plans["base"] == row.base) & (plans["problem"] == row.problem)]
@@ -561,18 +584,18 @@ def test_the_planner_beats_the_walk_on_the_test_region(test_run):
         assert row.ratio == pytest.approx(row.coverage / row.walk_coverage)
         assert row.iteration_limit == 1000
     progress = pd.concat(
-        [pd.read_csv(p) for p in (test_run / "results/plans").glob("*_progress.csv")]
+        [pd.read_csv(p) for p in (shared_run / "results/plans").glob("*_progress.csv")]
     )
     for _, curve in progress.groupby(["base", "problem"]):
         assert curve["set_coverage"].is_monotonic_increasing
 
 
-def test_mission_plans_match_their_routes(test_run):
+def test_mission_plans_match_their_routes(shared_run):
     from dronego.data.field import read_field
 
-    field = read_field(test_run / "results/field/field.tif")
+    field = read_field(shared_run / "results/field/field.tif")
     for experiment in [*EXPERIMENTS, "planner"]:
-        folder = test_run / f"results/missions/{experiment}"
+        folder = shared_run / f"results/missions/{experiment}"
         routes = gpd.read_file(folder / "routes.geojson")
         assert routes.crs.to_epsg() == 4326 and len(routes) > 0
         assert (folder / "routes.kml").read_text().count("<Placemark>") == len(routes)
@@ -581,7 +604,7 @@ def test_mission_plans_match_their_routes(test_run):
         walks = pd.concat(
             [
                 pq.read_table(p).to_pandas()
-                for p in sorted((test_run / f"results/{source}").glob(pattern))
+                for p in sorted((shared_run / f"results/{source}").glob(pattern))
             ]
         ).set_index(["base", "walker"])
         for row in routes.itertuples():
@@ -590,7 +613,7 @@ def test_mission_plans_match_their_routes(test_run):
             check_plan(plan, field, cells, row.height_m)
 
 
-def test_every_campaign_sortie_is_valid_and_the_schedule_consistent(test_run):
+def test_every_campaign_sortie_is_valid_and_the_schedule_consistent(shared_run):
     """Both campaigns (docs/model.md section 10): every sortie passes the route validator
     (base to base, K8 moves over land, 3-D length within the MFD and equal to the table's);
     no drone flies two sorties at once and each take-off is the turnaround after the drone's
@@ -599,20 +622,21 @@ def test_every_campaign_sortie_is_valid_and_the_schedule_consistent(test_run):
     candidates and films at least the walk's share."""
     from dronego.data.field import read_field
 
-    field = read_field(test_run / "results/field/field.tif")
+    field = read_field(shared_run / "results/field/field.tif")
     importance = field.importance.ravel().astype(float)
     island = float(importance[field.land.ravel() == 1].sum())
     width = field.grid.width
     drones = pd.read_csv(ROOT / "config/fleet/drones.csv").set_index("drone")
     speed = drones.loc["B", "speed_kmh"]
     mfd_m = speed * drones.loc["B", "flight_time_min"] / 60 * 1000
-    bases = pd.read_csv(test_run / "results/bases/bases.csv").set_index("base")
-    pools = pd.concat(
-        [pd.read_parquet(p) for p in (test_run / "results/campaign/planner/pool").glob("*.parquet")]
-    ).set_index(["base", "walker"])
+    bases = pd.read_csv(shared_run / "results/bases/bases.csv").set_index("base")
+    pool = shared_run / "results/campaign/planner/pool"
+    pools = pd.concat([pd.read_parquet(p) for p in pool.glob("*.parquet")]).set_index(
+        ["base", "walker"]
+    )
     shares = {}
     for source in ("planner", "walk"):
-        folder = test_run / "results/campaign" / source
+        folder = shared_run / "results/campaign" / source
         sorties = pd.read_parquet(folder / "sorties.parquet")
         schedule = pd.read_csv(folder / "schedule.csv")
         assert len(sorties) == len(schedule) > 0
@@ -656,16 +680,16 @@ def test_every_campaign_sortie_is_valid_and_the_schedule_consistent(test_run):
     assert shares["planner"] >= shares["walk"]
 
 
-def test_campaign_summary_and_flight_plans(test_run):
+def test_campaign_summary_and_flight_plans(shared_run):
     """The summary's hours are the curve's first landings at the targets; one QGroundControl
     plan per sortie matching its route, the GeoJSON and the KML with one feature each."""
     from dronego.data.field import read_field
 
-    field = read_field(test_run / "results/field/field.tif")
-    summary = pd.read_csv(test_run / "results/campaign/summary.csv")
+    field = read_field(shared_run / "results/field/field.tif")
+    summary = pd.read_csv(shared_run / "results/campaign/summary.csv")
     assert set(summary["source"]) == {"planner", "walk"}
     for source in ("planner", "walk"):
-        folder = test_run / "results/campaign" / source
+        folder = shared_run / "results/campaign" / source
         curve = pd.read_csv(folder / "curve.csv")
         for row in summary[summary["source"] == source].itertuples():
             points = curve[curve["scope"] == row.scope]
@@ -689,14 +713,14 @@ def test_campaign_summary_and_flight_plans(test_run):
             )
 
 
-def test_report_outputs(test_run):
+def test_report_outputs(shared_run):
     """One self-contained HTML report: every section, no code, images and plotly.js inlined,
     the executed notebooks beside it."""
     from bs4 import BeautifulSoup
 
     from dronego.report.render import SECTIONS
 
-    folder = test_run / "results/report"
+    folder = shared_run / "results/report"
     path = folder / "report.html"
     assert 1e6 < path.stat().st_size < 15e6
     html = path.read_text(encoding="utf-8")
@@ -721,15 +745,15 @@ def test_report_outputs(test_run):
     assert '"campaign: planner"' in html and '"campaign: walk"' in html
     for name in ("01_field_and_fleet", "02_routes", "03_analyses", "04_planner", "05_campaign"):
         executed = nbformat.read(folder / f"{name}.ipynb", as_version=4)
-        assert executed.metadata.papermill.parameters["root"] == str(test_run)
+        assert executed.metadata.papermill.parameters["root"] == str(shared_run)
         assert any(c.get("outputs") for c in executed.cells if c.cell_type == "code")
     config = yaml.safe_load((folder / "config.yaml").read_text())
     assert config["run"]["name"] == "San Juan test region"
 
 
-def test_report_opens_in_a_browser_offline(test_run, tmp_path):
+def test_report_opens_in_a_browser_offline(shared_run, tmp_path):
     """The report in headless Chromium from file:// with the network off (tests/browser.py):
     nothing requested over the network and no console error, the interactive map drawn (its
     screenshot, map.png in tmp_path, not blank), and a real click on another entry of its
     experiment menu shows that entry's traces."""
-    check_report_in_browser(test_run / "results/report/report.html", tmp_path / "map.png")
+    check_report_in_browser(shared_run / "results/report/report.html", tmp_path / "map.png")
