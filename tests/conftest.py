@@ -52,7 +52,8 @@ def shared_run_record(tmp_path_factory, mirror):
 
     Tests must not change its files: a test that reruns or edits something works in a copy
     (:func:`helpers.copy_run`). The fixture checks that at the end of the session (size and
-    modification time of every file) and fails the session's last test otherwise.
+    modification time of every file) and otherwise reports an error, naming the files, at the
+    teardown of the session's last test.
 
     With ``DRONEGO_TEST_RUN`` set to a directory (``.ci/run`` sets a fresh one for both
     ``make test`` and ``make test-cluster``), the run is made there and kept, and a later
