@@ -1,10 +1,12 @@
 """The workflow on a real SLURM cluster through profiles/slurm (`make test-cluster`).
 
-Runs config/test.yaml twice, locally and through the profile on the one-node cluster of
-tools/slurm/start.sh, and checks that every job that is not a local rule ran inside a SLURM
-job, with the CPUs of its rule's threads, and that the results are identical. Needs that
-cluster: the tests run only when DRONEGO_TEST_CLUSTER=1 (set by tools/slurm/test-cluster.sh),
-and then fail, rather than skip, when SLURM does not answer.
+Runs config/test.yaml through the profile on the one-node cluster of tools/slurm/start.sh and
+compares it with the local run of the same config on 2 cores (the session's shared run; under
+`.ci/run`, the one that `make test` made, see DRONEGO_TEST_RUN in tests/conftest.py). Checks
+that every job that is not a local rule ran inside a SLURM job, with the CPUs of its rule's
+threads, and that the results are identical. Needs that cluster: the tests run only when
+DRONEGO_TEST_CLUSTER=1 (set by tools/slurm/test-cluster.sh), and then fail, rather than skip,
+when SLURM does not answer.
 
 DRONEGO_CLUSTER_PROFILE picks another profile (default profiles/slurm), e.g. one without the
 job groups, to measure what grouping saves.
@@ -33,7 +35,7 @@ from cluster import (
     rule_threads,
     submissions,
 )
-from helpers import ROOT, run_workflow
+from helpers import ROOT
 
 pytestmark = [
     pytest.mark.e2e,
@@ -77,15 +79,12 @@ def cpus() -> int:
 
 
 @pytest.fixture(scope="module")
-def local_run(tmp_path_factory, mirror):
+def local_run(shared_run_record):
     """(working directory, wall seconds, Snakemake's output) of the test config run locally on
-    2 cores."""
-    workdir = tmp_path_factory.mktemp("local")
-    start = time.monotonic()
-    result = run_workflow(workdir)
-    wall = time.monotonic() - start
-    assert result.returncode == 0, result.stderr[-4000:]
-    return workdir, wall, result.stdout + result.stderr
+    2 cores: the session's shared run (tests/conftest.py), or, under `.ci/run`, the one that
+    `make test` made just before (DRONEGO_TEST_RUN)."""
+    run = shared_run_record
+    return run.workdir, run.wall_s, run.output
 
 
 @pytest.fixture(scope="module")
