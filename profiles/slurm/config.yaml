@@ -40,7 +40,11 @@ slurm-init-seconds-before-status-checks: 40
 # by side are left out of the groups: a group job asks for their sum but would still run them
 # one by one, holding CPUs that idle. The one exception is the report group, whose last job
 # waits for everything else. The walk shards and the heavy rules (build_field, plan_routes,
-# plan_sorties, learn_experience) stay jobs of their own.
+# plan_sorties, learn_experience) stay jobs of their own. Submitting the shards as one SLURM
+# array job (slurm-array-jobs: simulate_walks, plugin 2.8.0) was tried and not kept: each task
+# still starts its own Snakemake, and the test config's cluster run took 329 s against 317 s
+# without (one run each, load average 1.5; 4.0 against 3.7 s per Snakemake job beyond the
+# local run), while the plugin names the tasks' logs where SLURM does not write them.
 groups:
   compute_ranges: cargo
   pack_cargo_bays: cargo
