@@ -119,3 +119,16 @@ def test_planner_and_campaign_use_the_route_layer_not_the_walk_or_analysis():
     for package in ("planner", "campaign", "routes"):
         assert not graph[package] & {"walk", "analysis"}, (package, sorted(graph[package]))
     assert not graph["routes"] & {"planner", "campaign", "fleet"}, sorted(graph["routes"])
+
+
+#: The longest a library module may be (lines): a longer one is split by what its parts do.
+MAX_MODULE_LINES = 600
+
+
+def test_no_library_module_is_over_600_lines():
+    lines = {
+        str(path.relative_to(LIBRARY)): len(path.read_text().splitlines())
+        for path in LIBRARY.rglob("*.py")
+    }
+    long = {module: n for module, n in lines.items() if n > MAX_MODULE_LINES}
+    assert not long, f"library modules over {MAX_MODULE_LINES} lines: {long}"
