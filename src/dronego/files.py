@@ -11,6 +11,9 @@ from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
+#: A file path as the library's entry points take it: a string or a path-like object.
+StrPath = str | os.PathLike[str]
+
 
 def sha256_file(path: str | os.PathLike[str], chunk_size: int = 1 << 20) -> str:
     """Return the hex sha256 digest of a file, read in chunks of ``chunk_size`` bytes."""

@@ -6,7 +6,6 @@ pools, in memory."""
 from __future__ import annotations
 
 import logging
-import os
 from collections.abc import Mapping, Sequence
 from dataclasses import asdict, dataclass
 from pathlib import Path
@@ -27,15 +26,13 @@ from dronego.campaign.schedule import (
 )
 from dronego.data.field import Field, read_field
 from dronego.export.missions import kml_document
-from dronego.files import atomic_path, write_geojson, write_json
+from dronego.files import StrPath, atomic_path, write_geojson, write_json
 from dronego.fleet.reconnaissance import base_drones, base_origin
 from dronego.planner.plan import prepare
 from dronego.planner.tables import write_plans
 from dronego.routes.tables import read_walks
 
 log = logging.getLogger(__name__)
-
-StrPath = str | os.PathLike[str]
 
 
 def run_sorties(

@@ -8,7 +8,6 @@ The quick-look map (results/field/field.png) is drawn by the caller from what
 from __future__ import annotations
 
 import logging
-import os
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -25,11 +24,9 @@ from dronego.data.field import (
     write_field,
 )
 from dronego.data.retrieve import dataset_files, read_dataset_layer, read_provenance
-from dronego.files import write_json
+from dronego.files import StrPath, write_json
 
 log = logging.getLogger(__name__)
-
-StrPath = str | os.PathLike[str]
 
 
 @dataclass(frozen=True)

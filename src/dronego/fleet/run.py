@@ -8,7 +8,6 @@ layers of docs/architecture.md, so ``fleet`` does not import it."""
 from __future__ import annotations
 
 import logging
-import os
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -16,7 +15,7 @@ import pandas as pd
 
 from dronego.data.destinations import locate_destinations, read_destinations
 from dronego.data.field import Field, read_field
-from dronego.files import atomic_path
+from dronego.files import StrPath, atomic_path
 from dronego.fleet.base_settings import BaseSettings
 from dronego.fleet.bases import (
     BaseLayout,
@@ -29,8 +28,6 @@ from dronego.fleet.bases import (
 )
 
 log = logging.getLogger(__name__)
-
-StrPath = str | os.PathLike[str]
 
 
 @dataclass(frozen=True)

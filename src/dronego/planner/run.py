@@ -5,20 +5,17 @@ plan_routes)."""
 from __future__ import annotations
 
 import logging
-import os
 
 import pandas as pd
 
 from dronego.data.field import read_field
-from dronego.files import atomic_path
+from dronego.files import StrPath, atomic_path
 from dronego.fleet.reconnaissance import base_drones, base_origin
 from dronego.planner.bound import model_bound, nested_bound
 from dronego.planner.plan import PlannerSettings, plan_base, prepare
 from dronego.planner.tables import plans_table, progress_table, write_plans
 
 log = logging.getLogger(__name__)
-
-StrPath = str | os.PathLike[str]
 
 
 def run_planner(
