@@ -1,5 +1,5 @@
-"""The land graph a planned route flies on, and the reach of a base over land (docs/model.md
-section 9).
+"""The land graph a planned route flies on (docs/model.md section 9), on which the reach of a
+base over land (:mod:`dronego.routes.reach`) is measured too.
 
 Nodes are the land cells of a window around the base; edges are the 8-neighbour moves between
 land cells, weighted by the 3-D step length of docs/model.md section 6 (metres): the horizontal
