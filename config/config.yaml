@@ -50,6 +50,7 @@ field:
     secondary: 1.0
   contour_attribute: Contour
   fill_max_distance_m: 1000
+  no_fly: null
 
 # The fleet tables and rules (docs/model.md sections 1 and 3-5).
 fleet:
@@ -124,6 +125,10 @@ planner:
 # Exported flight plans.
 missions:
   height_m: 50
+  max_speed_ms: 20
+  min_clearance_m: 30
+  altitude_tolerance_m: 15
+  max_items: 500
 
 # The reconnaissance campaign over time (docs/model.md section 10): every reconnaissance drone
 # flies sorties back to back; hours until the roads within reach are filmed.
@@ -136,3 +141,7 @@ campaign:
   iteration_limit: null
   walk_experiment: modified
   targets: [0.5, 0.8, 0.95]
+  start: "2017-09-21T06:00"
+  timezone: auto
+  windows: daylight
+  filmed: null

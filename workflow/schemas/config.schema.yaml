@@ -160,7 +160,7 @@ properties:
     type: object
     additionalProperties: false
     required: [crs, cell_size_m, margin_m, road_buffer_m, importance, contour_attribute,
-               fill_max_distance_m]
+               fill_max_distance_m, no_fly]
     properties:
       crs:
         description: >-
@@ -203,6 +203,14 @@ properties:
           before land is derived from elevation (default 1000).
         type: number
         minimum: 0
+      no_fly:
+        description: >-
+          No-fly zones: a polygon file (GeoJSON or GeoPackage, any CRS, one or more polygons),
+          relative to the project root. Every cell a polygon touches leaves the land the walk,
+          the planner and the campaign fly over, and the plans carry the zones as geoFence
+          exclusion polygons (default null: none).
+        type: [string, "null"]
+        minLength: 1
   fleet:
     description: >-
       The fleet (docs/model.md sections 1 and 3-5): the problem's tables (sizes in inches,
@@ -522,7 +530,7 @@ properties:
     type: object
     additionalProperties: false
     required: [source, hours, turnaround_min, method, time_limit_s, iteration_limit,
-               walk_experiment, targets]
+               walk_experiment, targets, start, timezone, windows, filmed]
     properties:
       source:
         description: >-
@@ -588,11 +596,58 @@ properties:
           exclusiveMinimum: 0
           maximum: 1
         minItems: 1
+      start:
+        description: >-
+          Local date and time of the first possible take-off (ISO 8601, no offset: the time
+          zone is campaign.timezone). Hours in the outputs count from it (default
+          2017-09-21T06:00, the day after Hurricane Maria's landfall).
+        type: string
+        pattern: "^[0-9]{4}-[0-9]{2}-[0-9]{2}T[0-9]{2}:[0-9]{2}(:[0-9]{2})?$"
+      timezone:
+        description: >-
+          The IANA time zone of campaign.start and the local times (e.g. America/Puerto_Rico),
+          or auto: the zone at the centre of region.bbox (default auto).
+        type: string
+        minLength: 1
+      windows:
+        description: >-
+          When sorties may fly: a sortie takes off and lands inside one window. daylight
+          (default): civil dawn to civil dusk at the centre of region.bbox on each day; a list
+          of daily local windows [HH:MM, HH:MM]; or null: round the clock.
+        oneOf:
+          - {type: string, enum: [daylight]}
+          - {type: "null"}
+          - type: array
+            minItems: 1
+            items:
+              description: A daily local window [start, end], start before end (HH:MM).
+              type: array
+              minItems: 2
+              maxItems: 2
+              items:
+                description: A local time of day, HH:MM.
+                type: string
+                pattern: "^([01][0-9]|2[0-3]):[0-5][0-9]$"
+      filmed:
+        description: >-
+          Routes already flown, whose cells count as filmed before the campaign (re-planning
+          the next day): a file or a list of files, each the campaign's sorties.geojson, any
+          LineString file (GeoJSON, GeoPackage; any CRS) or a QGroundControl .plan, or a folder
+          of .plan files; relative to the project root (default null: nothing filmed).
+        oneOf:
+          - {type: "null"}
+          - {type: string, minLength: 1}
+          - type: array
+            minItems: 1
+            items:
+              description: A file or folder of routes already flown.
+              type: string
+              minLength: 1
   missions:
     description: The exported flight plans (GeoJSON, KML, QGroundControl).
     type: object
     additionalProperties: false
-    required: [height_m]
+    required: [height_m, max_speed_ms, min_clearance_m, altitude_tolerance_m, max_items]
     properties:
       height_m:
         description: >-
@@ -601,6 +656,30 @@ properties:
         type: number
         exclusiveMinimum: 0
         maximum: 500
+      max_speed_ms:
+        description: >-
+          Highest ground speed (m/s) a plan sets (MAV_CMD_DO_CHANGE_SPEED): a drone faster
+          than this flies at it, and the campaign's airborne times use it (default 20).
+        type: number
+        exclusiveMinimum: 0
+      min_clearance_m:
+        description: >-
+          Lowest height (m) above the terrain, sampled along every straight leg of a plan, that
+          the leg keeps; waypoints are kept or raised to hold it (default 30).
+        type: number
+        minimum: 0
+      altitude_tolerance_m:
+        description: >-
+          How far (m) a straight leg may stray from terrain + missions.height_m along it before
+          a waypoint is kept in between (default 15).
+        type: number
+        exclusiveMinimum: 0
+      max_items:
+        description: >-
+          Most mission items a plan may have (PX4's default mission storage: 500); a plan over
+          it is an error naming the sortie (default 500).
+        type: integer
+        minimum: 4
 $defs:
   experiment:
     description: >-
