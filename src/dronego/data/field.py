@@ -29,8 +29,8 @@ from dronego.files import atomic_path
 log = logging.getLogger(__name__)
 
 #: Band names of the field GeoTIFF, in band order.
-BANDS = ("elevation", "importance", "land", "elevation_source")
-BAND_UNITS = {"elevation": "m", "importance": "", "land": "", "elevation_source": ""}
+BANDS = ("elevation", "importance", "land", "elevation_source", "no_fly")
+BAND_UNITS = {"elevation": "m", "importance": "", "land": "", "elevation_source": "", "no_fly": ""}
 
 
 @dataclass
@@ -39,8 +39,10 @@ class Field:
 
     elevation: metres above sea level (float32; 0 on sea);
     importance: road importance weight of the cell (float32; 0 off road and on sea);
-    land: 1 where a drone may fly (uint8); elevation_source: codes of
-    :data:`dronego.data.elevation.SOURCE_NAMES` (uint8).
+    land: 1 where a drone may fly (uint8: land outside every no-fly zone); elevation_source:
+    codes of :data:`dronego.data.elevation.SOURCE_NAMES` (uint8); no_fly: 1 on the cells a
+    no-fly zone touches (uint8; such a cell has land 0 and importance 0, its elevation is
+    kept; all 0 when there is no zone).
     """
 
     grid: Grid
@@ -48,6 +50,11 @@ class Field:
     importance: np.ndarray
     land: np.ndarray
     elevation_source: np.ndarray
+    no_fly: np.ndarray | None = None
+
+    def __post_init__(self) -> None:
+        if self.no_fly is None:
+            self.no_fly = np.zeros(self.land.shape, dtype=np.uint8)
 
     def band(self, name: str) -> np.ndarray:
         """One layer by its band name."""
@@ -280,7 +287,9 @@ def write_field(field: Field, path: str | os.PathLike[str]) -> None:
             dst.update_tags(i, name=name, units=BAND_UNITS[name])
         dst.update_tags(
             elevation_source_codes=";".join(f"{k}={v}" for k, v in elev.SOURCE_NAMES.items()),
-            description="DroneGo field: elevation (m), road importance, land, elevation source",
+            description=(
+                "DroneGo field: elevation (m), road importance, land, elevation source, no-fly"
+            ),
         )
 
 
@@ -301,6 +310,7 @@ def read_field(path: str | os.PathLike[str]) -> Field:
         arrays["importance"].astype(np.float32),
         arrays["land"].astype(np.uint8),
         arrays["elevation_source"].astype(np.uint8),
+        arrays["no_fly"].astype(np.uint8),
     )
 
 

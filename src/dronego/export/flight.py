@@ -59,8 +59,7 @@ class MissionSettings:
             )
         if not self.altitude_tolerance_m > 0:
             raise ConfigError(
-                f"config key missions.altitude_tolerance_m: {self.altitude_tolerance_m} "
-                "is not > 0"
+                f"config key missions.altitude_tolerance_m: {self.altitude_tolerance_m} is not > 0"
             )
         if not self.max_items >= 4:
             raise ConfigError(f"config key missions.max_items: {self.max_items} is not >= 4")
