@@ -1,11 +1,15 @@
 """The reconnaissance campaign in time (docs/model.md section 10).
 
-Every reconnaissance drone flies sorties back to back: a sortie of length L (km) is in the
-air L / V hours (V the drone's speed, km/h), then ``turnaround_min`` minutes on the ground.
-The sorties are planned in time order: the next drone to be free (ties: the lower base, then
-the lower drone number) takes, from its base's pool of candidate routes, the one that films
-the most road importance not filmed by any sortie planned before it (any drone, any base) and
-that lands within the horizon. A drone stops when no candidate that fits adds anything.
+Every reconnaissance drone flies sorties back to back: a sortie whose flight plan is L km
+long is in the air L / V hours (V the schedule's speed, km/h: the drone's, at most
+``missions.max_speed_ms``), then ``turnaround_min`` minutes on the ground. Sorties take off
+and land inside one flying window (:mod:`dronego.campaign.daylight`; round the clock: one
+window, the horizon). The sorties are planned in time order: the next drone to be free (ties:
+the lower base, then the lower drone number) takes, from its base's pool of candidate routes,
+the one that films the most road importance not filmed yet (before the campaign, or by any
+sortie planned before it) and that lands before its window ends. A drone free outside a
+window waits for the next; one for which nothing that adds anything fits the rest of its
+window waits for the next window; it stops when no window is left.
 
 A route's cells are claimed when its sortie is planned (at take-off), so two drones in the air
 never film the same cells twice; the footage counts as filmed when the drone lands, so the
@@ -15,14 +19,22 @@ coverage curve steps up at landings.
 from __future__ import annotations
 
 import heapq
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 import pandas as pd
 
+from dronego.campaign.daylight import (
+    Clock,
+    Window,
+    flying_windows,
+    parse_start,
+    resolve_timezone,
+)
 from dronego.errors import ConfigError
+from dronego.export.flight import MissionSettings
 from dronego.fleet.selection import reconnaissance_drone
 from dronego.fleet.tables import Fleet
 from dronego.routes.geometry import route_cells
@@ -35,7 +47,10 @@ SCHEDULE_TYPES = {
     "candidate": "int64",
     "takeoff_h": "float64",
     "landing_h": "float64",
+    "takeoff_local": "object",
+    "landing_local": "object",
     "length_km": "float64",
+    "flight_km": "float64",
     "own_coverage": "float64",
     "new_coverage": "float64",
 }
@@ -46,21 +61,46 @@ SCHEDULE_COLUMNS = list(SCHEDULE_TYPES)
 class CampaignSettings:
     """``hours``: the horizon (h) every sortie lands within; ``turnaround_min``: minutes on
     the ground between a landing and the next take-off of the same drone; ``speed_kmh``: the
-    reconnaissance drone's speed (km/h)."""
+    schedule's speed (km/h: the reconnaissance drone's, at most ``missions.max_speed_ms``);
+    ``windows``: the flying windows (hours since the start, in order; None: round the clock);
+    ``clock``: local times of hours since ``campaign.start`` (None: no local times)."""
 
     hours: float = 24.0
     turnaround_min: float = 30.0
     speed_kmh: float = 79.0
+    windows: tuple[Window, ...] | None = None
+    clock: Clock | None = None
 
     @classmethod
-    def from_config(cls, campaign: Mapping[str, Any], fleet: Fleet) -> CampaignSettings:
-        """Validated settings from ``campaign.hours`` and ``turnaround_min`` and the
-        reconnaissance drone's speed."""
+    def from_config(
+        cls,
+        campaign: Mapping[str, Any],
+        fleet: Fleet,
+        missions: Mapping[str, Any] | None = None,
+        bbox: Sequence[float] | None = None,
+    ) -> CampaignSettings:
+        """Validated settings from ``campaign.hours`` and ``turnaround_min``, the
+        reconnaissance drone's speed (capped at ``missions.max_speed_ms`` when ``missions``
+        is given) and, when ``campaign`` has ``start``, the flying windows of
+        ``campaign.start``, ``timezone`` and ``windows`` (``bbox``: region.bbox, for the
+        daylight and the automatic time zone)."""
         drone = reconnaissance_drone(fleet)
+        speed_kmh = float(fleet.drones.loc[drone, "speed_kmh"])
+        if missions is not None:
+            speed_kmh = MissionSettings.from_config(missions).speed_ms(speed_kmh) * 3.6
+        hours = float(campaign["hours"])
+        windows, clock = None, None
+        if "start" in campaign:
+            zone = resolve_timezone(campaign.get("timezone", "auto"), bbox)
+            clock = Clock(parse_start(campaign["start"], zone))
+            if campaign.get("windows") is not None:
+                windows = flying_windows(clock, hours, campaign["windows"], bbox)
         settings = cls(
-            hours=float(campaign["hours"]),
+            hours=hours,
             turnaround_min=float(campaign["turnaround_min"]),
-            speed_kmh=float(fleet.drones.loc[drone, "speed_kmh"]),
+            speed_kmh=speed_kmh,
+            windows=windows,
+            clock=clock,
         )
         settings.validate()
         return settings
@@ -77,17 +117,41 @@ class CampaignSettings:
             raise ConfigError(
                 f"the reconnaissance drone's speed must be > 0 km/h, got {self.speed_kmh}"
             )
+        for begin, end in self.windows or ():
+            if not 0 <= begin < end <= self.hours + 1e-9:
+                raise ConfigError(
+                    f"config key campaign.windows: window {begin:g} h to {end:g} h is not "
+                    f"inside the horizon of {self.hours:g} h"
+                )
+
+    def flight_windows(self) -> tuple[Window, ...]:
+        """The flying windows (hours since the start, in order): ``windows``, or the whole
+        horizon when there are none (round the clock)."""
+        return ((0.0, float(self.hours)),) if self.windows is None else self.windows
+
+    def local(self, hours: float) -> str:
+        """The local ISO 8601 time ``hours`` after the start (empty without a clock)."""
+        return self.clock.iso(hours) if self.clock is not None else ""
 
     def sortie_hours(self, length_m: float) -> float:
-        """Time in the air (h) of a sortie of ``length_m`` metres."""
+        """Time in the air (h) of a sortie whose flight plan is ``length_m`` metres long."""
         return length_m / 1000.0 / self.speed_kmh
 
     def sorties_per_drone(self, budget_m: float) -> int:
-        """Sorties of at most ``budget_m`` metres one drone can always fly within the horizon
-        (the first takes off at 0 h; each later one a sortie plus a turnaround after)."""
+        """Sorties of at most ``budget_m`` metres one drone can always fly within the
+        windows: back to back from the start of each window (each a sortie plus a turnaround
+        after the one before), every one landing before its window ends."""
         flight = self.sortie_hours(budget_m)
-        cycle = flight + self.turnaround_min / 60.0
-        return max(0, int(np.floor((self.hours - flight) / cycle + 1e-9)) + 1)
+        turnaround = self.turnaround_min / 60.0
+        count, free = 0, 0.0
+        for begin, end in self.flight_windows():
+            takeoff = max(free, begin)
+            if takeoff + flight > end + 1e-9:
+                continue
+            n = int(np.floor((end - takeoff - flight) / (flight + turnaround) + 1e-9)) + 1
+            count += n
+            free = takeoff + n * flight + n * turnaround
+        return count
 
 
 @dataclass
@@ -135,42 +199,79 @@ class _Candidates:
         return np.add.reduceat(np.where(filmed[self.cells], 0.0, self.weights), self.starts)
 
 
+def _window_at(windows: Sequence[Window], t: float) -> int | None:
+    """The index of the first window that ends after ``t`` (None: none is left)."""
+    for i, (_, end) in enumerate(windows):
+        if t < end - 1e-9:
+            return i
+    return None
+
+
 def schedule_campaign(
     pools: Mapping[int, Pool],
     drones: Mapping[int, int],
     importance: np.ndarray,
     width: int,
     settings: CampaignSettings,
+    flown_m: Callable[[np.ndarray], float] | None = None,
+    filmed_before: np.ndarray | None = None,
 ) -> tuple[pd.DataFrame, list[np.ndarray]]:
     """The campaign's sorties in take-off order (see the module docstring).
 
     ``pools``: base -> candidate sorties; ``drones``: base -> number of reconnaissance drones
     (numbered 1, 2, ... within the base); ``importance``: road importance of every field cell
-    (flat); ``width``: the field's width in cells. Returns the schedule (columns
-    :data:`SCHEDULE_COLUMNS`: ``sortie`` counts the drone's sorties from 1, ``candidate`` is the
-    pool id of the route flown, ``own_coverage`` what it films alone, ``new_coverage`` what no
-    earlier sortie filmed) and the routes flown, in its row order."""
+    (flat); ``width``: the field's width in cells; ``flown_m``: the length (m) of the flight
+    plan of a route, its airborne time at ``settings.speed_kmh`` (None: the pool's length);
+    it is called only for the candidates the scheduler picks, once each; ``filmed_before``:
+    the cells (bool, flat) filmed before the campaign, which add nothing. Returns the schedule
+    (columns :data:`SCHEDULE_COLUMNS`: ``sortie`` counts the drone's sorties from 1,
+    ``candidate`` is the pool id of the route flown, ``length_km`` the route's length and
+    ``flight_km`` its flight plan's, ``own_coverage`` what it films alone, ``new_coverage``
+    what was not filmed before it) and the routes flown, in its row order."""
     settings.validate()
     importance = np.asarray(importance, dtype=float).ravel()
+    windows = settings.flight_windows()
     candidates = {b: _Candidates(pools[b], importance, width) for b in sorted(pools)}
+    flights = {b: np.full(len(candidates[b].index), np.nan) for b in candidates}
     filmed = np.zeros(importance.size, dtype=bool)
+    if filmed_before is not None:
+        filmed |= np.asarray(filmed_before, dtype=bool).ravel()
     free = [(0.0, int(b), d) for b in sorted(drones) if b in pools for d in range(1, drones[b] + 1)]
     heapq.heapify(free)
     count: dict[tuple[int, int], int] = {}
     rows, flown = [], []
     while free:
         takeoff, base, drone = heapq.heappop(free)
-        pool, cand = pools[base], candidates[base]
-        fits = pool.length_m[cand.index] <= (settings.hours - takeoff) * settings.speed_kmh * 1e3
-        gains = np.where(cand.left & fits, cand.gains(filmed), -1.0)
-        if not len(gains) or gains.max() <= 0:
-            continue  # nothing left that this drone can add in time: it stays on the ground
-        pick = int(np.argmax(gains))  # ties: the first in the pool's order
+        at = _window_at(windows, takeoff)
+        if at is None:
+            continue  # no window left: the drone stays on the ground
+        if takeoff < windows[at][0]:
+            heapq.heappush(free, (windows[at][0], base, drone))  # waits for the window
+            continue
+        pool, cand, flight_m = pools[base], candidates[base], flights[base]
+        room_m = (windows[at][1] - takeoff) * settings.speed_kmh * 1e3
+        gains = np.where(cand.left, cand.gains(filmed), -1.0)
+        pick = None
+        while True:
+            fits = (gains > 0) & ~(flight_m > room_m)  # unknown (NaN): may fit
+            if not fits.any():
+                break
+            best = int(np.argmax(np.where(fits, gains, -1.0)))  # ties: first in pool order
+            if np.isnan(flight_m[best]):
+                route = pool.routes[cand.index[best]]
+                length = pool.length_m[cand.index[best]]
+                flight_m[best] = float(length if flown_m is None else flown_m(route))
+                continue
+            pick = best
+            break
+        if pick is None:
+            if at + 1 < len(windows):  # nothing that adds fits this window: wait for the next
+                heapq.heappush(free, (windows[at + 1][0], base, drone))
+            continue
         cand.left[pick] = False
         route = pool.routes[cand.index[pick]]
         filmed[filmed_cells(route, width)] = True
-        length_m = float(pool.length_m[cand.index[pick]])
-        landing = takeoff + settings.sortie_hours(length_m)
+        landing = takeoff + settings.sortie_hours(float(flight_m[pick]))
         count[base, drone] = count.get((base, drone), 0) + 1
         rows.append(
             {
@@ -180,7 +281,10 @@ def schedule_campaign(
                 "candidate": int(pool.ids[cand.index[pick]]),
                 "takeoff_h": takeoff,
                 "landing_h": landing,
-                "length_km": length_m / 1000.0,
+                "takeoff_local": settings.local(takeoff),
+                "landing_local": settings.local(landing),
+                "length_km": float(pool.length_m[cand.index[pick]]) / 1000.0,
+                "flight_km": float(flight_m[pick]) / 1000.0,
                 "own_coverage": float(cand.own[cand.index[pick]]),
                 "new_coverage": float(gains[pick]),
             }
@@ -196,11 +300,13 @@ def coverage_curve(
     importance: np.ndarray,
     width: int,
     scopes: Mapping[str, np.ndarray],
+    filmed_before: np.ndarray | None = None,
 ) -> pd.DataFrame:
-    """The filmed share of each scope's road importance against hours: a point at 0 h and
-    one at every landing (columns scope, hours, filmed, total, share). ``scopes``: name ->
-    flat cells of the scope (e.g. the road cells within reach of one base, of all bases, or
-    the island's); a cell counts once it is filmed by a sortie that has landed."""
+    """The filmed share of each scope's road importance against hours: a point at 0 h (what
+    was filmed before the campaign, ``filmed_before``: bool, flat; None: nothing) and one at
+    every landing (columns scope, hours, filmed, total, share). ``scopes``: name -> flat
+    cells of the scope (e.g. the road cells within reach of one base, of all bases, or the
+    island's); a cell counts once it is filmed by a sortie that has landed."""
     importance = np.asarray(importance, dtype=float).ravel()
     order = np.argsort(schedule["landing_h"].to_numpy(), kind="stable")
     rows = []
@@ -209,8 +315,10 @@ def coverage_curve(
         member[np.asarray(cells, dtype=np.int64)] = True
         total = float(importance[member].sum())
         filmed = np.zeros(importance.size, dtype=bool)
-        rows.append({"scope": name, "hours": 0.0, "filmed": 0.0, "total": total})
-        done = 0.0
+        if filmed_before is not None:
+            filmed |= np.asarray(filmed_before, dtype=bool).ravel() & member
+        done = float(importance[filmed].sum())
+        rows.append({"scope": name, "hours": 0.0, "filmed": done, "total": total})
         for i in order:
             cells_i = filmed_cells(routes[i], width)
             new = cells_i[member[cells_i] & ~filmed[cells_i]]
@@ -234,12 +342,16 @@ def pool_shares(
     importance: np.ndarray,
     width: int,
     scopes: Mapping[str, np.ndarray],
+    filmed_before: np.ndarray | None = None,
 ) -> dict[str, float]:
     """The share of each scope's road importance that all candidates of all pools together
-    film: the most any campaign flying them can reach, whatever its horizon."""
+    film, with what was filmed before the campaign (``filmed_before``: bool, flat): the most
+    any campaign flying them can reach, whatever its horizon."""
     importance = np.asarray(importance, dtype=float).ravel()
     routes = [filmed_cells(r, width) for pool in pools.values() for r in pool.routes]
     union = np.zeros(importance.size, dtype=bool)
+    if filmed_before is not None:
+        union |= np.asarray(filmed_before, dtype=bool).ravel()
     if routes:
         union[np.concatenate(routes)] = True
     shares = {}
