@@ -10,6 +10,7 @@ rule plan_sorties:
         field=rules.build_field.output.field,
         bases=rules.cluster_bases.output.bases,
         fleet=rules.select_fleet.output.fleet,
+        filmed=campaign_filmed,
     output:
         pool="results/campaign/planner/pool/{base}.parquet",
     log:
@@ -27,8 +28,20 @@ rule plan_sorties:
         },
         campaign={
             key: config["campaign"][key]
-            for key in ("hours", "turnaround_min", "method", "time_limit_s", "iteration_limit")
+            for key in (
+                "hours",
+                "turnaround_min",
+                "method",
+                "time_limit_s",
+                "iteration_limit",
+                "start",
+                "timezone",
+                "windows",
+            )
         },
+        # the speed cap only: the flight plans' other keys do not change the pool
+        missions={"max_speed_ms": config["missions"]["max_speed_ms"]},
+        bbox=config["region"]["bbox"],
         seed=config["seed"],
     message:
         "Planning the candidate campaign sorties of base {wildcards.base}"
@@ -43,6 +56,7 @@ rule plan_campaign:
         field=rules.build_field.output.field,
         bases=rules.cluster_bases.output.bases,
         fleet=rules.select_fleet.output.fleet,
+        filmed=campaign_filmed,
     output:
         schedule="results/campaign/{source}/schedule.csv",
         curve="results/campaign/{source}/curve.csv",
@@ -50,6 +64,7 @@ rule plan_campaign:
         geojson="results/campaign/{source}/sorties.geojson",
         kml="results/campaign/{source}/sorties.kml",
         missions=directory("results/campaign/{source}/missions"),
+        windows="results/campaign/{source}/windows.csv",
     log:
         "logs/plan_campaign/{source}.log",
     benchmark:
@@ -62,10 +77,12 @@ rule plan_campaign:
         planner={key: config["planner"][key] for key in ("routes", "reserve_share")},
         campaign={
             key: config["campaign"][key]
-            for key in ("hours", "turnaround_min", "targets")
+            for key in ("hours", "turnaround_min", "targets", "start", "timezone", "windows")
         },
         walk_experiment=CAMPAIGN_WALKS,
         height_m=config["missions"]["height_m"],
+        missions=config["missions"],
+        bbox=config["region"]["bbox"],
     message:
         "Scheduling the {wildcards.source} campaign of every reconnaissance drone"
     script:
@@ -76,6 +93,7 @@ rule summarise_campaigns:
     input:
         schedules=expand(rules.plan_campaign.output.schedule, source=CAMPAIGN_SOURCES),
         curves=expand(rules.plan_campaign.output.curve, source=CAMPAIGN_SOURCES),
+        windows=expand(rules.plan_campaign.output.windows, source=CAMPAIGN_SOURCES),
     output:
         summary="results/campaign/summary.csv",
         figure="results/campaign/coverage_curve.png",
@@ -91,6 +109,9 @@ rule summarise_campaigns:
         name=config["run"]["name"],
         hours=config["campaign"]["hours"],
         targets=config["campaign"]["targets"],
+        start=config["campaign"]["start"],
+        timezone=config["campaign"]["timezone"],
+        bbox=config["region"]["bbox"],
     message:
         "Comparing the campaigns of {params.sources}: hours until the roads are filmed"
     script:

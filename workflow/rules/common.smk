@@ -4,6 +4,7 @@
 # not rerun it (Snakemake's params rerun trigger).
 import re
 
+from dronego.campaign.filmed import filmed_paths
 from dronego.config import (
     campaign_sources,
     check_consistency,
@@ -158,6 +159,12 @@ def campaign_candidates(wildcards):
     if wildcards.source == "planner":
         return expand(rules.plan_sorties.output.pool, base=base_ids())
     return shards_of(CAMPAIGN_WALKS, base_ids())
+
+
+def campaign_filmed(wildcards):
+    """The files of campaign.filmed (routes already flown; a folder: its .plan files), so
+    that a change re-plans the campaign; [] when it is null."""
+    return [str(p) for p in filmed_paths(config["campaign"]["filmed"])]
 
 
 def per_experiment(name):

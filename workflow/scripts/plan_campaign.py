@@ -1,7 +1,7 @@
 """Schedule the reconnaissance campaign of one source (docs/model.md section 10): every
 reconnaissance drone of every base flies sorties back to back; the schedule, the coverage
-curve, the sorties as routes, GeoJSON, KML and one QGroundControl plan per sortie
-(:func:`dronego.campaign.run.run_campaign`)."""
+curve, the flying windows, the sorties as routes, GeoJSON, KML and one QGroundControl plan per
+sortie (:func:`dronego.campaign.run.run_campaign`)."""
 
 from dronego.campaign.inputs import CampaignRunSettings
 from dronego.campaign.run import CampaignOutputs, run_campaign
@@ -14,10 +14,22 @@ def main(snakemake) -> None:
     inputs, params, output = snakemake.input, snakemake.params, snakemake.output
     fleet = read_fleet(inputs.drones, inputs.bays, inputs.packages, inputs.container)
     settings = CampaignRunSettings.from_config(
-        params.campaign, params.planner, params.mfd_km, fleet, params.height_m
+        params.campaign,
+        params.planner,
+        params.mfd_km,
+        fleet,
+        params.height_m,
+        missions=params.missions,
+        bbox=params.bbox,
     )
     outputs = CampaignOutputs(
-        output.schedule, output.curve, output.sorties, output.geojson, output.kml, output.missions
+        output.schedule,
+        output.curve,
+        output.sorties,
+        output.geojson,
+        output.kml,
+        output.missions,
+        output.windows,
     )
     run_campaign(
         snakemake.wildcards.source,
@@ -28,6 +40,7 @@ def main(snakemake) -> None:
         settings,
         outputs,
         params.walk_experiment,
+        filmed=list(inputs.filmed),
     )
 
 

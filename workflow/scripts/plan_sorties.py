@@ -1,5 +1,6 @@
 """Plan the candidate campaign sorties of one base (docs/model.md section 10): as many as its
-reconnaissance drones can fly within campaign.hours, planned jointly or one after another
+reconnaissance drones can fly within the flying windows of campaign.hours, planned jointly or
+one after another on the roads not filmed yet (campaign.filmed)
 (:func:`dronego.campaign.run.run_sorties`)."""
 
 from dronego.campaign.inputs import SortieSettings
@@ -13,7 +14,13 @@ def main(snakemake) -> None:
     inputs, params = snakemake.input, snakemake.params
     fleet = read_fleet(inputs.drones, inputs.bays, inputs.packages, inputs.container)
     settings = SortieSettings.from_config(
-        params.campaign, params.planner, params.mfd_km, fleet, params.seed
+        params.campaign,
+        params.planner,
+        params.mfd_km,
+        fleet,
+        params.seed,
+        missions=params.missions,
+        bbox=params.bbox,
     )
     run_sorties(
         int(snakemake.wildcards.base),
@@ -22,6 +29,7 @@ def main(snakemake) -> None:
         inputs.fleet,
         settings,
         snakemake.output.pool,
+        filmed=list(inputs.filmed),
     )
 
 

@@ -1,11 +1,12 @@
 """Compare the campaigns of every source (docs/model.md section 10): the summary table and the
-coverage curve of all of them on one plot."""
+coverage curve of all of them on one plot, the nights (outside the flying windows) shaded."""
 
 import logging
 
 import pandas as pd
 
-from dronego.campaign.summary import campaign_summary, target_column
+from dronego.campaign.daylight import Clock, parse_start, resolve_timezone
+from dronego.campaign.summary import campaign_summary, clock_column, target_column
 from dronego.files import atomic_path
 from dronego.logs import setup_logging
 from dronego.plots.campaign import plot_coverage_curve
@@ -17,19 +18,24 @@ def main(snakemake) -> None:
     params = snakemake.params
     schedules = pd.concat([pd.read_csv(p) for p in snakemake.input.schedules], ignore_index=True)
     curves = pd.concat([pd.read_csv(p) for p in snakemake.input.curves], ignore_index=True)
-    summary = campaign_summary(schedules, curves, params.targets, params.hours)
-    for r in summary[summary["scope"] == "all"].itertuples():
+    clock = Clock(parse_start(params.start, resolve_timezone(params.timezone, params.bbox)))
+    summary = campaign_summary(schedules, curves, params.targets, params.hours, clock)
+    for r in summary[summary["scope"] == "all"].to_dict("records"):
         hours = ", ".join(
-            f"{100 * t:g} % in {h:.2f} h" if h == h else f"{100 * t:g} % not reached"
+            f"{100 * t:g} % in {h:.2f} h ({r[clock_column(t)]})"
+            if h == h
+            else f"{100 * t:g} % not reached"
             for t in params.targets
-            for h in [getattr(r, target_column(t))]
+            for h in [r[target_column(t)]]
         )
         log.info(
-            "%s: %d sorties, %.1f %% filmed in %g h; %s",
-            r.source,
-            r.sorties,
-            100 * r.share,
+            "%s: %.1f %% filmed before, %d sorties, %.1f %% filmed in %g h from %s; %s",
+            r["source"],
+            100 * r["share_filmed_before"],
+            r["sorties"],
+            100 * r["share"],
             params.hours,
+            clock.iso(0.0),
             hours,
         )
     with atomic_path(snakemake.output.summary) as tmp:
@@ -40,6 +46,8 @@ def main(snakemake) -> None:
         params.targets,
         hours=params.hours,
         title=f"{params.name}: campaign",
+        windows=pd.read_csv(snakemake.input.windows[0]),
+        clock=clock,
     )
 
 

@@ -85,8 +85,10 @@ class Clock:
         return self.at(hours).isoformat(timespec="seconds")
 
     def hours(self, moment: dt.datetime) -> float:
-        """Hours from the start to the aware ``moment``."""
-        return (moment - self.start).total_seconds() / 3600.0
+        """Hours from the start to the aware ``moment`` (through UTC: aware datetimes of one
+        zone subtract as wall clock times)."""
+        elapsed = moment.astimezone(dt.UTC) - self.start.astimezone(dt.UTC)
+        return elapsed.total_seconds() / 3600.0
 
 
 def _clock_time(text: str) -> dt.time:

@@ -10,11 +10,12 @@ planner and the sortie budget).
 
 from __future__ import annotations
 
-from collections.abc import Mapping
-from dataclasses import dataclass
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
 from typing import Any
 
 from dronego.campaign.schedule import CampaignSettings
+from dronego.export.flight import MissionSettings
 from dronego.fleet.reconnaissance import route_budget_m
 from dronego.fleet.selection import reconnaissance_drone
 from dronego.fleet.tables import Fleet
@@ -69,12 +70,15 @@ class SortieSettings:
         mfd_km: float | None,
         fleet: Fleet,
         seed: int,
+        missions: Mapping[str, Any] | None = None,
+        bbox: Sequence[float] | None = None,
     ) -> SortieSettings:
         """From the config's ``campaign`` keys (hours, turnaround_min, method, time_limit_s,
-        iteration_limit), ``planner`` keys (routes, reserve_share, exact_radius_m),
-        ``walks.mfd_km``, the fleet and the seed."""
+        iteration_limit; start, timezone, windows), ``planner`` keys (routes, reserve_share,
+        exact_radius_m), ``walks.mfd_km``, the fleet, the seed, ``missions`` (the speed cap)
+        and ``region.bbox`` (daylight)."""
         return cls(
-            schedule=CampaignSettings.from_config(campaign, fleet),
+            schedule=CampaignSettings.from_config(campaign, fleet, missions, bbox),
             planner=pool_settings(planner, campaign, mfd_km, fleet, seed),
             method=str(campaign["method"]),
         )
@@ -85,8 +89,9 @@ class CampaignRunSettings:
     """The settings of a source's campaign: ``schedule``, ``budget_m`` (the longest sortie,
     m: a walk candidate must fit it, and the reach of every base is judged by it), ``drone``
     (the reconnaissance drone's name), ``routes`` (``planner.routes``), ``targets`` (shares of
-    the reach the log reports the hours to) and ``height_m`` (the flight plans' height above
-    ground, m)."""
+    the reach the log reports the hours to), ``height_m`` (the flight plans' height above
+    ground, m) and ``missions`` (how the flight plans are made; their length is the airborne
+    time)."""
 
     schedule: CampaignSettings
     budget_m: float
@@ -94,6 +99,7 @@ class CampaignRunSettings:
     routes: int | None = None
     targets: tuple[float, ...] = ()
     height_m: float = 50.0
+    missions: MissionSettings = field(default_factory=MissionSettings)
 
     @classmethod
     def from_config(
@@ -103,15 +109,24 @@ class CampaignRunSettings:
         mfd_km: float | None,
         fleet: Fleet,
         height_m: float,
+        missions: Mapping[str, Any] | None = None,
+        bbox: Sequence[float] | None = None,
     ) -> CampaignRunSettings:
-        """From the config's ``campaign`` keys (hours, turnaround_min, targets), ``planner``
-        keys (routes, reserve_share), ``walks.mfd_km``, the fleet and
-        ``missions.height_m``."""
+        """From the config's ``campaign`` keys (hours, turnaround_min, targets; start,
+        timezone, windows), ``planner`` keys (routes, reserve_share), ``walks.mfd_km``, the
+        fleet, ``missions.height_m``, the ``missions`` section (speed cap and flight plans)
+        and ``region.bbox`` (daylight)."""
+        plans = (
+            MissionSettings.from_config(missions)
+            if missions is not None
+            else MissionSettings(height_m=float(height_m))
+        )
         return cls(
-            schedule=CampaignSettings.from_config(campaign, fleet),
+            schedule=CampaignSettings.from_config(campaign, fleet, missions, bbox),
             budget_m=route_budget_m(mfd_km, fleet, planner["reserve_share"]),
             drone=str(reconnaissance_drone(fleet)),
             routes=planner["routes"],
             targets=tuple(float(t) for t in campaign["targets"]),
             height_m=float(height_m),
+            missions=plans,
         )

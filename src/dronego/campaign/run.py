@@ -6,14 +6,15 @@ pools, in memory."""
 from __future__ import annotations
 
 import logging
-from collections.abc import Mapping, Sequence
-from dataclasses import asdict, dataclass
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import asdict, dataclass, replace
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
 
 from dronego.campaign.exports import campaign_records, schedule_table, write_campaign_routes
+from dronego.campaign.filmed import filmed_before
 from dronego.campaign.inputs import CampaignRunSettings, SortieSettings
 from dronego.campaign.pools import Pool, PoolFacts, planner_pool, pool_table, read_pool, walk_pool
 from dronego.campaign.reach import campaign_scopes
@@ -25,6 +26,7 @@ from dronego.campaign.schedule import (
     schedule_campaign,
 )
 from dronego.data.field import Field, read_field
+from dronego.export.flight import flight_track
 from dronego.export.missions import kml_document
 from dronego.files import StrPath, atomic_path, write_geojson, write_json
 from dronego.fleet.reconnaissance import base_drones, base_origin
@@ -42,15 +44,27 @@ def run_sorties(
     fleet_path: StrPath,
     settings: SortieSettings,
     pool_path: StrPath,
+    filmed: Sequence[StrPath] = (),
 ) -> tuple[pd.DataFrame, Pool, PoolFacts]:
     """Plan the candidate sorties of ``base``: as many as its reconnaissance drones can fly
-    within the horizon, by ``settings.method``; write them to ``pool_path`` (Parquet, the
-    walk shards' format). Inputs: the field GeoTIFF, results/bases/bases.csv and
-    results/fleet/fleet.csv. Returns the pool's table, the pool and how it was made."""
+    within the flying windows of the horizon, by ``settings.method``, on the road importance
+    not filmed yet (the cells under the routes of ``filmed``, campaign.filmed, count as
+    filmed); write them to ``pool_path`` (Parquet, the walk shards' format). Inputs: the
+    field GeoTIFF, results/bases/bases.csv and results/fleet/fleet.csv. Returns the pool's
+    table, the pool and how it was made."""
     schedule, planner = settings.schedule, settings.planner
     drones = base_drones(pd.read_csv(fleet_path), base, planner.routes)
     sorties = drones * schedule.sorties_per_drone(planner.budget_m)
     field = read_field(field_path)
+    if filmed:
+        before = filmed_before(field, filmed).reshape(field.grid.shape)
+        log.info(
+            "base %d: %d cells (%.1f road importance) filmed before, left out of the pool",
+            base,
+            int(before.sum()),
+            float(field.importance[before].sum()),
+        )
+        field = replace(field, importance=np.where(before, 0, field.importance))
     prepared = prepare(field, base_origin(pd.read_csv(bases_path), base), planner)
     log.info(
         "base %d: %d drones, %d sorties of at most %.0f m in %g h; %d road cells within "
@@ -87,24 +101,45 @@ def fly_campaign(
     origins: Mapping[int, tuple[int, int]],
     settings: CampaignSettings,
     budget_m: float,
+    flown_m: Callable[[np.ndarray], float] | None = None,
+    before: np.ndarray | None = None,
 ) -> tuple[pd.DataFrame, list[np.ndarray], pd.DataFrame]:
     """The campaign of ``drones`` per base flying their base's pool: the schedule, its
     sorties' routes, and the coverage curve of every scope of
     :func:`~dronego.campaign.reach.campaign_scopes` (reach judged with sorties of at most
-    ``budget_m`` metres), with the share all the pools' candidates film (``pool_share``)."""
+    ``budget_m`` metres), with the share all the pools' candidates film (``pool_share``).
+    ``flown_m``: a route's flight-plan length (m; None: the pool's); ``before``: the cells
+    (bool, flat) filmed before the campaign."""
     importance = field.importance.ravel().astype(float)
     width = field.grid.width
-    schedule, routes = schedule_campaign(pools, drones, importance, width, settings)
+    schedule, routes = schedule_campaign(
+        pools, drones, importance, width, settings, flown_m, before
+    )
     scopes = campaign_scopes(field, origins, budget_m)
-    curve = coverage_curve(schedule, routes, importance, width, scopes)
-    curve["pool_share"] = curve["scope"].map(pool_shares(pools, importance, width, scopes))
+    curve = coverage_curve(schedule, routes, importance, width, scopes, before)
+    curve["pool_share"] = curve["scope"].map(pool_shares(pools, importance, width, scopes, before))
     return schedule, routes, curve
+
+
+def windows_table(settings: CampaignSettings) -> pd.DataFrame:
+    """The flying windows (results/campaign/{source}/windows.csv): ``start_h``, ``end_h``
+    (hours since campaign.start) and their local times ``start_local``, ``end_local``."""
+    windows = settings.flight_windows()
+    return pd.DataFrame(
+        {
+            "start_h": [float(b) for b, _ in windows],
+            "end_h": [float(e) for _, e in windows],
+            "start_local": [settings.local(b) for b, _ in windows],
+            "end_local": [settings.local(e) for _, e in windows],
+        }
+    )
 
 
 @dataclass(frozen=True)
 class CampaignOutputs:
     """Where a campaign is written: the schedule and curve (CSV), the sorties with routes
-    (Parquet), GeoJSON and KML, and a folder of QGroundControl plans."""
+    (Parquet), GeoJSON and KML, a folder of QGroundControl plans and the flying windows
+    (CSV; None: not written)."""
 
     schedule: StrPath
     curve: StrPath
@@ -112,6 +147,7 @@ class CampaignOutputs:
     geojson: StrPath
     kml: StrPath
     missions: StrPath
+    windows: StrPath | None = None
 
     @classmethod
     def in_folder(cls, folder: StrPath) -> CampaignOutputs:
@@ -124,6 +160,7 @@ class CampaignOutputs:
             geojson=folder / "sorties.geojson",
             kml=folder / "sorties.kml",
             missions=folder / "missions",
+            windows=folder / "windows.csv",
         )
 
 
@@ -136,13 +173,17 @@ def run_campaign(
     settings: CampaignRunSettings,
     outputs: CampaignOutputs,
     walk_experiment: str = "",
+    filmed: Sequence[StrPath] = (),
 ) -> pd.DataFrame:
     """Schedule the campaign of ``source`` (``planner``: ``candidates`` are the pools of
     :func:`run_sorties`; ``walk``: the walk shards of ``walk_experiment``, whose feasible
     routes within the budget are the candidates) for every base of results/bases/bases.csv
-    with its drones of results/fleet/fleet.csv, and write ``outputs``. Returns the schedule
+    with its drones of results/fleet/fleet.csv, and write ``outputs``. The cells under the
+    routes of ``filmed`` (campaign.filmed) count as filmed before the campaign; a sortie is
+    in the air for its flight plan's length at the schedule's speed. Returns the schedule
     table."""
     field = read_field(field_path)
+    before = filmed_before(field, filmed) if filmed else None
     bases = pd.read_csv(bases_path)
     fleet_table = pd.read_csv(fleet_path)
     ids = [int(b) for b in bases["base"]]
@@ -166,10 +207,37 @@ def run_campaign(
             described,
         )
     origins = {b: base_origin(bases, b) for b in ids}
+    plan = settings.missions
+    windows = windows_table(settings.schedule)
+    log.info(
+        "sorties fly at %.1f m/s (%s, the flight plans' speed; missions.max_speed_ms %g) in "
+        "%d flying windows, %.1f h of the %g h from %s",
+        settings.schedule.speed_kmh / 3.6,
+        settings.drone,
+        plan.max_speed_ms,
+        len(windows),
+        float((windows["end_h"] - windows["start_h"]).sum()),
+        settings.schedule.hours,
+        settings.schedule.local(0.0) or "the start",
+    )
     schedule, routes, curve = fly_campaign(
-        pools, drones, field, origins, settings.schedule, settings.budget_m
+        pools,
+        drones,
+        field,
+        origins,
+        settings.schedule,
+        settings.budget_m,
+        lambda route: flight_track(field, route, plan).length_m,
+        before,
     )
     curve.insert(0, "source", source)
+    if before is not None:
+        log.info(
+            "%d cells filmed before the campaign (campaign.filmed): %.1f %% of the road "
+            "importance within reach; new coverage counts only the rest",
+            int(before.sum()),
+            100 * float(curve.loc[curve["scope"] == "all", "share"].iloc[0]),
+        )
     table = schedule_table(schedule, curve, source, settings.drone, facts)
     for target in settings.targets:
         hours = hours_to(curve, "all", target)
@@ -177,12 +245,17 @@ def run_campaign(
             "%d sorties; %g %% of the road importance within reach filmed after %s",
             len(table),
             100 * target,
-            f"{hours:.2f} h" if hours == hours else f"more than {settings.schedule.hours:g} h",
+            f"{hours:.2f} h ({settings.schedule.local(hours)})"
+            if hours == hours
+            else f"more than {settings.schedule.hours:g} h",
         )
     with atomic_path(outputs.schedule) as tmp:
         table.to_csv(tmp, index=False)
     with atomic_path(outputs.curve) as tmp:
         curve.to_csv(tmp, index=False)
+    if outputs.windows is not None:
+        with atomic_path(outputs.windows) as tmp:
+            windows.to_csv(tmp, index=False)
     write_campaign_routes(table, routes, outputs.sorties)
     speed_ms = settings.schedule.speed_kmh / 3.6
     plans, records, placemarks = campaign_records(field, table, routes, settings.height_m, speed_ms)

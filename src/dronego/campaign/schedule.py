@@ -81,13 +81,14 @@ class CampaignSettings:
     ) -> CampaignSettings:
         """Validated settings from ``campaign.hours`` and ``turnaround_min``, the
         reconnaissance drone's speed (capped at ``missions.max_speed_ms`` when ``missions``
-        is given) and, when ``campaign`` has ``start``, the flying windows of
-        ``campaign.start``, ``timezone`` and ``windows`` (``bbox``: region.bbox, for the
-        daylight and the automatic time zone)."""
+        is given; the only key read there) and, when ``campaign`` has ``start``, the flying
+        windows of ``campaign.start``, ``timezone`` and ``windows`` (``bbox``: region.bbox,
+        for the daylight and the automatic time zone)."""
         drone = reconnaissance_drone(fleet)
         speed_kmh = float(fleet.drones.loc[drone, "speed_kmh"])
         if missions is not None:
-            speed_kmh = MissionSettings.from_config(missions).speed_ms(speed_kmh) * 3.6
+            cap = MissionSettings(max_speed_ms=float(missions["max_speed_ms"]))
+            speed_kmh = cap.speed_ms(speed_kmh) * 3.6
         hours = float(campaign["hours"])
         windows, clock = None, None
         if "start" in campaign:

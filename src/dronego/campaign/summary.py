@@ -1,5 +1,6 @@
 """The campaigns side by side (results/campaign/summary.csv): per source and scope, the share
-filmed at the horizon and the hours to each target share."""
+filmed before the campaign and at the horizon, and the hours (from campaign.start) and local
+clock times to each target share."""
 
 from __future__ import annotations
 
@@ -8,6 +9,7 @@ from collections.abc import Sequence
 import numpy as np
 import pandas as pd
 
+from dronego.campaign.daylight import Clock
 from dronego.campaign.schedule import hours_to
 
 
@@ -16,16 +18,28 @@ def target_column(target: float) -> str:
     return f"hours_to_{100 * target:g}".replace(".", "_")
 
 
+def clock_column(target: float) -> str:
+    """The summary column of the local clock time a target share is reached, e.g.
+    ``clock_to_95``."""
+    return target_column(target).replace("hours_to", "clock_to")
+
+
 def campaign_summary(
-    schedules: pd.DataFrame, curves: pd.DataFrame, targets: Sequence[float], hours: float
+    schedules: pd.DataFrame,
+    curves: pd.DataFrame,
+    targets: Sequence[float],
+    hours: float,
+    clock: Clock | None = None,
 ) -> pd.DataFrame:
     """One row per (source, scope) of the curves (results/campaign/{source}/curve.csv, with
     ``source``): the scope's road importance, the sorties flown (from the scope's base, or
-    all), their km, the share filmed by ``hours``, the share all the source's candidates
-    together film (``pool_share``, the ceiling of any campaign flying them) and the hours to
-    each of ``targets`` (NaN: not reached within the horizon); ``hours_ratio_<t>``: this
-    source's hours over the planner's for the same scope and target (NaN when either did not
-    reach it)."""
+    all), their km, the share filmed before the campaign (``share_filmed_before``, the curve's
+    point at 0 h), the share filmed by ``hours``, the share all the source's candidates
+    together film (``pool_share``, the ceiling of any campaign flying them) and the hours
+    from the start to each of ``targets`` (NaN: not reached within the horizon), with their
+    local ISO 8601 time ``clock_to_<t>`` when a ``clock`` is given (empty: not reached);
+    ``hours_ratio_<t>``: this source's hours over the planner's for the same scope and target
+    (NaN when either did not reach it)."""
     rows = []
     for (source, scope), curve in curves.groupby(["source", "scope"], sort=False):
         sorties = schedules[schedules["source"] == source]
@@ -38,11 +52,17 @@ def campaign_summary(
             "sorties": len(sorties),
             "flown_km": float(sorties["length_km"].sum()),
             "hours": float(hours),
+            "share_filmed_before": float(
+                curve.sort_values("hours", kind="stable")["share"].iloc[0]
+            ),
             "share": float(curve.loc[curve["hours"] <= hours + 1e-9, "share"].max()),
             "pool_share": float(curve["pool_share"].iloc[0]),
         }
         for target in targets:
             row[target_column(target)] = hours_to(curve, scope, target)
+        if clock is not None:
+            for target in targets:
+                row[clock_column(target)] = clock.iso(row[target_column(target)])
         rows.append(row)
     summary = pd.DataFrame(rows)
     planner = summary[summary["source"] == "planner"].set_index("scope")
