@@ -9,6 +9,7 @@ its base that adds the most of what no earlier sortie filmed.
 
 from __future__ import annotations
 
+import datetime as dt
 import math
 
 import numpy as np
@@ -17,6 +18,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from dronego.campaign.daylight import Clock, flying_windows, parse_start, resolve_timezone
 from dronego.campaign.exports import campaign_records, schedule_table, share_at
 from dronego.campaign.pools import planner_pool, walk_pool
 from dronego.campaign.reach import campaign_scopes
@@ -415,3 +417,198 @@ def test_the_interactive_map_shows_each_campaign_coloured_by_take_off_time():
             {"campaign: planner": chosen},
             campaigns={"planner": sorties},
         )
+
+
+# ---------------------------------------------------------------------------- flying windows
+
+#: The San Juan test region (config/test.yaml) and its local zone (AST, UTC-4, no DST).
+SAN_JUAN_BBOX = (-66.18, 18.30, -65.98, 18.50)
+AST = dt.timezone(dt.timedelta(hours=-4))
+
+
+def clock_at(start="2017-09-21T06:00", zone="America/Puerto_Rico"):
+    return Clock(parse_start(start, resolve_timezone(zone, SAN_JUAN_BBOX)))
+
+
+def noaa_civil_twilight(day, lon, lat):
+    """Civil dawn and dusk (UTC datetimes: the sun's centre 6 degrees below the horizon) by
+    NOAA's general solar position formulas (fractional year, equation of time, declination;
+    about a minute's accuracy), independent of astral."""
+    doy = day.timetuple().tm_yday
+    gamma = 2 * math.pi / 365 * (doy - 1)
+    eqtime = 229.18 * (
+        0.000075
+        + 0.001868 * math.cos(gamma)
+        - 0.032077 * math.sin(gamma)
+        - 0.014615 * math.cos(2 * gamma)
+        - 0.040849 * math.sin(2 * gamma)
+    )
+    decl = (
+        0.006918
+        - 0.399912 * math.cos(gamma)
+        + 0.070257 * math.sin(gamma)
+        - 0.006758 * math.cos(2 * gamma)
+        + 0.000907 * math.sin(2 * gamma)
+        - 0.002697 * math.cos(3 * gamma)
+        + 0.00148 * math.sin(3 * gamma)
+    )
+    phi = math.radians(lat)
+    ha = math.degrees(
+        math.acos(
+            math.cos(math.radians(96.0)) / (math.cos(phi) * math.cos(decl))
+            - math.tan(phi) * math.tan(decl)
+        )
+    )
+    midnight = dt.datetime.combine(day, dt.time(0), tzinfo=dt.UTC)
+    dawn = midnight + dt.timedelta(minutes=720 - 4 * (lon + ha) - eqtime)
+    dusk = midnight + dt.timedelta(minutes=720 - 4 * (lon - ha) - eqtime)
+    return dawn, dusk
+
+
+def test_daylight_windows_are_civil_dawn_to_dusk_at_the_region_centre():
+    clock = clock_at("2017-09-21T00:00", "auto")
+    assert str(clock.start.tzinfo) == "America/Puerto_Rico"
+    windows = flying_windows(clock, 72.0, "daylight", SAN_JUAN_BBOX)
+    assert len(windows) == 3
+    lon, lat = -66.08, 18.40
+    for i, (begin, end) in enumerate(windows):
+        day = dt.date(2017, 9, 21 + i)
+        dawn, dusk = noaa_civil_twilight(day, lon, lat)
+        assert abs(clock.at(begin) - dawn) < dt.timedelta(minutes=2)
+        assert abs(clock.at(end) - dusk) < dt.timedelta(minutes=2)
+    # the published civil twilight of San Juan on 2017-09-21: about 05:52 to 18:44 AST
+    first = [clock.at(h).astimezone(AST) for h in windows[0]]
+    published = [
+        dt.datetime(2017, 9, 21, 5, 52, tzinfo=AST),
+        dt.datetime(2017, 9, 21, 18, 44, tzinfo=AST),
+    ]
+    for got, expected in zip(first, published, strict=True):
+        assert abs(got - expected) < dt.timedelta(minutes=3)
+    assert clock.iso(windows[0][0]).startswith("2017-09-21T05:5")
+    assert clock.iso(windows[0][0]).endswith("-04:00")
+    # from the default start (06:00, after dawn) the first window opens at once
+    from_six = flying_windows(clock_at(), 24.0, "daylight", SAN_JUAN_BBOX)
+    assert from_six[0][0] == 0.0 and from_six[0][1] == pytest.approx(windows[0][1] - 6.0)
+    assert from_six[1][1] == 24.0  # the next day's window, cut at the horizon
+
+
+def test_daily_windows_repeat_every_local_day_within_the_horizon():
+    windows = flying_windows(clock_at(), 50.0, [["13:00", "17:00"], ["07:00", "11:30"]])
+    # from 06:00 on day 1: 07:00-11:30, 13:00-17:00, then the same on days 2 and 3 (cut at
+    # 08:00 on day 3, 50 h after the start)
+    assert np.allclose(windows, [(1.0, 5.5), (7.0, 11.0), (25.0, 29.5), (31.0, 35.0), (49.0, 50.0)])
+    assert flying_windows(clock_at(), 30.0, None) == ((0.0, 30.0),)
+    with pytest.raises(ConfigError, match=r"campaign\.windows\[0\]"):
+        flying_windows(clock_at(), 24.0, [["18:00", "06:00"]])
+    with pytest.raises(ConfigError, match=r"campaign\.windows"):
+        flying_windows(clock_at(), 24.0, [["7 am", "11:00"]])
+    with pytest.raises(ConfigError, match=r"campaign\.timezone"):
+        resolve_timezone("Mars/Olympus_Mons", SAN_JUAN_BBOX)
+    with pytest.raises(ConfigError, match=r"campaign\.start"):
+        parse_start("21 September 2017", resolve_timezone("UTC", None))
+
+
+def test_settings_from_config_cap_the_speed_and_make_the_windows(fleet):
+    campaign = {
+        "hours": 72,
+        "turnaround_min": 30,
+        "start": "2017-09-21T06:00",
+        "timezone": "auto",
+        "windows": "daylight",
+    }
+    missions = {"max_speed_ms": 20}
+    settings_ = CampaignSettings.from_config(campaign, fleet, missions, SAN_JUAN_BBOX)
+    assert settings_.speed_kmh == pytest.approx(72.0)  # drone B's 79 km/h capped at 20 m/s
+    uncapped = CampaignSettings.from_config(campaign, fleet, None, SAN_JUAN_BBOX)
+    assert uncapped.speed_kmh == pytest.approx(SPEED)
+    # three days and the 9 minutes from dawn on day 4 to its 06:00, the horizon
+    assert len(settings_.windows) == 4 and settings_.windows[0][0] == 0.0
+    assert settings_.windows[-1][1] - settings_.windows[-1][0] == pytest.approx(0.14, abs=0.02)
+    assert settings_.local(0.0) == "2017-09-21T06:00:00-04:00"
+    assert settings_.local(26.5) == "2017-09-22T08:30:00-04:00"
+    nights = CampaignSettings.from_config(
+        {**campaign, "windows": None, "timezone": "America/Puerto_Rico"}, fleet, missions
+    )
+    assert nights.windows is None and nights.flight_windows() == ((0.0, 72.0),)
+
+
+@pytest.mark.parametrize("budget_m", [4_000.0, 30_000.0, 52_667.0])
+@pytest.mark.parametrize("windows", [None, ((0.0, 5.0), (7.0, 9.3), (20.0, 24.0))])
+def test_sorties_per_drone_count_the_sorties_that_fit_the_windows(budget_m, windows):
+    settings_ = CampaignSettings(24.0, 30.0, SPEED, windows)
+    flight, turnaround = budget_m / 1000 / SPEED, 0.5
+    count, t = 0, 0.0
+    for begin, end in settings_.flight_windows():  # fly back to back, minute by minute
+        t = max(t, begin)
+        while t + flight <= end + 1e-9:
+            count += 1
+            t += flight + turnaround
+    assert settings_.sorties_per_drone(budget_m) == count
+
+
+@st.composite
+def windowed_pools(draw):
+    importance, pools, drones, settings_ = draw(pools_and_drones())
+    cuts = sorted(draw(st.lists(st.floats(0.0, 8.0), min_size=2, max_size=6, unique=True)))
+    windows = tuple((a, b) for a, b in zip(cuts[::2], cuts[1::2], strict=False) if b > a)
+    hours = max(cuts[-1], 0.1)
+    return (
+        importance,
+        pools,
+        drones,
+        CampaignSettings(hours, settings_.turnaround_min, SPEED, windows),
+    )
+
+
+def window_of(windows, takeoff, landing):
+    """The index of the window a sortie takes off and lands in (None: none)."""
+    for i, (begin, end) in enumerate(windows):
+        if begin - 1e-9 <= takeoff and landing <= end + 1e-9:
+            return i
+    return None
+
+
+@given(windowed_pools())
+@settings(max_examples=60, deadline=None)
+def test_no_sortie_takes_off_or_lands_outside_a_window(case):
+    importance, pools, drones, settings_ = case
+    calls = []
+
+    def flown(route):
+        calls.append(id(route))
+        return 1.1 * len(route) * 1000.0  # not the pool's length: the plan's
+
+    schedule, routes = schedule_campaign(pools, drones, importance, 10**6, settings_, flown)
+    windows = settings_.windows
+    assert len(calls) == len(set(calls)), "a candidate's flight plan is measured once"
+    for row, route in zip(schedule.itertuples(), routes, strict=True):
+        assert window_of(windows, row.takeoff_h, row.landing_h) is not None
+        assert row.flight_km == pytest.approx(1.1 * len(route))
+        assert row.landing_h - row.takeoff_h == pytest.approx(row.flight_km / SPEED)
+    filmed: set[int] = set()
+    free = {}
+    used = {b: set() for b in pools}
+    for row, route in zip(schedule.itertuples(), routes, strict=True):
+        last = free.get((row.base, row.drone), 0.0)
+        assert row.takeoff_h >= last - 1e-9
+        # it takes off as soon as it is free, or at the next window's start
+        starts = [b for b, e in windows if b >= last - 1e-9]
+        assert row.takeoff_h == pytest.approx(last) or any(
+            row.takeoff_h == pytest.approx(b) for b in starts
+        )
+        free[row.base, row.drone] = row.landing_h + settings_.turnaround_min / 60
+        new = filmed_by(route, 10**6) - filmed
+        assert row.new_coverage == pytest.approx(sum(importance[c] for c in new))
+        assert row.new_coverage > 0
+        # no candidate of its base left that adds more lands before this window ends
+        end = windows[window_of(windows, row.takeoff_h, row.landing_h)][1]
+        pool = pools[row.base]
+        for j, other in enumerate(pool.routes):
+            if pool.ids[j] in used[row.base] or pool.ids[j] == row.candidate:
+                continue
+            if row.takeoff_h + 1.1 * len(other) / SPEED > end + 1e-9:
+                continue
+            gain = sum(importance[c] for c in filmed_by(other, 10**6) - filmed)
+            assert gain <= row.new_coverage + 1e-9, "a candidate that adds more was left"
+        used[row.base].add(row.candidate)
+        filmed |= filmed_by(route, 10**6)
