@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import datetime as dt
 import math
+from dataclasses import replace
 
 import numpy as np
 import pandas as pd
@@ -20,8 +21,11 @@ from hypothesis import strategies as st
 
 from dronego.campaign.daylight import Clock, flying_windows, parse_start, resolve_timezone
 from dronego.campaign.exports import campaign_records, schedule_table, share_at
+from dronego.campaign.filmed import filmed_before, filmed_paths
+from dronego.campaign.inputs import SortieSettings
 from dronego.campaign.pools import planner_pool, walk_pool
 from dronego.campaign.reach import campaign_scopes
+from dronego.campaign.run import run_sorties
 from dronego.campaign.schedule import (
     CampaignSettings,
     Pool,
@@ -31,8 +35,12 @@ from dronego.campaign.schedule import (
     schedule_campaign,
 )
 from dronego.campaign.summary import campaign_summary
-from dronego.errors import ConfigError
+from dronego.data.field import write_field
+from dronego.errors import ConfigError, InputDataError
+from dronego.export.flight import MissionSettings, flight_track
+from dronego.files import write_geojson, write_json
 from dronego.planner.plan import PlannerSettings, prepare
+from dronego.plots.campaign import clock_ticks, night_spans, plot_coverage_curve
 from dronego.report.campaign import campaign_sentence, campaign_table
 from dronego.walk.engine import simulate
 
@@ -612,3 +620,193 @@ def test_no_sortie_takes_off_or_lands_outside_a_window(case):
             assert gain <= row.new_coverage + 1e-9, "a candidate that adds more was left"
         used[row.base].add(row.candidate)
         filmed |= filmed_by(route, 10**6)
+
+
+def test_airborne_time_is_the_flight_plans_length_over_its_speed():
+    """The pool is planned flat, the track flown over ridges: the schedule's airborne time is
+    the track's length (not the pool's) at the capped speed, for every sortie."""
+    flat = two_loops()
+    planner = planner_settings()
+    pool, _ = planner_pool(prepare(flat, BASE, planner), 3, planner, flat.land.size)
+    ridges = np.broadcast_to((np.arange(30)[None, :] % 4) * 35.0, flat.elevation.shape)
+    field = replace(flat, elevation=ridges.astype(np.float32))
+    mission = MissionSettings(max_speed_ms=15.0)
+    speed_kmh = mission.speed_ms(SPEED) * 3.6
+    assert speed_kmh == pytest.approx(54.0)
+    settings_ = CampaignSettings(hours=0.7, turnaround_min=10.0, speed_kmh=speed_kmh)
+    importance = field.importance.ravel().astype(float)
+    calls = []
+
+    def flown(route):
+        calls.append(id(route))
+        return flight_track(field, route, mission).length_m
+
+    schedule, routes = schedule_campaign({1: pool}, {1: 1}, importance, 30, settings_, flown)
+    assert len(schedule) >= 2
+    assert len(calls) == len(set(calls)) <= len(pool.routes)
+    for row, route in zip(schedule.itertuples(), routes, strict=True):
+        track = flight_track(field, route, mission)
+        assert row.flight_km * 1000 == pytest.approx(track.length_m)
+        assert row.landing_h - row.takeoff_h == pytest.approx(
+            track.length_m / mission.speed_ms(SPEED) / 3600
+        )
+        assert track.length_m > row.length_km * 1000 + 100  # the climbs and descents
+        assert row.landing_h <= settings_.hours + 1e-9
+
+
+def test_hours_to_targets_count_from_the_start_with_local_clock_times():
+    curve = pd.DataFrame(
+        {
+            "source": "planner",
+            "scope": "all",
+            "hours": [0.0, 2.0, 26.5, 30.0],
+            "filmed": [1.0, 5.0, 8.0, 9.5],
+            "total": 10.0,
+            "share": [0.1, 0.5, 0.8, 0.95],
+            "pool_share": 1.0,
+        }
+    )
+    schedules = pd.DataFrame({"source": ["planner"], "base": [1], "length_km": [40.0]})
+    summary = campaign_summary(schedules, curve, [0.5, 0.8, 0.95], 72.0, clock_at())
+    row = summary.iloc[0]
+    assert row["share_filmed_before"] == pytest.approx(0.1)
+    assert [row["hours_to_50"], row["hours_to_80"], row["hours_to_95"]] == [2.0, 26.5, 30.0]
+    assert row["clock_to_50"] == "2017-09-21T08:00:00-04:00"
+    assert row["clock_to_80"] == "2017-09-22T08:30:00-04:00"
+    assert row["clock_to_95"] == "2017-09-22T12:00:00-04:00"
+    never = campaign_summary(schedules, curve, [0.99], 72.0, clock_at()).iloc[0]
+    assert math.isnan(never["hours_to_99"]) and never["clock_to_99"] == ""
+
+
+def test_the_curve_shades_the_nights_and_labels_local_times(tmp_path):
+    nights = night_spans(pd.DataFrame({"start_h": [0.0, 23.9], "end_h": [12.7, 36.7]}), 48.0)
+    assert nights == [(12.7, 23.9), (36.7, 48.0)]
+    ticks, labels = clock_ticks(clock_at("2017-09-21T05:00"), 26.0)
+    assert ticks[:3] == [1.0, 7.0, 13.0] and labels[:4] == ["06:00", "12:00", "18:00", "22 Sep"]
+    curve = pd.DataFrame(
+        {
+            "source": "planner",
+            "scope": "all",
+            "hours": [0.0, 2.0, 30.0],
+            "share": [0.1, 0.5, 0.9],
+            "total": 10.0,
+        }
+    )
+    windows = pd.DataFrame({"start_h": [0.0, 23.9], "end_h": [12.7, 36.7]})
+    path = tmp_path / "curve.png"
+    plot_coverage_curve(curve, path, hours=48.0, windows=windows, clock=clock_at())
+    assert path.stat().st_size > 0
+
+
+# ---------------------------------------------------------------------------- re-planning
+
+
+def toy_campaign_files(tmp_path):
+    """The toy's campaign of two sorties (west loop, then east) and its sorties.geojson and
+    QGroundControl plans, as plan_campaign writes them."""
+    field = two_loops()
+    planner = planner_settings()
+    pool, _ = planner_pool(prepare(field, BASE, planner), 2, planner, field.land.size)
+    importance = field.importance.ravel().astype(float)
+    schedule, routes = schedule_campaign({1: pool}, {1: 1}, importance, 30, two_sorties())
+    scopes = campaign_scopes(field, {1: BASE}, BUDGET)
+    curve = coverage_curve(schedule, routes, importance, 30, scopes)
+    table = schedule_table(schedule, curve, "planner", "B")
+    plans, records, _ = campaign_records(field, table, routes, 50.0, 20.0)
+    write_geojson(records, tmp_path / "sorties.geojson")
+    for name, plan in plans.items():
+        write_json(tmp_path / name, plan)
+    return field, table, routes
+
+
+def test_cells_filmed_before_from_sorties_geojson_another_crs_and_plan_files(tmp_path):
+    import geopandas as gpd
+    from shapely.geometry import LineString, Point
+
+    field, table, routes = toy_campaign_files(tmp_path)
+    width = field.grid.width
+    flown = [set(np.asarray(r).tolist()) for r in routes]
+
+    def neighbours(cells):
+        rows, cols = np.divmod(np.array(sorted(cells)), width)
+        return {
+            (r + dr) * width + c + dc
+            for r, c in zip(rows, cols, strict=True)
+            for dr in (-1, 0, 1)
+            for dc in (-1, 0, 1)
+        }
+
+    before = filmed_before(field, [tmp_path / "sorties.geojson"])
+    got = set(np.flatnonzero(before).tolist())
+    assert flown[0] | flown[1] <= got <= neighbours(flown[0] | flown[1])
+    # one plan (the first sortie's, the west loop): its cells and no east-loop cell
+    first = filmed_before(field, filmed_paths(tmp_path / table["plan"].iloc[0]))
+    got = set(np.flatnonzero(first).tolist())
+    assert flown[0] <= got <= neighbours(flown[0])
+    assert not loop_cells(field, EAST) & got
+    # a folder: its .plan files
+    assert filmed_paths(tmp_path) == sorted(tmp_path.glob("*.plan")) and len(table) == 2
+    both = filmed_before(field, filmed_paths(tmp_path))
+    assert set(np.flatnonzero(both).tolist()) >= flown[0] | flown[1]
+    # a LineString in Web Mercator, written as a GeoPackage, along row 1 (the west loop's
+    # top edge) from column 1 to column 6
+    t = field.grid.transform
+    xy = [(t.c + (c + 0.5) * t.a, t.f + 1.5 * t.e) for c in (1, 6)]
+    line = gpd.GeoSeries([LineString(xy)], crs=field.grid.crs).to_crs("EPSG:3857")
+    gpd.GeoDataFrame({"name": ["edge"]}, geometry=line).to_file(tmp_path / "edge.gpkg")
+    edge = filmed_before(field, [tmp_path / "edge.gpkg"])
+    assert set(np.flatnonzero(edge).tolist()) == {1 * width + c for c in range(1, 7)}
+    # a file of points: no line geometry; lines outside the field: not over the region
+    points = gpd.GeoDataFrame(geometry=[Point(xy[0])], crs=field.grid.crs)
+    points.to_file(tmp_path / "points.geojson")
+    with pytest.raises(InputDataError, match=r"points\.geojson has no line geometry"):
+        filmed_before(field, [tmp_path / "points.geojson"])
+    far = gpd.GeoDataFrame(geometry=[LineString([(10.0, 50.0), (10.1, 50.1)])], crs="EPSG:4326")
+    far.to_file(tmp_path / "far.geojson")
+    with pytest.raises(InputDataError, match=r"far\.geojson do not pass over the region"):
+        filmed_before(field, [tmp_path / "far.geojson"])
+    (tmp_path / "bad.plan").write_text('{"fileType": "Plan"}')
+    with pytest.raises(InputDataError, match=r"bad\.plan is not a QGroundControl plan"):
+        filmed_before(field, [tmp_path / "bad.plan"])
+
+
+def test_a_campaign_after_the_first_day_films_only_what_is_left(tmp_path):
+    field, table, _ = toy_campaign_files(tmp_path)
+    importance = field.importance.ravel().astype(float)
+    before = filmed_before(field, filmed_paths(tmp_path / table["plan"].iloc[0]))
+    planner = planner_settings()
+    pool, _ = planner_pool(prepare(field, BASE, planner), 2, planner, field.land.size)
+    scopes = campaign_scopes(field, {1: BASE}, BUDGET)
+    settings_ = two_sorties()
+    schedule, flown = schedule_campaign(
+        {1: pool}, {1: 1}, importance, 30, settings_, filmed_before=before
+    )
+    # the west loop is filmed: the only sortie left to fly is the east loop
+    assert len(schedule) == 1 and loop_cells(field, EAST) <= set(flown[0].tolist())
+    assert schedule["new_coverage"].iloc[0] == pytest.approx(
+        importance[sorted(loop_cells(field, EAST))].sum()
+    )
+    curve = coverage_curve(schedule, flown, importance, 30, scopes, before)
+    points = curve[curve["scope"] == "all"]
+    assert points["share"].tolist() == pytest.approx([2 / 3, 1.0])
+    assert pool_shares({1: pool}, importance, 30, scopes, before)["all"] == pytest.approx(1.0)
+
+
+def test_day_two_pool_is_planned_on_the_roads_not_filmed(tmp_path, fleet):
+    field, table, _ = toy_campaign_files(tmp_path)
+    write_field(field, tmp_path / "field.tif")
+    pd.DataFrame({"base": [1], "row": [BASE[0]], "col": [BASE[1]]}).to_csv(
+        tmp_path / "bases.csv", index=False
+    )
+    pd.DataFrame({"base": [1], "drone": ["B"], "count": [1], "role": ["reconnaissance"]}).to_csv(
+        tmp_path / "fleet.csv", index=False
+    )
+    settings_ = SortieSettings(schedule=two_sorties(), planner=planner_settings(), method="joint")
+    paths = (tmp_path / "field.tif", tmp_path / "bases.csv", tmp_path / "fleet.csv")
+    west = loop_cells(field, WEST)
+    _, day_one, _ = run_sorties(1, *paths, settings_, tmp_path / "one.parquet")
+    assert any(west <= set(r.tolist()) for r in day_one.routes)
+    filmed = filmed_paths(tmp_path / table["plan"].iloc[0])  # the west loop, flown
+    _, day_two, _ = run_sorties(1, *paths, settings_, tmp_path / "two.parquet", filmed)
+    assert day_two.routes and not any(west & set(r.tolist()) for r in day_two.routes)
+    assert any(loop_cells(field, EAST) <= set(r.tolist()) for r in day_two.routes)
