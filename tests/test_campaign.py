@@ -554,6 +554,21 @@ def test_sorties_per_drone_count_the_sorties_that_fit_the_windows(budget_m, wind
     assert settings_.sorties_per_drone(budget_m) == count
 
 
+def test_a_drone_waits_for_the_next_window_when_nothing_fits_the_rest_of_this_one():
+    importance = np.ones(10)
+    pool = Pool(
+        [np.array([0, 1, 2]), np.array([3, 4]), np.array([5])], [SPEED * 800.0] * 3, [1, 2, 3]
+    )
+    windows = ((0.6, 1.6), (2.0, 3.0), (3.1, 3.5))
+    settings_ = CampaignSettings(3.5, 0.0, SPEED, windows)
+    schedule, _ = schedule_campaign({1: pool}, {1: 1}, importance, 100, settings_)
+    # free at 0 h, it waits for 0.6 h; free at 1.4 h, 0.8 h does not fit before 1.6 h: it
+    # waits for 2.0 h; the third fits no window left (3.1 to 3.5 h is too short)
+    assert schedule["candidate"].tolist() == [1, 2]
+    assert schedule["takeoff_h"].tolist() == pytest.approx([0.6, 2.0])
+    assert schedule["landing_h"].tolist() == pytest.approx([1.4, 2.8])
+
+
 @st.composite
 def windowed_pools(draw):
     importance, pools, drones, settings_ = draw(pools_and_drones())
