@@ -160,3 +160,82 @@ def test_run_sorties_and_run_campaign(project, fleet, tmp_path):
     assert last["filmed"] == pytest.approx(
         float(field.importance.ravel()[filmed][island[filmed]].sum())
     )
+
+
+def test_run_campaign_in_daily_windows_and_again_on_day_two(project, fleet, tmp_path):
+    """A campaign flying from 06:00 to 07:00 local only, at drone B's speed capped at
+    20 m/s; then day two from the first day's sorties.geojson."""
+    _, paths = project
+    campaign = {
+        **CAMPAIGN,
+        "start": "2017-09-21T06:00",
+        "timezone": "America/Puerto_Rico",
+        "windows": [["06:00", "07:00"]],
+    }
+    missions = {
+        "height_m": 50,
+        "max_speed_ms": 20,
+        "min_clearance_m": 30,
+        "altitude_tolerance_m": 15,
+        "max_items": 500,
+    }
+    keys = "hours turnaround_min method time_limit_s iteration_limit start timezone windows"
+    sorties = SortieSettings.from_config(
+        _keys(campaign, keys),
+        _keys(PLANNER, "routes reserve_share exact_radius_m"),
+        MFD_KM,
+        fleet,
+        3,
+        missions={"max_speed_ms": 20},
+    )
+    assert sorties.schedule.windows == ((0.0, 1.0),)
+    pool_path = tmp_path / "pool_1.parquet"
+    run_sorties(1, paths["field"], paths["bases"], paths["fleet"], sorties, pool_path)
+    settings = CampaignRunSettings.from_config(
+        _keys(campaign, "hours turnaround_min targets start timezone windows"),
+        _keys(PLANNER, "routes reserve_share"),
+        MFD_KM,
+        fleet,
+        50,
+        missions=missions,
+    )
+    assert settings.schedule.speed_kmh == pytest.approx(72.0)
+    day_one = CampaignOutputs.in_folder(tmp_path / "one")
+    schedule = run_campaign(
+        "planner", [pool_path], paths["field"], paths["bases"], paths["fleet"], settings, day_one
+    )
+    assert len(schedule) > 0
+    assert (schedule["takeoff_h"] >= 0).all() and (schedule["landing_h"] <= 1.0 + 1e-9).all()
+    assert (schedule["landing_h"] - schedule["takeoff_h"]).to_numpy() == pytest.approx(
+        schedule["flight_km"].to_numpy() / 72.0
+    )
+    written = pd.read_csv(day_one.schedule)
+    assert written["takeoff_local"].str.match(r"2017-09-21T06:\d\d:\d\d-04:00").all()
+    windows = pd.read_csv(day_one.windows)
+    assert windows.to_dict("records") == [
+        {
+            "start_h": 0.0,
+            "end_h": 1.0,
+            "start_local": "2017-09-21T06:00:00-04:00",
+            "end_local": "2017-09-21T07:00:00-04:00",
+        }
+    ]
+    # day two: the first day's sorties are filmed before; new coverage counts only the rest
+    day_two = CampaignOutputs.in_folder(tmp_path / "two")
+    again = run_campaign(
+        "planner",
+        [pool_path],
+        paths["field"],
+        paths["bases"],
+        paths["fleet"],
+        settings,
+        day_two,
+        filmed=[day_one.geojson],
+    )
+    first = pd.read_csv(day_one.curve)
+    second = pd.read_csv(day_two.curve)
+    island_one = first[first["scope"] == "island"]
+    island_two = second[second["scope"] == "island"]
+    assert island_two["share"].iloc[0] == pytest.approx(island_one["share"].iloc[-1])
+    assert island_two["share"].iloc[0] > 0
+    assert again["new_coverage"].sum() < schedule["new_coverage"].sum()
