@@ -617,7 +617,8 @@ def test_every_campaign_sortie_is_valid_and_the_schedule_consistent(shared_run):
     """Both campaigns (docs/model.md section 10): every sortie passes the route validator
     (base to base, K8 moves over land, 3-D length within the MFD and equal to the table's);
     no drone flies two sorties at once and each take-off is the turnaround after the drone's
-    landing before; every sortie lands within 24 h; the new coverage and the island share are
+    landing before; every sortie lands within 24 h, inside a daylight window, its local times
+    the start plus its hours; the new coverage and the island share are
     recomputed here from the field in take-off and landing order; the planner flies its pools'
     candidates and films at least the walk's share."""
     from dronego.data.field import read_field
@@ -628,6 +629,7 @@ def test_every_campaign_sortie_is_valid_and_the_schedule_consistent(shared_run):
     width = field.grid.width
     drones = pd.read_csv(ROOT / "config/fleet/drones.csv").set_index("drone")
     speed = drones.loc["B", "speed_kmh"]
+    plan_kmh = min(speed / 3.6, 20.0) * 3.6
     mfd_m = speed * drones.loc["B", "flight_time_min"] / 60 * 1000
     bases = pd.read_csv(shared_run / "results/bases/bases.csv").set_index("base")
     pool = shared_run / "results/campaign/planner/pool"
@@ -642,13 +644,28 @@ def test_every_campaign_sortie_is_valid_and_the_schedule_consistent(shared_run):
         assert len(sorties) == len(schedule) > 0
         assert sorties["takeoff_h"].is_monotonic_increasing
         assert (sorties["landing_h"] <= 24.0 + 1e-9).all()
+        # daylight (the default): every sortie takes off and lands inside one flying window,
+        # and its local times are the start (2017-09-21T06:00 AST) plus its hours
+        windows = pd.read_csv(folder / "windows.csv")
+        assert len(windows) == 2 and windows["start_h"].iloc[0] == 0.0
+        assert windows["start_local"].iloc[1].startswith("2017-09-22T05:5")
+        for row in sorties.itertuples():
+            inside = (windows["start_h"] <= row.takeoff_h + 1e-9) & (
+                row.landing_h <= windows["end_h"] + 1e-9
+            )
+            assert inside.any(), f"sortie {row.plan} outside every flying window"
+        start = pd.Timestamp("2017-09-21T06:00-04:00")
+        local = pd.to_datetime(schedule["takeoff_local"])
+        expected = start + pd.to_timedelta(schedule["takeoff_h"], unit="h")
+        assert (abs(local - expected) <= pd.Timedelta(seconds=1)).all()
         filmed: set[int] = set()
         for row in sorties.itertuples():
             base = bases.loc[row.base]
             origin = int(base["row"]) * width + int(base["col"])
             length = check_route(row.route, origin, field.land, field.elevation, 100.0, mfd_m, 8)
             assert length == pytest.approx(row.length_km * 1000, rel=1e-6)
-            assert row.landing_h - row.takeoff_h == pytest.approx(row.length_km / speed)
+            # in the air for its flight plan's length at drone B's speed capped at 20 m/s
+            assert row.landing_h - row.takeoff_h == pytest.approx(row.flight_km / plan_kmh)
             cells = set(np.asarray(row.route).tolist())
             assert row.new_coverage == pytest.approx(
                 sum(importance[c] for c in cells - filmed), abs=1e-3
@@ -697,6 +714,11 @@ def test_campaign_summary_and_flight_plans(shared_run):
                 reached = points.loc[points["share"] >= target / 100 - 1e-12, "hours"]
                 expected = reached.min() if len(reached) else np.nan
                 assert getattr(row, f"hours_to_{target}") == pytest.approx(expected, nan_ok=True)
+                clock = getattr(row, f"clock_to_{target}")
+                if expected == expected:
+                    at = pd.Timestamp("2017-09-21T06:00-04:00") + pd.Timedelta(hours=expected)
+                    assert abs(pd.Timestamp(clock) - at) <= pd.Timedelta(seconds=1)
+            assert row.share_filmed_before == 0.0
             assert row.share <= row.pool_share + 1e-9
         sorties = pd.read_parquet(folder / "sorties.parquet")
         features = gpd.read_file(folder / "sorties.geojson")
