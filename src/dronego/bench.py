@@ -409,6 +409,7 @@ def bench_campaign(
     from dronego.campaign.run import fly_campaign, run_sorties
     from dronego.campaign.schedule import hours_to
     from dronego.data.field import read_field
+    from dronego.export.flight import MissionSettings, flight_track
     from dronego.fleet.reconnaissance import base_drones, base_origin
 
     config = _run_config(results, config_path, root)
@@ -426,8 +427,15 @@ def bench_campaign(
     fleet_table = pd.read_csv(needed["fleet"])
     fleet = read_fleet_folder(root / "config" / "fleet")
     settings = SortieSettings.from_config(
-        campaign, config["planner"], config["walks"]["mfd_km"], fleet, config["seed"]
+        campaign,
+        config["planner"],
+        config["walks"]["mfd_km"],
+        fleet,
+        config["seed"],
+        missions=config["missions"],
+        bbox=config["region"]["bbox"],
     )
+    plan = MissionSettings.from_config(config["missions"])
     schedule, budget_m = settings.schedule, settings.planner.budget_m
     targets = campaign["targets"]
     print(
@@ -467,6 +475,7 @@ def bench_campaign(
                     {base: base_origin(bases, base)},
                     schedule,
                     budget_m,
+                    lambda route: flight_track(field, route, plan).length_m,
                 )
                 reach = curve[curve["scope"] == "all"]
                 hours = [hours_to(curve, "all", t) for t in targets]
