@@ -90,7 +90,8 @@ def planner_pool(
     if sorties < 1:
         raise ConfigError(
             f"config key campaign.hours: no sortie fits in the horizon ({sorties} sorties to "
-            "plan at a base, not >= 1); a sortie of the full budget must land within it"
+            "plan at a base, not >= 1); a sortie of the full budget must land within it, "
+            "inside one of its flying windows (campaign.windows)"
         )
     start = time.perf_counter()
     if method == "joint":

@@ -67,12 +67,13 @@ def run_sorties(
         field = replace(field, importance=np.where(before, 0, field.importance))
     prepared = prepare(field, base_origin(pd.read_csv(bases_path), base), planner)
     log.info(
-        "base %d: %d drones, %d sorties of at most %.0f m in %g h; %d road cells within "
-        "reach; distances in %.1f s; planning them (%s, %g s)",
+        "base %d: %d drones, %d sorties of at most %.0f m in the %d flying windows of %g h; "
+        "%d road cells within reach; distances in %.1f s; planning them (%s, %g s)",
         base,
         drones,
         sorties,
         planner.budget_m,
+        len(schedule.flight_windows()),
         schedule.hours,
         prepared.clients,
         prepared.prepare_s,
