@@ -516,6 +516,15 @@ def test_daily_windows_repeat_every_local_day_within_the_horizon():
         parse_start("21 September 2017", resolve_timezone("UTC", None))
 
 
+def test_local_times_and_windows_count_real_hours_across_a_change_of_offset():
+    # New York leaves daylight saving time at 02:00 on 2017-11-05: that day has 25 hours
+    clock = Clock(parse_start("2017-11-04T12:00", resolve_timezone("America/New_York", None)))
+    assert clock.iso(24.0) == "2017-11-05T11:00:00-05:00"
+    windows = flying_windows(clock, 48.0, [["07:00", "08:00"]])
+    # 07:00 EST on the 5th is 20 real hours after noon EDT on the 4th (not 19), then a day on
+    assert np.allclose(windows, [(20.0, 21.0), (44.0, 45.0)])
+
+
 def test_settings_from_config_cap_the_speed_and_make_the_windows(fleet):
     campaign = {
         "hours": 72,
