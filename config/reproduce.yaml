@@ -11,8 +11,11 @@
 # 10 952 iterations per planner problem and 425 to 3 389 per campaign solve (`iterations` in
 # results/plans/{base}.parquet and results/campaign/planner/pool/{base}.parquet).
 # Only the solver times (wall_s, the progress checkpoints) still vary.
+# The campaign runs 72 h from campaign.start (three days of daylight windows) instead of the
+# default 24 h, so that docs/model.md section 10 can say when the roads are filmed.
 planner:
   iteration_limit: 20000
 
 campaign:
   iteration_limit: 5000
+  hours: 72
