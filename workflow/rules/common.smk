@@ -50,6 +50,12 @@ def project_path(path):
 MIRROR = project_path(config["data"]["mirror"])
 
 
+def no_fly_input(wildcards=None):
+    """The no-fly zones' polygon file (config field.no_fly) as a list: [] when none is set."""
+    path = config["field"]["no_fly"]
+    return [] if path is None else [project_path(path)]
+
+
 def dataset_available(role):
     """Whether an optional dataset (land outline, contours) is configured for this source."""
     if DATA_SOURCE == "mirror":
@@ -71,6 +77,8 @@ def field_inputs(wildcards):
     }
     for layer in optional_layers():
         inputs[layer] = expand(rules.retrieve_layer.output[0], layer=layer)[0]
+    if no_fly_input():
+        inputs["no_fly"] = no_fly_input()[0]
     return inputs
 
 

@@ -5,8 +5,9 @@ from dronego.data.run import FieldInputs, FieldOutputs, run_field
 from dronego.logs import setup_logging
 from dronego.plots.field import plot_field
 
-#: The inputs of rule build_field that name a retrieved dataset or the destinations.
-INPUTS = ("elevation", "roads", "destinations", "land", "contours")
+#: The inputs of rule build_field that name a retrieved dataset, the destinations or the
+#: no-fly zones.
+INPUTS = ("elevation", "roads", "destinations", "land", "contours", "no_fly")
 
 
 def main(snakemake) -> None:

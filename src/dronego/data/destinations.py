@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import os
+from collections.abc import Sequence
 
 import numpy as np
 import pandas as pd
@@ -63,12 +64,18 @@ def read_destinations(path: str | os.PathLike[str]) -> pd.DataFrame:
 
 
 def locate_destinations(
-    table: pd.DataFrame, grid: Grid, land: np.ndarray, source: str = "destinations"
+    table: pd.DataFrame,
+    grid: Grid,
+    land: np.ndarray,
+    source: str = "destinations",
+    no_fly: np.ndarray | None = None,
+    zones: Sequence[tuple[str, np.ndarray]] = (),
 ) -> pd.DataFrame:
     """Add projected x, y (m) and the grid row, col of each destination.
 
-    A destination outside the grid or on a sea cell (``land == 0``) is an
-    :class:`InputDataError` naming its id.
+    A destination outside the grid, on a cell of a no-fly zone (``no_fly == 1``; named by the
+    first of ``zones``, (label, cell mask) pairs, whose mask holds the cell) or on a sea cell
+    (``land == 0``) is an :class:`InputDataError` naming its id, latitude and longitude.
     """
     x, y = grid.lonlat_to_xy(table["lon"].to_numpy(), table["lat"].to_numpy())
     row, col = grid.rowcol(x, y)
@@ -80,6 +87,16 @@ def locate_destinations(
             "grid; "
             "widen region.bbox or remove it"
         )
+    if no_fly is not None:
+        for i in np.flatnonzero(no_fly[row, col] == 1):
+            r = table.iloc[i]
+            named = [label for label, cells in zones if cells[row[i], col[i]]]
+            zone = f"no-fly zone {named[0]}" if named else "a no-fly zone"
+            raise InputDataError(
+                f"{source}: destination {r['id']} ({r['lat']}, {r['lon']}) lies inside {zone} "
+                f"(row {row[i]}, column {col[i]}); no drone may fly there: move it out of the "
+                "zone or change field.no_fly"
+            )
     at_sea = land[row, col] != 1
     for i in np.flatnonzero(at_sea):
         r = table.iloc[i]

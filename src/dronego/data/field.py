@@ -23,6 +23,7 @@ from shapely.geometry import box
 
 from dronego.data import elevation as elev
 from dronego.data.grid import Grid, grid_for_bounds
+from dronego.data.no_fly import no_fly_summary, rasterize_no_fly
 from dronego.errors import InputDataError
 from dronego.files import atomic_path
 
@@ -55,6 +56,11 @@ class Field:
     def __post_init__(self) -> None:
         if self.no_fly is None:
             self.no_fly = np.zeros(self.land.shape, dtype=np.uint8)
+
+    def ground(self) -> np.ndarray:
+        """Boolean mask of the ground: the land cells and the land cells that a no-fly zone
+        took out of the land (they keep their elevation and elevation source)."""
+        return (self.land == 1) | ((self.no_fly == 1) & (self.elevation_source != elev.SOURCE_NONE))
 
     def band(self, name: str) -> np.ndarray:
         """One layer by its band name."""
@@ -177,6 +183,7 @@ def build_field(
     roads: gpd.GeoDataFrame,
     land: gpd.GeoDataFrame | None = None,
     contours: gpd.GeoDataFrame | None = None,
+    no_fly: gpd.GeoDataFrame | None = None,
 ) -> tuple[Field, dict[str, Any]]:
     """Build the field of docs/model.md section 2 with ``settings``.
 
@@ -185,8 +192,11 @@ def build_field(
     mosaic (``tiles``) averaged onto the grid; land cells without a DEM value are filled by
     linear interpolation of the contour lines (coastline = 0 m) when
     ``contours`` is given (needs ``land``), else from the surrounding values. Road
-    importance comes from ``roads`` (OSM highways).
-    Returns the field and diagnostics (e.g. contour-vs-DEM agreement).
+    importance comes from ``roads`` (OSM highways). Every cell that a polygon of ``no_fly``
+    (no-fly zones from :func:`dronego.data.no_fly.read_no_fly`, any CRS) touches gets
+    no_fly 1, land 0 and importance 0 (its elevation is kept).
+    Returns the field and diagnostics (e.g. contour-vs-DEM agreement, and the ``no_fly``
+    block of :func:`dronego.data.no_fly.no_fly_summary`).
     """
     bbox, crs, margin_m = settings.bbox, settings.crs, settings.margin_m
     cell_size_m, weights, road_buffer_m = (
@@ -261,8 +271,30 @@ def build_field(
     source = np.where(on_land, source, elev.SOURCE_NONE).astype(np.uint8)
     importance = road_importance(roads, grid, weights, road_buffer_m)
     importance[~on_land] = 0.0
-    field = Field(grid, elevation, importance, land_mask.astype(np.uint8), source)
+    land_mask = land_mask.astype(np.uint8)
+    zones: list[dict] = []
+    no_fly_mask = np.zeros(grid.shape, dtype=np.uint8)
+    if no_fly is not None:
+        no_fly_mask, zones = rasterize_no_fly(no_fly, grid)
+    diagnostics["no_fly"] = no_fly_summary(zones, no_fly_mask, land_mask, importance)
+    field = close_no_fly(Field(grid, elevation, importance, land_mask, source), no_fly_mask)
     return field, diagnostics
+
+
+def close_no_fly(field: Field, no_fly: np.ndarray) -> Field:
+    """A copy of ``field`` with the cells where ``no_fly`` is 1 (the cells a no-fly zone
+    touches) closed: their no_fly 1, land 0 and importance 0, so that no walk, planned route,
+    reach or campaign enters or films them; elevation and elevation source are kept (flight
+    plans sample the terrain). Cells already closed stay closed."""
+    closed = (np.asarray(no_fly) == 1) | (field.no_fly == 1)
+    return Field(
+        field.grid,
+        field.elevation.copy(),
+        np.where(closed, 0.0, field.importance).astype(np.float32),
+        np.where(closed, 0, field.land).astype(np.uint8),
+        field.elevation_source.copy(),
+        closed.astype(np.uint8),
+    )
 
 
 def write_field(field: Field, path: str | os.PathLike[str]) -> None:

@@ -3,11 +3,20 @@ enter, read from a GeoJSON or GeoPackage in any CRS."""
 
 from __future__ import annotations
 
+import logging
 import os
+from typing import Any
 
 import geopandas as gpd
+import numpy as np
+import rasterio.features
+import shapely
+import shapely.geometry
 
+from dronego.data.grid import Grid
 from dronego.errors import InputDataError
+
+log = logging.getLogger(__name__)
 
 
 def read_no_fly(path: str | os.PathLike[str]) -> gpd.GeoDataFrame:
@@ -40,3 +49,73 @@ def read_no_fly(path: str | os.PathLike[str]) -> gpd.GeoDataFrame:
     if frame.empty:
         raise InputDataError(f"field.no_fly {path}: no polygon of any area")
     return frame
+
+
+def zone_masks(zones: gpd.GeoDataFrame, grid: Grid) -> list[np.ndarray]:
+    """One boolean mask (the grid's shape) per zone of ``zones`` (any CRS), in their order:
+    True on every cell the zone's polygon touches (rasterio ``all_touched``: a cell that the
+    polygon's edge only crosses counts, not only the cells whose centre it covers)."""
+    projected = zones.to_crs(grid.crs).geometry
+    return [
+        rasterio.features.rasterize(
+            [(geometry, 1)],
+            out_shape=grid.shape,
+            transform=grid.transform,
+            fill=0,
+            dtype="uint8",
+            all_touched=True,
+        ).astype(bool)
+        for geometry in projected
+    ]
+
+
+def rasterize_no_fly(zones: gpd.GeoDataFrame, grid: Grid) -> tuple[np.ndarray, list[dict]]:
+    """The no-fly mask of ``zones`` (from :func:`read_no_fly`, any CRS) on ``grid``: 1 on
+    every cell a zone touches (uint8), and per zone its label and number of cells. A zone
+    wholly outside the grid (0 cells) is warned of by its label."""
+    mask = np.zeros(grid.shape, dtype=np.uint8)
+    counts = []
+    for label, cells in zip(zones["zone"].astype(str), zone_masks(zones, grid), strict=True):
+        n = int(cells.sum())
+        if n == 0:
+            log.warning(
+                "no-fly zone %s lies wholly outside the field grid: it changes nothing", label
+            )
+        mask[cells] = 1
+        counts.append({"zone": label, "cells": n})
+    return mask, counts
+
+
+def no_fly_summary(
+    zones: list[dict], no_fly: np.ndarray, land: np.ndarray, importance: np.ndarray
+) -> dict[str, Any]:
+    """The field summary's ``no_fly`` block: the zones (label, cells touched), the cells a zone
+    touches, and of those the land cells and road cells (importance > 0) taken out, with the
+    road importance they carried (``land`` and ``importance`` as before the zones were
+    applied) and its share of the field's road importance."""
+    inside = no_fly == 1
+    total = float(importance[land == 1].sum())
+    taken = float(importance[inside & (land == 1)].sum())
+    return {
+        "zones": zones,
+        "cells": int(inside.sum()),
+        "land_cells": int((inside & (land == 1)).sum()),
+        "road_cells": int((inside & (land == 1) & (importance > 0)).sum()),
+        "road_importance": round(taken, 3),
+        "road_importance_share": round(taken / total, 6) if total > 0 else 0.0,
+    }
+
+
+def mask_polygons(mask: np.ndarray, grid: Grid) -> list[shapely.Polygon]:
+    """The outlines of the cells where ``mask`` is 1 (e.g. a field's no-fly band) as polygons
+    in the grid's CRS (metres), edge-connected cells merged: what the maps draw."""
+    cells = (np.asarray(mask) == 1).astype(np.uint8)
+    if not cells.any():
+        return []
+    return [
+        shapely.geometry.shape(geometry)
+        for geometry, value in rasterio.features.shapes(
+            cells, mask=cells.astype(bool), transform=grid.transform, connectivity=4
+        )
+        if value == 1
+    ]

@@ -23,6 +23,7 @@ from dronego.data.field import (
     road_class_counts,
     write_field,
 )
+from dronego.data.no_fly import read_no_fly, zone_masks
 from dronego.data.retrieve import dataset_files, read_dataset_layer, read_provenance
 from dronego.files import StrPath, write_json
 
@@ -33,13 +34,15 @@ log = logging.getLogger(__name__)
 class FieldInputs:
     """What the field is built from: the folders of the retrieve rules (each with its data
     files and provenance.json) for the elevation tiles, the OSM roads and, where the source
-    has them, the land outline and the contour lines; and the destinations CSV."""
+    has them, the land outline and the contour lines; the destinations CSV; and the no-fly
+    zones' polygon file (config ``field.no_fly``), when there is one."""
 
     elevation: StrPath
     roads: StrPath
     destinations: StrPath
     land: StrPath | None = None
     contours: StrPath | None = None
+    no_fly: StrPath | None = None
 
     def datasets(self) -> dict[str, StrPath]:
         """The retrieved folders given, by role, in the order of the summary's provenance."""
@@ -78,11 +81,13 @@ class FieldRun:
 
 def run_field(inputs: FieldInputs, settings: FieldSettings, outputs: FieldOutputs) -> FieldRun:
     """Build the field (:func:`~dronego.data.field.build_field`) from ``inputs`` with
-    ``settings``, locate the destinations on it, warn of every road class of
+    ``settings`` (and the no-fly zones of ``inputs.no_fly``: a destination inside one is an
+    error naming both), locate the destinations on it, warn of every road class of
     ``settings.weights`` that no way of the roads carries, and write ``outputs``: the field
     GeoTIFF and its summary (:func:`~dronego.data.field.field_summary`, with the road
     classes' counts, the located destinations and the datasets' provenance)."""
     destinations = read_destinations(inputs.destinations)
+    zones = read_no_fly(inputs.no_fly) if inputs.no_fly is not None else None
     roads = read_dataset_layer(inputs.roads)
     field, diagnostics = build_field(
         settings,
@@ -90,9 +95,20 @@ def run_field(inputs: FieldInputs, settings: FieldSettings, outputs: FieldOutput
         roads=roads,
         land=read_dataset_layer(inputs.land) if inputs.land is not None else None,
         contours=read_dataset_layer(inputs.contours) if inputs.contours is not None else None,
+        no_fly=zones,
+    )
+    labelled = (
+        list(zip(zones["zone"].astype(str), zone_masks(zones, field.grid), strict=True))
+        if zones is not None
+        else []
     )
     located = locate_destinations(
-        destinations, field.grid, field.land, source=str(inputs.destinations)
+        destinations,
+        field.grid,
+        field.land,
+        source=str(inputs.destinations),
+        no_fly=field.no_fly,
+        zones=labelled,
     )
     summary = field_summary(field, settings.weights, diagnostics)
     summary["road_classes"] = road_class_counts(roads, settings.weights)

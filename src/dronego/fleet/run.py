@@ -80,7 +80,11 @@ def run_bases(
     three CSVs rounded to 4 decimals and the GeoPackage."""
     field = read_field(field_path)
     destinations = locate_destinations(
-        read_destinations(destinations_path), field.grid, field.land, source=str(destinations_path)
+        read_destinations(destinations_path),
+        field.grid,
+        field.land,
+        source=str(destinations_path),
+        no_fly=field.no_fly,
     )
     chosen, layouts, sample = choose_bases(
         field=field,

@@ -1,5 +1,5 @@
-"""Shared drawing helpers of the figures: the field background, bases, destinations and
-saving a figure."""
+"""Shared drawing helpers of the figures: the field background, no-fly zones, bases,
+destinations and saving a figure."""
 
 from __future__ import annotations
 
@@ -9,14 +9,19 @@ import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
 from matplotlib.colors import LightSource, ListedColormap
+from matplotlib.patches import PathPatch
+from matplotlib.path import Path
 
 from dronego.data.field import Field
+from dronego.data.no_fly import mask_polygons
 from dronego.files import atomic_path
 
 #: Colour of sea cells and of the axes behind the field.
 SEA_COLOUR = "#cfe3f0"
 #: Road importance colours, for weights 1 (secondary) to 2 (motorway) on the scale 0.9 to 2.1.
 ROAD_CMAP = ListedColormap(["#ffd23f", "#f78c1f", "#e8341c", "#8e0c3a"])
+#: Colour of the no-fly zones' outline and hatching.
+NO_FLY_COLOUR = "#b91c1c"
 
 
 def shaded_relief(field: Field) -> np.ndarray:
@@ -62,6 +67,30 @@ def field_axes(field: Field, dpi: int, road_alpha: float = 1.0):
     ax.set_xlabel("x (km, grid CRS)")
     ax.set_ylabel("y (km, grid CRS)")
     return fig, ax, image
+
+
+def draw_no_fly(ax, field: Field, zorder: int = 3, label: bool = True) -> int:
+    """The field's no-fly cells (its ``no_fly`` band) on ``ax`` (axes in km of the grid CRS)
+    as red outlines with hatching, labelled "no-fly zone" once for the legend when
+    ``label``. Returns the number of outlines drawn (0 when the field has no zone)."""
+    polygons = mask_polygons(field.no_fly, field.grid)
+    for i, polygon in enumerate(polygons):
+        rings = [polygon.exterior, *polygon.interiors]
+        path = Path.make_compound_path(
+            *(Path(np.asarray(ring.coords)[:, :2] / 1000, closed=True) for ring in rings)
+        )
+        ax.add_patch(
+            PathPatch(
+                path,
+                facecolor="none",
+                edgecolor=NO_FLY_COLOUR,
+                hatch="///",
+                lw=1.2,
+                zorder=zorder,
+                label="no-fly zone" if label and i == 0 else None,
+            )
+        )
+    return len(polygons)
 
 
 def save_figure(fig, path: str | os.PathLike[str]) -> None:

@@ -14,7 +14,7 @@ from matplotlib.colors import LightSource, to_rgb
 from matplotlib.transforms import ScaledTranslation
 
 from dronego.data.field import Field
-from dronego.plots.common import ROAD_CMAP, SEA_COLOUR, draw_base, save_figure
+from dronego.plots.common import ROAD_CMAP, SEA_COLOUR, draw_base, draw_no_fly, save_figure
 from dronego.plots.routes import zoom_box
 
 #: Colours of the planner's routes (vehicle 1, 2, ...): blues, greens and violets, apart from
@@ -30,15 +30,16 @@ LAND_COLOUR = "#f3eee2"
 FIELD_NOTE = (
     "Background: the field, land in light beige (hillshaded), sea in light blue, roads coloured "
     "by importance "
-    "(yellow 1 = secondary to dark red 2 = motorway). Coverage: road importance of a route's "
-    "distinct cells; set coverage counts a cell shared by routes once."
+    "(yellow 1 = secondary to dark red 2 = motorway), no-fly zones hatched in red. Coverage: "
+    "road importance of a route's distinct cells; set coverage counts a cell shared by routes "
+    "once."
 )
 
 
 def light_relief(field: Field) -> np.ndarray:
     """RGB image (rows, columns, 3; floats in [0, 1]) of the field: land in
     :data:`LAND_COLOUR` darkened by its hillshade (by at most a quarter), sea in
-    :data:`SEA_COLOUR`."""
+    :data:`SEA_COLOUR` (the ground of no-fly zones is drawn as land)."""
     shade = LightSource(azdeg=315, altdeg=45).hillshade(
         field.elevation.astype(float),
         vert_exag=3,
@@ -46,7 +47,7 @@ def light_relief(field: Field) -> np.ndarray:
         dy=field.grid.cell_size,
     )
     image = np.asarray(to_rgb(LAND_COLOUR)) * (0.75 + 0.25 * shade)[..., None]
-    image[field.land != 1] = to_rgb(SEA_COLOUR)
+    image[~field.ground()] = to_rgb(SEA_COLOUR)
     return image
 
 
@@ -69,7 +70,8 @@ def window(field: Field, box: tuple[float, float, float, float]) -> tuple[slice,
 
 
 def _draw_window(ax, field: Field, relief: np.ndarray, box) -> None:
-    """The field inside ``box`` (hillshade, sea, roads by importance) on ``ax``, in km."""
+    """The field inside ``box`` (hillshade, sea, roads by importance, no-fly zones) on ``ax``,
+    in km."""
     rows, cols, extent = window(field, box)
     ax.set_facecolor(SEA_COLOUR)
     ax.imshow(relief[rows, cols], extent=extent, interpolation="nearest")
@@ -78,6 +80,7 @@ def _draw_window(ax, field: Field, relief: np.ndarray, box) -> None:
     ax.imshow(
         roads, extent=extent, cmap=ROAD_CMAP, vmin=0.9, vmax=2.1, interpolation="nearest", alpha=0.7
     )
+    draw_no_fly(ax, field)
     ax.set_xlim(box[0] / 1000, box[2] / 1000)
     ax.set_ylim(box[1] / 1000, box[3] / 1000)
     ax.set_aspect("equal")

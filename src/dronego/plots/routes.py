@@ -12,6 +12,7 @@ import pandas as pd
 from dronego.data.field import Field
 from dronego.plots.common import (
     draw_base,
+    draw_no_fly,
     field_axes,
     save_figure,
 )
@@ -26,8 +27,11 @@ def plot_routes(
     dpi: int = 150,
 ) -> None:
     """Routes (GeoDataFrame of LineStrings with base and rank) over the field, one colour per
-    base, the best route of each base drawn thickest; ``bases`` has base, x, y (m)."""
+    base, the best route of each base drawn thickest, the no-fly zones hatched; ``bases`` has
+    base, x, y (m)."""
     fig, ax, _ = field_axes(field, dpi, road_alpha=0.45)
+    if draw_no_fly(ax, field):
+        ax.legend(loc="lower right", fontsize=8)
     palette = plt.get_cmap("tab10")
     projected = routes.to_crs(field.grid.crs) if len(routes) else routes
     for _, r in projected.sort_values("rank", ascending=False).iterrows():

@@ -222,6 +222,39 @@ def _campaign_traces(sorties, source: str, span: float) -> list[dict[str, Any]]:
     return traces
 
 
+def no_fly_trace(field) -> dict[str, Any] | None:
+    """The "No-fly zones" layer (a plotly scatter trace as a dict, always visible) of the
+    field's no-fly cells (its ``no_fly`` band), their outlines vectorised
+    (:func:`dronego.data.no_fly.mask_polygons`) and filled, in lon/lat (EPSG:4326); None when
+    the field has no zone."""
+    import geopandas as gpd
+
+    from dronego.data.no_fly import mask_polygons
+
+    polygons = mask_polygons(field.no_fly, field.grid)
+    if not polygons:
+        return None
+    x: list[float | None] = []
+    y: list[float | None] = []
+    for polygon in gpd.GeoSeries(polygons, crs=field.grid.crs).to_crs("EPSG:4326"):
+        for ring in (polygon.exterior, *polygon.interiors):
+            coords = np.round(np.asarray(ring.coords)[:, :2], 5)
+            x += [*coords[:, 0].tolist(), None]
+            y += [*coords[:, 1].tolist(), None]
+    return {
+        "type": "scatter",
+        "mode": "lines",
+        "x": x,
+        "y": y,
+        "fill": "toself",
+        "fillcolor": "rgba(185, 28, 28, 0.25)",
+        "line": {"color": "#b91c1c", "width": 1.5},
+        "name": "No-fly zones",
+        "visible": True,
+        "hoverinfo": "name",
+    }
+
+
 def _point_trace(points, name: str, marker: dict, text, position: str, hovertext):
     """An always visible layer of labelled markers (the destinations, the bases) at the
     lon/lat points of ``points``, each with its ``text`` label at ``position`` and its
@@ -254,7 +287,8 @@ def interactive_map(
 ):
     """Plotly figure (lon/lat axes) of the bases, destinations and chosen routes over the field,
     self-contained (no map tiles): the field as a background image, each route a line with a
-    hover label, a menu to pick the experiment and legend entries to toggle each base's routes.
+    hover label, a menu to pick the experiment and legend entries to toggle each base's routes;
+    the field's no-fly zones, when it has any, as the "No-fly zones" layer (:func:`no_fly_trace`).
 
     ``bases``/``destinations``: the layers of results/bases/bases.gpkg (EPSG:4326); ``routes``:
     experiment -> results/combine/{experiment}/chosen_routes.geojson as a GeoDataFrame;
@@ -300,6 +334,9 @@ def interactive_map(
             if experiment != experiments[0]:
                 trace["visible"] = False
             fig.add_trace(trace)
+    zones = no_fly_trace(field)
+    if zones is not None:
+        fig.add_trace(zones)
     fig.add_trace(
         _point_trace(
             destinations,
@@ -340,7 +377,7 @@ def interactive_map(
             ],
         )
     )
-    fixed = 2  # destinations and bases, always shown
+    fixed = 2 + (zones is not None)  # no-fly zones, destinations and bases, always shown
     buttons = []
     for experiment in experiments:
         visible: list[Any] = []
