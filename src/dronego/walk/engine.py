@@ -167,7 +167,8 @@ def _kernel_tables(field: Field, origin: tuple[int, int], settings: WalkSettings
     ``settings`` (its MFD and decay)."""
     class_values, road_class = importance_classes(field)
     arrays = FieldArrays(
-        land=np.ascontiguousarray(field.land, dtype=np.uint8),
+        # 2 on no-fly cells: no move enters one (land 0 there) nor flies over one (K12)
+        land=np.ascontiguousarray(np.where(field.no_fly == 1, 2, field.land), dtype=np.uint8),
         road_class=road_class,
         class_values=class_values,
         elevation=np.ascontiguousarray(field.elevation, dtype=np.float32),

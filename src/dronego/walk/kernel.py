@@ -105,6 +105,8 @@ def _walk(w, walker, alpha, beta, tables, params, network, work, out):
     origin = tables.origin
     step_offsets = tables.step_offsets
     mid_offsets = tables.mid_offsets
+    closed = tables.closed
+    any_closed = tables.any_closed
     d_row = tables.d_row
     d_col = tables.d_col
     horizontal = tables.horizontal
@@ -165,6 +167,10 @@ def _walk(w, walker, alpha, beta, tables, params, network, work, out):
             kind = cell_class[qq]
             rv = road_table[(np.uint64(kind) << np.uint64(7)) | np.uint64(marks[qq] & COUNT)]
             hv = home_table[qq]
+            if any_closed and k >= 8 and closed[np.uint64(q + mid_offsets[k])] != 0:
+                kind = 0  # a two-cell move over a no-fly cell: infeasible
+                rv = 0.0
+                hv = 0.0
             p_road[k] = rv
             p_home[k] = hv
             road_sum += rv
@@ -354,13 +360,14 @@ def replay_routes(tables, params, offsets, cells):
 
     Returns (inputs (steps, features), feasible (steps, n_offsets) bool, move (steps,) int64,
     step offsets (CSR per route), distance (m) of each route recomputed). A jump that is not
-    one of the K moves raises ValueError.
+    one of the K moves (or a two-cell move over a no-fly cell) raises ValueError.
     """
     n_offsets = params.n_offsets
     cell = params.cell
     mfd = params.mfd
     class_p, elev_p = tables.cell_class, tables.elevation
     step_offsets, mid_offsets = tables.step_offsets, tables.mid_offsets
+    closed = tables.closed
     d_row, d_col, horizontal = tables.d_row, tables.d_col, tables.horizontal
     origin, wp = tables.origin, tables.width
     width = wp - 2 * PAD
@@ -394,11 +401,13 @@ def replay_routes(tables, params, offsets, cells):
             for m in range(n_offsets):
                 if step_offsets[m] == jump:
                     k = m
-            if k < 0 or class_p[padded[j + 1]] == 0:
+            if k < 0 or class_p[padded[j + 1]] == 0 or (k >= 8 and closed[q + mid_offsets[k]]):
                 raise ValueError("a route makes a move that is not one of the K moves")
             features(inputs[t], q, marks, tables, n_offsets, prev, dr, dc, s, mfd, reach)
             for m in range(n_offsets):
-                feasible[t, m] = class_p[q + step_offsets[m]] != 0
+                feasible[t, m] = class_p[q + step_offsets[m]] != 0 and not (
+                    m >= 8 and closed[q + mid_offsets[m]] != 0
+                )
             moves[t] = k
             t += 1
             nq = padded[j + 1]

@@ -48,7 +48,8 @@ SEEN = np.uint8(128)
 class FieldArrays(NamedTuple):
     """The 2-D arrays of a field and the origin of the walks, as the kernel takes them.
 
-    ``land`` (uint8, 1 on land), ``road_class`` (uint8, index of each cell's importance in
+    ``land`` (uint8: 1 on land, 2 on a cell of a no-fly zone, which no move enters or flies
+    over, 0 at sea), ``road_class`` (uint8, index of each cell's importance in
     ``class_values``, at most 254 distinct values), ``class_values`` (float64),
     ``elevation`` (float32, m), ``cell`` (cell size, m) and the origin cell
     (``origin_row``, ``origin_col``).
@@ -72,7 +73,9 @@ class FieldTables(NamedTuple):
     cells) on feasible cells within reach, else 0. Per offset k (of :data:`OFFSETS`):
     ``step_offsets[k]`` (flat), ``mid_offsets[k]`` (to the middle cell of a two-cell move),
     ``d_row[k]``, ``d_col[k]`` and ``horizontal[k]`` (m). ``origin`` is the padded flat home
-    cell and ``width`` the padded width (the field's width + 2 :data:`PAD`).
+    cell and ``width`` the padded width (the field's width + 2 :data:`PAD`). ``closed`` is 1
+    on the padded cells of a no-fly zone (a two-cell move over one is infeasible) and
+    ``any_closed`` whether there is one.
     """
 
     cell_class: np.ndarray
@@ -88,6 +91,8 @@ class FieldTables(NamedTuple):
     origin: int
     width: int
     class_values: np.ndarray
+    closed: np.ndarray
+    any_closed: bool
 
 
 @njit(cache=True, parallel=True)
@@ -107,11 +112,14 @@ def prepare_tables(field, mfd, decay):
     cells = (height + 2 * PAD) * wp
     class_p = np.zeros(cells, dtype=np.uint8)
     elev_p = np.zeros(cells, dtype=np.float32)
+    closed = np.zeros(cells, dtype=np.uint8)
     for r in prange(height):
         for c in range(width):
             qq = (r + PAD) * wp + c + PAD
             if land[r, c] == 1:
                 class_p[qq] = road_class[r, c] + 1
+            elif land[r, c] == 2:
+                closed[qq] = 1
             elev_p[qq] = elevation[r, c]
     # value_table[class * 128 + visits] = importance * decay^visits, road_table = its exp.
     value_table = np.zeros((class_values.shape[0] + 1) * 128)
@@ -161,4 +169,6 @@ def prepare_tables(field, mfd, decay):
         origin=origin,
         width=wp,
         class_values=class_values,
+        closed=closed,
+        any_closed=bool(closed.any()),
     )

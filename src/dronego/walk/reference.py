@@ -4,8 +4,8 @@ importance copy. Slow by design: it is what the compiled engine is checked again
 and timed against (``python -m dronego.bench walks``).
 
 It shares no code with the engine it checks (:mod:`dronego.walk.kernel`,
-:mod:`dronego.walk.engine`): it reads only the ``land``, ``importance``, ``elevation`` arrays
-and ``grid.cell_size`` of a field, and an engine walker table's columns."""
+:mod:`dronego.walk.engine`): it reads only the ``land``, ``importance``, ``elevation``,
+``no_fly`` arrays and ``grid.cell_size`` of a field, and an engine walker table's columns."""
 
 from __future__ import annotations
 
@@ -40,10 +40,20 @@ class ReferenceRule:
 
 
 def reference_walk(
-    land, importance, elevation, cell, origin, alpha, beta, rule: ReferenceRule, rng: random.Random
+    land,
+    importance,
+    elevation,
+    cell,
+    origin,
+    alpha,
+    beta,
+    rule: ReferenceRule,
+    rng: random.Random,
+    no_fly=None,
 ):
     """One walker under ``rule``; returns (outcome, moves, proposals, distance_m, coverage,
-    route).
+    route). A move goes onto land only; with ``no_fly`` (1 on the cells of a no-fly zone,
+    which have land 0), a two-cell move over a no-fly cell is not a candidate either.
 
     With a ``network`` (an object with U, W, b, V, c) and ``mix`` > 0, docs/model.md section 7:
     each proposal is candidate i with probability (1 - mix) / n + mix * net_i, where net is
@@ -59,6 +69,12 @@ def reference_walk(
     def feasible(r, c):
         return 0 <= r < height and 0 <= c < width and land[r][c] == 1
 
+    def allowed_move(r, c, dr, dc):
+        if not feasible(r + dr, c + dc):
+            return False
+        two = abs(dr) == 2 or abs(dc) == 2
+        return not (two and no_fly is not None and no_fly[r + dr // 2][c + dc // 2] == 1)
+
     r, c = origin
     s = 0.0
     moves = proposals = 0
@@ -68,7 +84,7 @@ def reference_walk(
     previous = None
     while True:
         candidates = [
-            (r + dr, c + dc, dr, dc) for dr, dc in NEIGHBOURS[K] if feasible(r + dr, c + dc)
+            (r + dr, c + dc, dr, dc) for dr, dc in NEIGHBOURS[K] if allowed_move(r, c, dr, dc)
         ]
         if not candidates:
             return "trapped", moves, proposals, s, _coverage(seen, importance), route
@@ -88,7 +104,7 @@ def reference_walk(
             x += [hr / reach, hc / reach, math.hypot(hr, hc) / reach, s / mfd]
             new_hidden = np.tanh(network.U @ np.array(x) + network.W @ hidden + network.b)
             logits = network.V @ new_hidden + network.c
-            allowed = [k for k, (dr, dc) in enumerate(NEIGHBOURS[K]) if feasible(r + dr, c + dc)]
+            allowed = [k for k, (dr, dc) in enumerate(NEIGHBOURS[K]) if allowed_move(r, c, dr, dc)]
             net = _softmax([logits[k] for k in allowed])
             q = [(1 - mix) / len(candidates) + mix * p for p in net]
             i = _draw(q, rng)
@@ -165,6 +181,7 @@ def reference_batch(
 ):
     """Walkers with the given per-walker alpha and beta; each its own ``random.Random``."""
     land = field.land.tolist()
+    no_fly = field.no_fly.tolist() if field.no_fly is not None else None
     importance = field.importance.astype(float).tolist()
     elevation = field.elevation.astype(float).tolist()
     rule = ReferenceRule(K, mfd, decay, max_proposals, radial, network, mix)
@@ -173,7 +190,9 @@ def reference_batch(
     for i, (alpha, beta) in enumerate(zip(alphas, betas, strict=True)):
         rng = random.Random(seed * 1_000_003 + i)
         out.append(
-            reference_walk(land, importance, elevation, cell, origin, alpha, beta, rule, rng)
+            reference_walk(
+                land, importance, elevation, cell, origin, alpha, beta, rule, rng, no_fly
+            )
         )
     return out
 

@@ -1,0 +1,262 @@
+"""No-fly zones (config ``field.no_fly``, docs/model.md section 11): the cells a zone polygon
+touches leave the land, the walk, the planner and the reach never enter them, and the field
+summary counts them.
+
+Expected cells are found here with shapely (every grid cell's square that the polygon
+intersects), not with the rasteriser under test.
+"""
+
+from __future__ import annotations
+
+import json
+
+import geopandas as gpd
+import numpy as np
+import pytest
+import shapely
+from shapely.geometry import LineString, Polygon, box
+
+from dronego.data.field import build_field, close_no_fly, field_summary
+from dronego.data.grid import grid_for_bounds
+from dronego.data.no_fly import mask_polygons, rasterize_no_fly, read_no_fly
+from dronego.errors import InputDataError
+from dronego.planner.plan import PlannerSettings, plan_routes, prepare
+from dronego.routes.reach import reach_cells
+from dronego.walk.engine import simulate
+from dronego.walk.reference import assert_agrees, reference_batch, summary
+
+from helpers import ALBERS, ROOT, WEIGHTS, field_settings, settings, toy_field, write_tile
+
+
+def touched_cells(polygon: shapely.Geometry, grid) -> np.ndarray:
+    """Boolean mask of the cells whose square intersects ``polygon`` (grid CRS)."""
+    t = grid.transform
+    out = np.zeros(grid.shape, dtype=bool)
+    for r in range(grid.height):
+        for c in range(grid.width):
+            x0, y1 = t.c + c * t.a, t.f + r * t.e
+            out[r, c] = polygon.intersects(box(x0, y1 + t.e, x0 + t.a, y1))
+    return out
+
+
+def centre_cells(polygon: shapely.Geometry, grid) -> np.ndarray:
+    """Boolean mask of the cells whose centre lies inside ``polygon`` (grid CRS)."""
+    xs, ys = grid.centres()
+    return shapely.contains_xy(polygon, xs, ys)
+
+
+# A triangle on a 20 x 20 grid of 100 m cells (Albers), edges off the cell boundaries: many
+# cells it touches do not have their centre inside it.
+GRID = grid_for_bounds((0, 0, 2000, 2000), 100.0, 0, ALBERS)
+TRIANGLE = Polygon([(330, 420), (1470, 610), (760, 1530)])
+
+
+@pytest.mark.parametrize("crs", ["EPSG:4326", "EPSG:3857", ALBERS])
+def test_every_cell_a_zone_touches_is_marked_in_any_crs(crs):
+    zones = gpd.GeoDataFrame(
+        {"zone": ["T"]}, geometry=gpd.GeoSeries([TRIANGLE], crs=ALBERS).to_crs(crs), crs=crs
+    )
+    mask, counts = rasterize_no_fly(zones, GRID)
+    # The triangle back in the grid CRS (a few mm off after the round trip through lon/lat).
+    back = zones.to_crs(ALBERS).geometry.iloc[0]
+    expected = touched_cells(back, GRID)
+    assert (expected & ~centre_cells(back, GRID)).sum() > 10  # all_touched matters here
+    assert np.array_equal(mask == 1, expected)
+    assert counts == [{"zone": "T", "cells": int(expected.sum())}]
+    # The maps' outlines of those cells cover exactly them.
+    (outline,) = mask_polygons(mask, GRID)
+    assert outline.area == pytest.approx(expected.sum() * 100.0**2)
+
+
+def test_a_zone_outside_the_grid_is_warned_of_by_name(caplog):
+    far = box(50_000, 50_000, 51_000, 51_000)
+    zones = gpd.GeoDataFrame({"zone": ["T", "far away"]}, geometry=[TRIANGLE, far], crs=ALBERS)
+    with caplog.at_level("WARNING", logger="dronego.data.no_fly"):
+        mask, counts = rasterize_no_fly(zones, GRID)
+    assert counts[1] == {"zone": "far away", "cells": 0}
+    assert [r.getMessage() for r in caplog.records] == [
+        "no-fly zone far away lies wholly outside the field grid: it changes nothing"
+    ]
+    assert np.array_equal(mask == 1, touched_cells(TRIANGLE, GRID))
+
+
+def test_read_no_fly_labels_zones_and_names_a_file_without_polygons(tmp_path):
+    zones = read_no_fly(ROOT / "config" / "test" / "no_fly.geojson")
+    assert zones.crs == "EPSG:4326" and len(zones) == 2
+    assert zones["zone"].iloc[0].startswith("SIG Isla Grande airport")
+    lines = tmp_path / "lines.geojson"
+    gpd.GeoDataFrame(geometry=[LineString([(0, 0), (1, 1)])], crs="EPSG:4326").to_file(lines)
+    with pytest.raises(InputDataError, match=f"field.no_fly {lines}: expected polygons only"):
+        read_no_fly(lines)
+
+
+# ---------------------------------------------------------------------------- the field
+
+
+def island(tmp_path):
+    """Inputs of build_field: one DEM tile (a plane above 0 m: land everywhere) and two roads
+    crossing at (-66.15, 18.35)."""
+    tile = write_tile(tmp_path / "t.tif", -66.2, 18.4)
+    roads = gpd.GeoDataFrame(
+        {"highway": ["primary", "motorway"]},
+        geometry=[
+            LineString([(-66.19, 18.35), (-66.11, 18.35)]),
+            LineString([(-66.15, 18.31), (-66.15, 18.39)]),
+        ],
+        crs="EPSG:4326",
+    )
+    return field_settings((-66.2, 18.3, -66.1, 18.4)), [tile], roads
+
+
+def test_build_field_closes_every_touched_cell_and_counts_them(tmp_path):
+    settings_, tiles, roads = island(tmp_path)
+    open_field, _ = build_field(settings_, tiles=tiles, roads=roads)
+    # A zone over the crossing, given in Web Mercator.
+    zone = gpd.GeoSeries([box(-66.157, 18.343, -66.141, 18.356)], crs="EPSG:4326")
+    zones = gpd.GeoDataFrame({"zone": ["crossing"]}, geometry=zone.to_crs("EPSG:3857"))
+    field, diagnostics = build_field(settings_, tiles=tiles, roads=roads, no_fly=zones)
+    inside = touched_cells(zones.to_crs(field.grid.crs).geometry.iloc[0], field.grid)
+    assert np.array_equal(field.no_fly == 1, inside)
+    assert (field.land[inside] == 0).all() and (field.importance[inside] == 0).all()
+    # Everything else is the field without the zone; elevation is kept everywhere.
+    assert np.array_equal(field.land[~inside], open_field.land[~inside])
+    assert np.array_equal(field.importance[~inside], open_field.importance[~inside])
+    assert np.array_equal(field.elevation, open_field.elevation)
+    assert (open_field.no_fly == 0).all()
+    roads_taken = inside & (open_field.importance > 0)
+    assert roads_taken.sum() > 10  # both roads cross the zone
+    summary = field_summary(field, WEIGHTS, diagnostics)
+    taken = float(open_field.importance[inside].sum())
+    assert summary["no_fly"] == {
+        "zones": [{"zone": "crossing", "cells": int(inside.sum())}],
+        "cells": int(inside.sum()),
+        "land_cells": int(inside.sum()),
+        "road_cells": int(roads_taken.sum()),
+        "road_importance": pytest.approx(taken, abs=1e-3),
+        "road_importance_share": pytest.approx(taken / open_field.importance.sum(), abs=1e-6),
+    }
+    assert summary["land_cells"] == int(open_field.land.sum() - inside.sum())
+    json.dumps(summary)  # the summary is written as JSON
+    # Without zones the block is there, empty.
+    assert field_summary(open_field, WEIGHTS, build_field(settings_, tiles=tiles, roads=roads)[1])[
+        "no_fly"
+    ] == {
+        "zones": [],
+        "cells": 0,
+        "land_cells": 0,
+        "road_cells": 0,
+        "road_importance": 0.0,
+        "road_importance_share": 0.0,
+    }
+
+
+# ---------------------------------------------------------------------------- toy fields
+
+SIZE = 30
+ROW = 15  # the only road: row 15, columns 2 to 27
+ROAD = {(ROW, c): 1.0 for c in range(2, SIZE - 2)}
+BASE = (ROW, 10)
+
+
+def zone_field(rows: range, cols: range):
+    """:func:`~helpers.toy_field` with its one road and the cells ``rows`` x ``cols`` closed
+    by a no-fly zone."""
+    mask = np.zeros((SIZE, SIZE), np.uint8)
+    mask[rows.start : rows.stop, cols.start : cols.stop] = 1
+    return close_no_fly(toy_field(SIZE, ROAD), mask)
+
+
+def route_rowcols(cells):
+    rows, cols = np.divmod(np.asarray(cells, dtype=np.int64), SIZE)
+    return rows, cols
+
+
+def overflown(cells) -> set[tuple[int, int]]:
+    """The cells a route flies over: its cells and the middle cell of every two-cell move."""
+    rows, cols = route_rowcols(cells)
+    two = (np.abs(np.diff(rows)) == 2) | (np.abs(np.diff(cols)) == 2)
+    mid_rows = ((rows[:-1] + rows[1:]) // 2)[two]
+    mid_cols = ((cols[:-1] + cols[1:]) // 2)[two]
+    return set(zip(rows.tolist(), cols.tolist(), strict=True)) | set(
+        zip(mid_rows.tolist(), mid_cols.tolist(), strict=True)
+    )
+
+
+def walk_routes(field, K, walkers=1500):
+    result = simulate(field, BASE, settings(K=K, mfd_m=3000.0), np.arange(walkers), seed=4)
+    return [result.route(i) for i in range(len(result.table))]
+
+
+@pytest.mark.parametrize("K", [8, 12])
+def test_walks_stop_short_of_a_zone_across_the_whole_field(K):
+    """A one-cell-wide zone across every row at column 16: no walk enters it or flies over it
+    with a two-cell move, so none gets beyond it."""
+    open_routes = walk_routes(toy_field(SIZE, ROAD), K)
+    assert max(route_rowcols(r)[1].max() for r in open_routes) > 17  # they would go east
+    field = zone_field(range(0, SIZE), range(16, 17))
+    for route in walk_routes(field, K):
+        assert all(c < 16 for _, c in overflown(route))
+
+
+@pytest.mark.parametrize("K", [8, 12])
+def test_walks_go_round_a_zone_across_the_road(K):
+    """A 3 x 1 block across the road: walks reach the road beyond it only round it."""
+    field = zone_field(range(ROW - 1, ROW + 2), range(16, 17))
+    closed = {(int(r), int(c)) for r, c in zip(*np.nonzero(field.no_fly), strict=True)}
+    beyond = 0
+    for route in walk_routes(field, K):
+        assert not overflown(route) & closed
+        rows, cols = route_rowcols(route)
+        beyond += bool(((rows == ROW) & (cols >= 17)).any())
+    assert beyond > 0
+
+
+def plan(field, budget_m):
+    s = PlannerSettings(budget_m=budget_m, time_limit_s=20, iteration_limit=200, seed=3)
+    return plan_routes(prepare(field, BASE, s), 1, s)
+
+
+def test_planned_routes_go_round_a_zone_across_the_road():
+    field = zone_field(range(ROW - 1, ROW + 2), range(16, 17))
+    (route,) = plan(field, 6000.0).routes
+    rows, cols = route_rowcols(route)
+    assert (field.no_fly[rows, cols] == 0).all() and (field.land[rows, cols] == 1).all()
+    # The whole road outside the zone fits in the budget with the detour: it is filmed.
+    east = {(ROW, c) for c in range(17, SIZE - 2)}
+    assert east <= set(zip(rows.tolist(), cols.tolist(), strict=True))
+
+
+def test_planned_routes_and_the_reach_stop_at_a_zone_across_the_whole_field():
+    field = zone_field(range(0, SIZE), range(16, 17))
+    width = SIZE
+    (route,) = plan(field, 5000.0).routes
+    assert route_rowcols(route)[1].max() < 16
+    east = {ROW * width + c for c in range(16, SIZE - 2)}
+    assert east <= set(reach_cells(toy_field(SIZE, ROAD), BASE, 5000.0).tolist())
+    reach = set(reach_cells(field, BASE, 5000.0).tolist())
+    assert not reach & east  # the zone cell and the road behind it are out of reach
+    assert {ROW * width + c for c in range(2, 16)} <= reach
+
+
+def test_engine_agrees_with_the_reference_beside_a_zone():
+    """K12 walks beside a one-cell-wide zone across the field, two cells east of the base (its
+    two-cell moves over the zone refused): the engine and the literal reference agree
+    (outcome shares, mean coverage, moves, distance, proposals within 4 standard errors)."""
+    field = zone_field(range(0, SIZE), range(12, 13))
+    s = settings(K=12, mfd_m=2000.0)
+    engine = simulate(field, BASE, s, np.arange(20000), seed=7).table
+    n_ref = 2000
+    ref = summary(
+        reference_batch(
+            field,
+            BASE,
+            s.K,
+            engine["alpha"][:n_ref],
+            engine["beta"][:n_ref],
+            s.mfd_m,
+            s.decay,
+            s.max_proposals,
+            seed=99,
+        )
+    )
+    assert_agrees(engine, ref)
