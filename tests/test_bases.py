@@ -11,7 +11,7 @@ from affine import Affine
 from pyproj import Geod, Transformer
 
 from dronego.data.destinations import locate_destinations
-from dronego.data.field import Field, write_field
+from dronego.data.field import Field, close_no_fly, write_field
 from dronego.data.grid import Grid
 from dronego.errors import ConfigError
 from dronego.fleet.base_settings import BaseSettings
@@ -435,3 +435,28 @@ def test_base_settings_are_read_from_the_config_keys():
     bad = {**config, "fleet": {**config["fleet"], "range_model": "straight"}}
     with pytest.raises(ConfigError, match=r"config key fleet\.range_model"):
         BaseSettings.from_config(bad)
+
+
+def test_a_centroid_inside_a_no_fly_zone_snaps_to_the_nearest_allowed_road_cell():
+    """Two destinations either side of a 5 x 5 km zone put the one base's centroid inside it:
+    the base goes to the nearest road cell outside the zone, not into it."""
+    field = synthetic_field(21, 21)
+    zone = np.zeros(field.grid.shape, np.uint8)
+    zone[8:13, 8:13] = 1
+    field = close_no_fly(field, zone)
+    dests = synthetic_destinations(field, {"A": (3.5, 10.5), "B": (17.5, 10.5)})
+    plans = synthetic_plans({("A", "X"): 100.0, ("B", "X"): 100.0}, "round_trip")
+    one, _, sample = choose(field, dests, plans, "round_trip", k_max=1, **SYNTH)
+    assert not (field.no_fly[sample["row"], sample["col"]] == 1).any()
+    (base,) = one.bases.itertuples()
+    t = field.grid.transform
+    centroid_col = int((base.centroid_x - t.c) // t.a)
+    centroid_row = int((base.centroid_y - t.f) // t.e)
+    assert field.no_fly[centroid_row, centroid_col] == 1  # the case: a centroid in the zone
+    assert field.no_fly[base.row, base.col] == 0 and field.land[base.row, base.col] == 1
+    # The nearest cell outside the zone, found here from the cell centres.
+    rows, cols = np.nonzero(field.no_fly == 0)
+    d2 = (t.c + (cols + 0.5) * t.a - base.centroid_x) ** 2 + (
+        t.f + (rows + 0.5) * t.e - base.centroid_y
+    ) ** 2
+    assert base.snap_km == pytest.approx(np.sqrt(d2.min()) / 1000)

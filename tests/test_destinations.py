@@ -67,3 +67,30 @@ def test_locate_outside_grid_and_at_sea(tmp_path):
     land[10, 10] = 0
     with pytest.raises(InputDataError, match=r"destination IN .* sea cell"):
         locate_destinations(inside, grid, land, source="d.csv")
+
+
+def test_a_destination_inside_a_no_fly_zone_is_named_with_the_zone(tmp_path):
+    table = read_destinations(write(tmp_path, "IN,in,18.40,-66.10,1,0,0\n"))
+    x, y = grid_for_bounds((0, 0, 1, 1), 1, 0, ALBERS).lonlat_to_xy(-66.10, 18.40)
+    grid = grid_for_bounds((x - 1000, y - 1000, x + 1000, y + 1000), 100, 0, ALBERS)
+    land = np.ones(grid.shape, np.uint8)
+    no_fly = np.zeros(grid.shape, np.uint8)
+    other, airport = np.zeros(grid.shape, bool), np.zeros(grid.shape, bool)
+    other[0:3, 0:3] = True
+    airport[9:12, 9:12] = True
+    no_fly[other | airport] = 1
+    land[no_fly == 1] = 0  # as the field has it: zone cells are off the land
+    zones = [("other", other), ("the airport", airport)]
+    with pytest.raises(
+        InputDataError,
+        match=r"d.csv: destination IN \(18.4, -66.1\) lies inside no-fly zone the airport "
+        r"\(row 10, column 10\)",
+    ):
+        locate_destinations(table, grid, land, source="d.csv", no_fly=no_fly, zones=zones)
+    # Without the zones' labels (fleet stage, from the field's no_fly band): still a zone.
+    with pytest.raises(InputDataError, match=r"destination IN .* inside a no-fly zone"):
+        locate_destinations(table, grid, land, no_fly=no_fly)
+    # Outside every zone it is located.
+    no_fly[10, 10], land[10, 10] = 0, 1
+    located = locate_destinations(table, grid, land, no_fly=no_fly, zones=zones)
+    assert (located["row"].iloc[0], located["col"].iloc[0]) == (10, 10)

@@ -260,3 +260,56 @@ def test_engine_agrees_with_the_reference_beside_a_zone():
         )
     )
     assert_agrees(engine, ref)
+
+
+# ---------------------------------------------------------------------------- real data
+
+
+def test_the_example_zones_on_the_test_field(mirror, tmp_path):
+    """config/test/no_fly.geojson on the field of config/test.yaml's region built from the
+    mirror: both zones close the cells they touch, the test destinations lie outside them,
+    one moved into the airport's zone is an error naming it, and the quick-look map draws
+    both outlines."""
+    import matplotlib.pyplot as plt
+    import yaml
+
+    from dronego.data.destinations import locate_destinations, read_destinations
+    from dronego.data.field import FieldSettings
+    from dronego.data.no_fly import zone_masks
+    from dronego.plots.common import draw_no_fly, field_axes
+
+    config = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
+    bbox = yaml.safe_load((ROOT / "config" / "test.yaml").read_text())["region"]["bbox"]
+    zones = read_no_fly(ROOT / "config" / "test" / "no_fly.geojson")
+    field, diagnostics = build_field(
+        FieldSettings.from_config(config["field"], bbox),
+        tiles=sorted((mirror / "elevation/srtm1").glob("*.hgt.zip")),
+        roads=gpd.read_file(mirror / "roads/osm/pr_osm_highways_2024.gpkg", bbox=tuple(bbox)),
+        land=gpd.read_file(mirror / "land/pr_osm_island.gpkg"),
+        contours=gpd.read_file(
+            mirror / "elevation/contours/contprl010a_contours.gpkg", bbox=tuple(bbox)
+        ),
+        no_fly=zones,
+    )
+    block = diagnostics["no_fly"]
+    expected = np.zeros(field.grid.shape, bool)
+    for polygon in zones.to_crs(field.grid.crs).geometry:
+        expected |= touched_cells(polygon, field.grid)
+    assert np.array_equal(field.no_fly == 1, expected)
+    assert [z["zone"] for z in block["zones"]] == list(zones["zone"])
+    assert all(z["cells"] > 10 for z in block["zones"])
+    assert block["cells"] == int(expected.sum()) and block["land_cells"] > 0
+    assert block["road_cells"] > 0 and 0 < block["road_importance_share"] < 0.05
+    assert (field.land[expected] == 0).all() and (field.importance[expected] == 0).all()
+    table = read_destinations(ROOT / "config" / "test" / "destinations.csv")
+    labelled = list(zip(zones["zone"], zone_masks(zones, field.grid), strict=True))
+    located = locate_destinations(
+        table, field.grid, field.land, no_fly=field.no_fly, zones=labelled
+    )
+    assert len(located) == len(table)
+    moved = table.iloc[:1].assign(lat=18.456, lon=-66.098)  # onto Isla Grande airport
+    with pytest.raises(InputDataError, match=r"HPS .* inside no-fly zone SIG Isla Grande"):
+        locate_destinations(moved, field.grid, field.land, no_fly=field.no_fly, zones=labelled)
+    fig, ax, _ = field_axes(field, dpi=50)
+    assert draw_no_fly(ax, field) == 2
+    plt.close(fig)
