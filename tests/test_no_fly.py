@@ -313,3 +313,50 @@ def test_the_example_zones_on_the_test_field(mirror, tmp_path):
     fig, ax, _ = field_axes(field, dpi=50)
     assert draw_no_fly(ax, field) == 2
     plt.close(fig)
+
+
+def test_a_walk_from_a_zone_cell_is_an_error_naming_the_zone():
+    field = zone_field(range(ROW - 1, ROW + 2), range(16, 17))
+    with pytest.raises(InputDataError, match=r"base 2 at row 15, column 16 lies in a no-fly zone"):
+        simulate(field, (ROW, 16), settings(), np.arange(3), seed=1, origin_name="base 2")
+
+
+def test_run_field_reads_the_zones_file_and_writes_the_band_and_summary(tmp_path):
+    """The entry point of rule build_field with ``field.no_fly``: the zones (a GeoPackage in
+    Web Mercator) reach the GeoTIFF's no_fly band and the summary; a destination inside a
+    zone is an error naming it."""
+    import rasterio
+
+    from dronego.data.field import BANDS
+    from dronego.data.run import FieldInputs, FieldOutputs, run_field
+
+    settings_, (tile,), roads = island(tmp_path)
+    for role in ("elevation", "roads"):
+        folder = tmp_path / role
+        folder.mkdir()
+        (folder / "provenance.json").write_text(json.dumps({"role": role}))
+    tile.rename(tmp_path / "elevation" / "t.tif")
+    roads.to_file(tmp_path / "roads" / "roads.gpkg", driver="GPKG")
+    zone = gpd.GeoSeries([box(-66.157, 18.343, -66.141, 18.356)], crs="EPSG:4326")
+    zones = tmp_path / "zones.gpkg"
+    gpd.GeoDataFrame({"name": ["crossing"]}, geometry=zone.to_crs("EPSG:3857")).to_file(zones)
+    destinations = tmp_path / "destinations.csv"
+    destinations.write_text("id,name,lat,lon,MED1,MED2,MED3\nE,east,18.38,-66.12,1,0,0\n")
+    inputs = FieldInputs(
+        elevation=tmp_path / "elevation",
+        roads=tmp_path / "roads",
+        destinations=destinations,
+        no_fly=zones,
+    )
+    outputs = FieldOutputs.in_folder(tmp_path / "field")
+    run = run_field(inputs, settings_, outputs)
+    inside = touched_cells(zone.to_crs(run.field.grid.crs).iloc[0], run.field.grid)
+    with rasterio.open(outputs.field) as src:
+        band = src.read(BANDS.index("no_fly") + 1)
+    assert np.array_equal(band == 1, inside)
+    block = json.loads(outputs.summary.read_text())["no_fly"]
+    assert block["zones"] == [{"zone": "crossing", "cells": int(inside.sum())}]
+    assert block["road_cells"] > 10
+    destinations.write_text("id,name,lat,lon,MED1,MED2,MED3\nX,crossing,18.35,-66.15,1,0,0\n")
+    with pytest.raises(InputDataError, match=r"destination X \(18.35, -66.15\) .* zone crossing"):
+        run_field(inputs, settings_, outputs)

@@ -138,9 +138,12 @@ class WalkResult:
 
 
 def check_origin(field: Field, row: int, col: int, name: str = "base") -> int:
-    """Flat index of a walk origin; a cell outside the grid or at sea is an error naming it."""
+    """Flat index of a walk origin; a cell outside the grid, in a no-fly zone or at sea is an
+    error naming it."""
     if not (0 <= row < field.grid.height and 0 <= col < field.grid.width):
         raise InputDataError(f"{name} at row {row}, column {col} lies outside the field grid")
+    if field.no_fly[row, col] == 1:
+        raise InputDataError(f"{name} at row {row}, column {col} lies in a no-fly zone")
     if field.land[row, col] != 1:
         raise InputDataError(f"{name} at row {row}, column {col} lies on a sea cell")
     return int(row) * field.grid.width + int(col)
