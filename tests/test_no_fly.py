@@ -360,3 +360,23 @@ def test_run_field_reads_the_zones_file_and_writes_the_band_and_summary(tmp_path
     destinations.write_text("id,name,lat,lon,MED1,MED2,MED3\nX,crossing,18.35,-66.15,1,0,0\n")
     with pytest.raises(InputDataError, match=r"destination X \(18.35, -66.15\) .* zone crossing"):
         run_field(inputs, settings_, outputs)
+
+
+def test_the_maps_shade_the_ground_of_a_zone_as_land_and_outline_it():
+    """A zone on land is drawn as land under its hatching (not as sea), and its outline."""
+    import matplotlib.pyplot as plt
+
+    from dronego.plots.common import draw_no_fly, field_axes, shaded_relief
+
+    field = zone_field(range(ROW - 1, ROW + 2), range(16, 17))
+    field.land[0, 0] = 0  # one sea cell, outside the zone
+    relief = shaded_relief(field)
+    zone = field.no_fly == 1
+    assert np.allclose(relief[zone], relief[ROW + 5, 16])  # flat land: the same shade
+    assert not np.allclose(relief[zone], relief[0, 0])  # not the sea's colour
+    fig, ax, _ = field_axes(field, dpi=50)
+    assert draw_no_fly(ax, field) == 1
+    (patch,) = ax.patches
+    box_km = patch.get_path().get_extents()
+    assert box_km.width == pytest.approx(0.1) and box_km.height == pytest.approx(0.3)
+    plt.close(fig)

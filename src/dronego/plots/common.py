@@ -26,8 +26,8 @@ NO_FLY_COLOUR = "#b91c1c"
 
 def shaded_relief(field: Field) -> np.ndarray:
     """RGBA image (rows, columns, 4; floats in [0, 1]) of the field's hillshaded elevation
-    on land, sea cells in :data:`SEA_COLOUR`."""
-    on_land = field.land == 1
+    on land, sea cells in :data:`SEA_COLOUR` (the ground of no-fly zones is shaded as land)."""
+    on_land = field.ground()
     top = max(50.0, float(field.elevation[on_land].max())) if on_land.any() else 50.0
     shade = LightSource(azdeg=315, altdeg=45).shade(
         field.elevation.astype(float),
