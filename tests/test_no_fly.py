@@ -25,7 +25,16 @@ from dronego.routes.reach import reach_cells
 from dronego.walk.engine import simulate
 from dronego.walk.reference import assert_agrees, reference_batch, summary
 
-from helpers import ALBERS, ROOT, WEIGHTS, field_settings, settings, toy_field, write_tile
+from helpers import (
+    ALBERS,
+    ROOT,
+    WEIGHTS,
+    field_settings,
+    map_bases_and_destinations,
+    settings,
+    toy_field,
+    write_tile,
+)
 
 
 def touched_cells(polygon: shapely.Geometry, grid) -> np.ndarray:
@@ -380,3 +389,61 @@ def test_the_maps_shade_the_ground_of_a_zone_as_land_and_outline_it():
     box_km = patch.get_path().get_extents()
     assert box_km.width == pytest.approx(0.1) and box_km.height == pytest.approx(0.3)
     plt.close(fig)
+
+
+def test_the_report_lists_the_zones_and_the_interactive_map_draws_them():
+    from dronego.report.field_and_fleet import field_key_figures
+    from dronego.report.map import interactive_map, no_fly_trace
+
+    field = zone_field(range(ROW - 1, ROW + 2), range(16, 17))
+    # The layer's outline, back in the grid CRS, is the zone's 1 x 3 cells.
+    trace = no_fly_trace(field)
+    assert trace["name"] == "No-fly zones" and trace["fill"] == "toself"
+    ring = [(x, y) for x, y in zip(trace["x"], trace["y"], strict=True) if x is not None]
+    outline = gpd.GeoSeries([Polygon(ring)], crs="EPSG:4326").to_crs(field.grid.crs).iloc[0]
+    t = field.grid.transform
+    expected = (t.c + 1600, t.f - 1700, t.c + 1700, t.f - 1400)  # rows 14-16, column 16
+    assert outline.bounds == pytest.approx(expected, abs=1.5)  # m: rounded to 1e-5 degrees
+    assert outline.area == pytest.approx(3 * 100.0**2, rel=0.02)
+    assert no_fly_trace(toy_field(SIZE, ROAD)) is None
+    # In the map: one always visible layer, also under every menu entry.
+    bases, destinations = map_bases_and_destinations()
+    line = LineString([bases.geometry.iloc[0].coords[0], destinations.geometry.iloc[0].coords[0]])
+    routes = {
+        e: gpd.GeoDataFrame(
+            {"base": [1], "role": ["fleet"], "walker": [1], "coverage": [1.0], "order": [1.0]},
+            geometry=[line],
+            crs="EPSG:4326",
+        )
+        for e in ("preliminary", "modified")
+    }
+    fig = interactive_map(field, bases, destinations, routes)
+    names = [t.name for t in fig.data]
+    assert names.count("No-fly zones") == 1
+    where = names.index("No-fly zones")
+    for button in fig.layout.updatemenus[0].buttons:
+        visible = button.args[0]["visible"]
+        assert len(visible) == len(fig.data) and visible[where] is True
+    summary = {
+        "shape": {"rows": 2, "columns": 2},
+        "cell_size_m": 100,
+        "land_cells": 3,
+        "land_area_km2": 0.03,
+        "road_cells": 1,
+        "elevation_m": {"min": 0, "max": 1},
+        "no_fly": {
+            "zones": [{"zone": "airport", "cells": 12}],
+            "cells": 12,
+            "land_cells": 10,
+            "road_cells": 4,
+            "road_importance": 6.5,
+            "road_importance_share": 0.0123,
+        },
+    }
+    rows = field_key_figures(summary).set_index("quantity")["value"]
+    assert rows["no-fly zones (1)"] == "airport (12 cells)"
+    assert rows["taken out by the no-fly zones"] == (
+        "10 land cells, 4 road cells, road importance 6.5 (1.23 % of the field's)"
+    )
+    del summary["no_fly"]
+    assert not any("no-fly" in q for q in field_key_figures(summary)["quantity"])

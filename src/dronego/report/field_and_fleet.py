@@ -14,7 +14,8 @@ from dronego.report.paper import PAPER_RANGES
 
 
 def field_key_figures(summary: Mapping[str, Any]) -> pd.DataFrame:
-    """Key figures of ``results/field/summary.json`` as a (quantity, value) table."""
+    """Key figures of ``results/field/summary.json`` as a (quantity, value) table, with the
+    no-fly zones and what they take out when there are any."""
     shape = summary["shape"]
     rows = [
         ("grid (rows x columns)", f"{shape['rows']} x {shape['columns']}"),
@@ -49,6 +50,18 @@ def field_key_figures(summary: Mapping[str, Any]) -> pd.DataFrame:
                 "contours against the DEM (bias, RMSE, correlation)",
                 f"{agreement['bias_m']:+.1f} m, {agreement['rmse_m']:.1f} m, "
                 f"{agreement['correlation']:.3f} ({agreement['cells']:,} cells)",
+            )
+        )
+    zones = summary.get("no_fly", {})
+    if zones.get("zones"):
+        names = ", ".join(f"{z['zone']} ({z['cells']:,} cells)" for z in zones["zones"])
+        rows.append((f"no-fly zones ({len(zones['zones'])})", names))
+        rows.append(
+            (
+                "taken out by the no-fly zones",
+                f"{zones['land_cells']:,} land cells, {zones['road_cells']:,} road cells, "
+                f"road importance {zones['road_importance']:,.1f} "
+                f"({100 * zones['road_importance_share']:.2f} % of the field's)",
             )
         )
     rows.append(("destinations", ", ".join(d["id"] for d in summary.get("destinations", []))))
