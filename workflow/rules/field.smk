@@ -1,4 +1,5 @@
-# The field (docs/model.md section 2): elevation, road importance and land on the equal-area grid.
+# The field (docs/model.md section 2): elevation, road importance and land on the equal-area grid,
+# and the no-fly zones' cells when field.no_fly names a polygon file (an input then: no_fly_input).
 
 
 rule build_field:
