@@ -75,11 +75,20 @@ def test_every_rule_ran_and_logged(shared_run):
 
 def test_field_outputs(shared_run):
     with rasterio.open(shared_run / "results/field/field.tif") as src:
-        assert src.descriptions == ("elevation", "importance", "land", "elevation_source")
+        assert src.descriptions == (
+            "elevation",
+            "importance",
+            "land",
+            "elevation_source",
+            "no_fly",
+        )
         assert src.res == (100.0, 100.0)
         land = src.read(3)
         source = src.read(4)
+        no_fly = src.read(5)
     summary = json.loads((shared_run / "results/field/summary.json").read_text())
+    # field.no_fly is null in the test config: no zone, nothing taken out.
+    assert not no_fly.any() and summary["no_fly"]["cells"] == 0
     assert summary["shape"] == {"rows": land.shape[0], "columns": land.shape[1]}
     assert summary["land_cells"] == int(land.sum()) > 10_000
     # The test region straddles 66 W: both SRTM and contour-filled cells.
