@@ -16,15 +16,15 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
-import pytest
 import rasterio
 import yaml
 from rasterio.transform import from_origin
 
 from dronego.data.field import Field
 from dronego.data.grid import grid_for_bounds
-from dronego.export.missions import route_waypoints
 from dronego.walk.engine import WalkSettings
+
+from plan_reader import check_flight, json_plan
 
 # ---------------------------------------------------------------------------- project paths
 
@@ -202,22 +202,43 @@ def square_loop(top, left, side, weight):
 # ---------------------------------------------------------------------------- flight plans
 
 
-def check_plan(plan: dict, field, cells: np.ndarray, height: float) -> None:
-    """A plan takes off at the route's first cell, visits every later cell centre at the
-    cell's elevation + height (AMSL), then returns to launch."""
+#: The config's ``missions`` section (config/config.yaml's defaults), as a rule passes it.
+MISSIONS = {
+    "height_m": 50,
+    "max_speed_ms": 20,
+    "min_clearance_m": 30,
+    "altitude_tolerance_m": 15,
+    "max_items": 500,
+}
+
+
+def check_plan(
+    plan: dict,
+    field,
+    cells: np.ndarray,
+    height: float,
+    min_clearance: float = 30.0,
+    speed_ms: float | None = None,
+    max_items: int = 500,
+):
+    """A plan (QGroundControl JSON) flies the route ``cells`` on ``field``: take-off at the
+    base, one ground-speed item, waypoints AMSL at least ``height`` above their terrain that
+    keep ``min_clearance`` above the terrain along every leg and fly over every cell the route
+    is credited with, back at the base, return to launch (:func:`plan_reader.check_flight`).
+    Returns what was measured (:class:`plan_reader.Flight`)."""
     assert plan["fileType"] == "Plan" and plan["version"] == 1
     items = plan["mission"]["items"]
-    assert items[0]["command"] == 22 and items[-1]["command"] == 20
-    expected = route_waypoints(field, cells, height)
-    assert items[0]["params"][4:6] == pytest.approx(list(expected[0, :2]))
-    waypoints = items[1:-1]
-    assert len(waypoints) == len(cells) - 1
-    got = np.array([w["params"][4:7] for w in waypoints])
-    assert got == pytest.approx(expected[1:], abs=1e-9)
-    assert all(w["command"] == 16 and w["frame"] == 0 for w in waypoints)
-    rows, cols = np.divmod(cells[1:], field.grid.width)
-    assert got[:, 2] == pytest.approx(field.elevation[rows, cols] + height)
     assert [w["doJumpId"] for w in items] == list(range(1, len(items) + 1))
+    assert plan["mission"]["cruiseSpeed"] == items[1]["params"][1]
+    return check_flight(
+        json_plan(plan),
+        field,
+        cells,
+        height_m=height,
+        min_clearance_m=min_clearance,
+        speed_ms=speed_ms,
+        max_items=max_items,
+    )
 
 
 # ---------------------------------------------------------------------------- workflow runs

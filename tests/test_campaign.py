@@ -30,6 +30,8 @@ from dronego.campaign.schedule import (
 )
 from dronego.campaign.summary import campaign_summary
 from dronego.errors import ConfigError
+from dronego.export.flight import MissionSettings
+from dronego.export.missions import PlanBuilder
 from dronego.planner.plan import PlannerSettings, prepare
 from dronego.report.campaign import campaign_sentence, campaign_table
 from dronego.walk.engine import simulate
@@ -298,12 +300,18 @@ def test_the_outputs_of_a_toy_campaign(tmp_path):
         "base_1_drone_1_sortie_02.plan",
     ]
     assert (table["time_limit_s"] == 30.0).all() and (table["method"] == "joint").all()
-    plans, records, placemarks = campaign_records(field, table, routes, 50.0, SPEED / 3.6)
-    assert list(plans) == table["plan"].tolist() and len(placemarks) == 2
+    missions = MissionSettings()
+    speed_ms = missions.speed_ms(SPEED)
+    plans, records, placemarks, facts = campaign_records(
+        PlanBuilder(field, missions), table, routes, speed_ms
+    )
+    assert list(plans) == table["plan"].tolist() == facts["plan"].tolist()
+    assert len(placemarks) == 2 and speed_ms == 20.0
     for name, route in zip(table["plan"], routes, strict=True):
-        check_plan(plans[name], field, route, 50.0)
+        check_plan(plans[name], field, route, 50.0, speed_ms=speed_ms)
     assert records.crs.to_epsg() == 4326
-    assert [len(g.coords) for g in records.geometry] == [len(r) for r in routes]
+    waypoints = [len(plans[name]["mission"]["items"]) - 2 for name in table["plan"]]
+    assert [len(g.coords) for g in records.geometry] == waypoints == facts["waypoints"].tolist()
     summary = campaign_summary(table, curve, [0.5, 0.8, 0.95], settings_.hours)
     row = summary[summary["scope"] == "all"].iloc[0]
     assert row["share"] == pytest.approx(1.0) and row["sorties"] == 2

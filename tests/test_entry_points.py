@@ -15,7 +15,7 @@ from dronego.planner.plan import PlannerSettings
 from dronego.planner.run import run_planner
 from dronego.routes.geometry import route_cells
 
-from helpers import small_field
+from helpers import MISSIONS, small_field
 
 PLANNER = {
     "routes": None,
@@ -123,7 +123,7 @@ def test_run_sorties_and_run_campaign(project, fleet, tmp_path):
         _keys(PLANNER, "routes reserve_share"),
         MFD_KM,
         fleet,
-        50,
+        MISSIONS,
     )
     assert settings.budget_m == sorties.planner.budget_m
     outputs = CampaignOutputs.in_folder(tmp_path / "campaign")
@@ -146,9 +146,11 @@ def test_run_sorties_and_run_campaign(project, fleet, tmp_path):
         CampaignOutputs.in_folder(tmp_path / "one"),
     )
     assert (one["drone"] == 1).all() and (one["base"] == 1).any()
-    plans = sorted(outputs.missions.iterdir())
+    plans = sorted(outputs.missions.glob("*.plan"))
     assert len(plans) == len(schedule)
     assert json.loads(plans[0].read_text())["fileType"] == "Plan"
+    plan_table = pd.read_csv(outputs.missions / "plans.csv")
+    assert sorted(plan_table["plan"]) == [p.name for p in plans]
     # the curve's "all" scope ends at the share of the road importance within reach filmed
     curve = pd.read_csv(outputs.curve)
     sorties_table = pd.read_parquet(outputs.sorties)

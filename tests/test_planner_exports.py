@@ -24,7 +24,7 @@ from dronego.routes.columns import PLANNED_ROUTE_COLUMNS
 from dronego.routes.geometry import route_lines
 from dronego.routes.tables import best_routes
 
-from helpers import ALBERS, ROOT, check_plan, map_bases_and_destinations
+from helpers import ALBERS, MISSIONS, ROOT, check_plan, map_bases_and_destinations
 
 #: Columns of a walk route export (results/routes/{experiment}/best_routes.geojson), as
 #: docs/outputs.md gives them.
@@ -404,7 +404,7 @@ def run_export_missions(tmp_path: Path, field: Field, plans: pd.DataFrame, fleet
                 }
             ),
             "output": Namedlist(fromdict={"missions": str(out)}),
-            "params": Namedlist(fromdict={"height_m": 50.0, **extra.get("params", {})}),
+            "params": Namedlist(fromdict={"missions": MISSIONS, **extra.get("params", {})}),
             "wildcards": Namedlist(fromdict=extra.get("wildcards", {})),
             "log": Namedlist(fromdict={"log": str(tmp_path / "missions.log")}),
         },
@@ -437,13 +437,21 @@ def test_missions_are_written_for_the_planners_fleet_routes(tmp_path):
     assert sorted(p.name for p in out.iterdir()) == [
         "base_1_sortie_1.plan",
         "base_1_sortie_2.plan",
+        "plans.csv",
         "routes.geojson",
         "routes.kml",
     ]
+    table = pd.read_csv(out / "plans.csv").set_index("plan")
     for sortie, walker in ((1, 1), (2, 2)):
-        plan = json.loads((out / f"base_1_sortie_{sortie}.plan").read_text())
+        name = f"base_1_sortie_{sortie}.plan"
+        plan = json.loads((out / name).read_text())
         route = np.asarray(plans.set_index("walker").loc[walker, "route"])
-        check_plan(plan, field, route, 50.0)
+        flight = check_plan(plan, field, route, 50.0, speed_ms=20.0)
+        row = table.loc[name]
+        assert row["items"] == len(plan["mission"]["items"]) == row["waypoints"] + 2
+        assert row["cells"] == len(route) and row["sortie"] == sortie
+        assert row["length_m"] == pytest.approx(flight.length_m, abs=0.05)
+        assert row["speed_ms"] == 20.0 and row["fenced_zones"] == 0
     sorties = gpd.read_file(out / "routes.geojson")
     assert (sorties["experiment"] == "planner").all()
     assert sorties["walker"].tolist() == [1, 2]

@@ -64,6 +64,7 @@ rule export_missions:
         shards=experiment_shards,
         fleet_routes=rules.combine_routes.output.fleet_routes,
         field=rules.build_field.output.field,
+        no_fly=no_fly_input,
     output:
         directory("results/missions/{experiment}"),
     log:
@@ -74,7 +75,7 @@ rule export_missions:
         mem_mb=700,
         runtime=5,
     params:
-        height_m=config["missions"]["height_m"],
+        missions=config["missions"],
     message:
         "Writing flight plans (GeoJSON, KML, QGroundControl) of experiment {wildcards.experiment}"
     script:

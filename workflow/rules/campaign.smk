@@ -43,6 +43,7 @@ rule plan_campaign:
         field=rules.build_field.output.field,
         bases=rules.cluster_bases.output.bases,
         fleet=rules.select_fleet.output.fleet,
+        no_fly=no_fly_input,
     output:
         schedule="results/campaign/{source}/schedule.csv",
         curve="results/campaign/{source}/curve.csv",
@@ -65,7 +66,7 @@ rule plan_campaign:
             for key in ("hours", "turnaround_min", "targets")
         },
         walk_experiment=CAMPAIGN_WALKS,
-        height_m=config["missions"]["height_m"],
+        missions=config["missions"],
     message:
         "Scheduling the {wildcards.source} campaign of every reconnaissance drone"
     script:

@@ -50,6 +50,12 @@ def project_path(path):
 MIRROR = project_path(config["data"]["mirror"])
 
 
+def no_fly_input(wildcards):
+    """The no-fly zones file (field.no_fly, resolved like every config path), or nothing."""
+    path = config["field"]["no_fly"]
+    return [] if path is None else project_path(path)
+
+
 def dataset_available(role):
     """Whether an optional dataset (land outline, contours) is configured for this source."""
     if DATA_SOURCE == "mirror":

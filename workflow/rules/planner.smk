@@ -118,6 +118,7 @@ use rule export_missions as export_planned_missions with:
         shards=lambda wildcards: expand(rules.plan_routes.output.plans, base=base_ids()),
         fleet_routes=rules.summarise_plans.output.fleet_routes,
         field=rules.build_field.output.field,
+        no_fly=no_fly_input,
     output:
         directory("results/missions/planner"),
     log:

@@ -14,7 +14,7 @@ def main(snakemake) -> None:
     inputs, params, output = snakemake.input, snakemake.params, snakemake.output
     fleet = read_fleet(inputs.drones, inputs.bays, inputs.packages, inputs.container)
     settings = CampaignRunSettings.from_config(
-        params.campaign, params.planner, params.mfd_km, fleet, params.height_m
+        params.campaign, params.planner, params.mfd_km, fleet, params.missions
     )
     outputs = CampaignOutputs(
         output.schedule, output.curve, output.sorties, output.geojson, output.kml, output.missions
@@ -28,6 +28,7 @@ def main(snakemake) -> None:
         settings,
         outputs,
         params.walk_experiment,
+        inputs.get("no_fly") or None,
     )
 
 

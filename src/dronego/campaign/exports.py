@@ -10,8 +10,7 @@ import numpy as np
 import pandas as pd
 
 from dronego.campaign.schedule import SCHEDULE_COLUMNS
-from dronego.data.field import Field
-from dronego.export.missions import qgc_plan, route_waypoints
+from dronego.export.missions import PLAN_FACTS, PlanBuilder, track_waypoints
 from dronego.planner.tables import write_plans
 
 #: Columns of results/campaign/{source}/schedule.csv.
@@ -83,23 +82,26 @@ def write_campaign_routes(
 
 
 def campaign_records(
-    field: Field,
+    builder: PlanBuilder,
     table: pd.DataFrame,
     routes: list[np.ndarray],
-    height_m: float,
-    cruise_speed_ms: float,
+    speed_ms: float,
 ):
-    """The flight plans of the campaign: QGroundControl plans by file name, a GeoDataFrame
-    (EPSG:4326) of the sorties with the schedule's columns and a 3-D LineString (lon, lat,
-    altitude AMSL in m), and the KML placemarks (name, description, waypoints)."""
+    """The flight plans of the campaign, built by ``builder`` and flown at ``speed_ms`` (m/s,
+    the schedule's): QGroundControl plans by file name, a GeoDataFrame (EPSG:4326) of the
+    sorties with the schedule's columns and a 3-D LineString of the track (lon, lat, altitude
+    AMSL in m), the KML placemarks (name, description, waypoints) and the plans.csv table
+    (plan, base, drone, sortie and :data:`~dronego.export.missions.PLAN_FACTS`)."""
     import geopandas as gpd
     from shapely.geometry import LineString
 
-    plans, records, placemarks = {}, [], []
+    height_m = builder.settings.height_m
+    plans, records, placemarks, facts = {}, [], [], []
     for row, route in zip(table.to_dict("records"), routes, strict=True):
-        points = route_waypoints(field, route, height_m)
-        plans[row["plan"]] = qgc_plan(points, height_m, cruise_speed_ms)
         name = row["plan"].removesuffix(".plan")
+        plan, track, fact = builder.plan(name, route, speed_ms, 1000 * row["length_km"])
+        plans[row["plan"]] = plan
+        points = track_waypoints(track)
         placemarks.append(
             (
                 name,
@@ -107,14 +109,24 @@ def campaign_records(
                 f"({row['drone_model']}), sortie {row['sortie']}: take-off "
                 f"{row['takeoff_h']:.2f} h, landing {row['landing_h']:.2f} h, "
                 f"{row['length_km']:.2f} km, new coverage {row['new_coverage']:.1f}, "
-                f"{height_m:g} m above ground",
+                f"{height_m:g} m above ground at {speed_ms:.1f} m/s",
                 points,
             )
         )
         records.append(
             {**row, "geometry": LineString([(lon, lat, alt) for lat, lon, alt in points])}
         )
+        facts.append(
+            {
+                "plan": fact.pop("plan"),
+                "base": row["base"],
+                "drone": row["drone"],
+                "sortie": row["sortie"],
+                **fact,
+            }
+        )
     frame = gpd.GeoDataFrame(
         records, columns=[*table.columns, "geometry"], geometry="geometry", crs="EPSG:4326"
     )
-    return plans, frame, placemarks
+    columns = ["plan", "base", "drone", "sortie", *PLAN_FACTS]
+    return plans, frame, placemarks, pd.DataFrame(facts, columns=columns)

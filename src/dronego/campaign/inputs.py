@@ -11,10 +11,11 @@ planner and the sortie budget).
 from __future__ import annotations
 
 from collections.abc import Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 from dronego.campaign.schedule import CampaignSettings
+from dronego.export.flight import MissionSettings
 from dronego.fleet.reconnaissance import route_budget_m
 from dronego.fleet.selection import reconnaissance_drone
 from dronego.fleet.tables import Fleet
@@ -85,15 +86,15 @@ class CampaignRunSettings:
     """The settings of a source's campaign: ``schedule``, ``budget_m`` (the longest sortie,
     m: a walk candidate must fit it, and the reach of every base is judged by it), ``drone``
     (the reconnaissance drone's name), ``routes`` (``planner.routes``), ``targets`` (shares of
-    the reach the log reports the hours to) and ``height_m`` (the flight plans' height above
-    ground, m)."""
+    the reach the log reports the hours to) and ``missions`` (how the flight plans are made,
+    config ``missions``)."""
 
     schedule: CampaignSettings
     budget_m: float
     drone: str
     routes: int | None = None
     targets: tuple[float, ...] = ()
-    height_m: float = 50.0
+    missions: MissionSettings = field(default_factory=MissionSettings)
 
     @classmethod
     def from_config(
@@ -102,16 +103,16 @@ class CampaignRunSettings:
         planner: Mapping[str, Any],
         mfd_km: float | None,
         fleet: Fleet,
-        height_m: float,
+        missions: Mapping[str, Any],
     ) -> CampaignRunSettings:
         """From the config's ``campaign`` keys (hours, turnaround_min, targets), ``planner``
-        keys (routes, reserve_share), ``walks.mfd_km``, the fleet and
-        ``missions.height_m``."""
+        keys (routes, reserve_share), ``walks.mfd_km``, the fleet and the ``missions``
+        section."""
         return cls(
             schedule=CampaignSettings.from_config(campaign, fleet),
             budget_m=route_budget_m(mfd_km, fleet, planner["reserve_share"]),
             drone=str(reconnaissance_drone(fleet)),
             routes=planner["routes"],
             targets=tuple(float(t) for t in campaign["targets"]),
-            height_m=float(height_m),
+            missions=MissionSettings.from_config(missions),
         )

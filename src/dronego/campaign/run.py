@@ -25,7 +25,8 @@ from dronego.campaign.schedule import (
     schedule_campaign,
 )
 from dronego.data.field import Field, read_field
-from dronego.export.missions import kml_document
+from dronego.data.no_fly import read_no_fly
+from dronego.export.missions import PlanBuilder, kml_document
 from dronego.files import StrPath, atomic_path, write_geojson, write_json
 from dronego.fleet.reconnaissance import base_drones, base_origin
 from dronego.planner.plan import prepare
@@ -136,12 +137,13 @@ def run_campaign(
     settings: CampaignRunSettings,
     outputs: CampaignOutputs,
     walk_experiment: str = "",
+    no_fly: StrPath | None = None,
 ) -> pd.DataFrame:
     """Schedule the campaign of ``source`` (``planner``: ``candidates`` are the pools of
     :func:`run_sorties`; ``walk``: the walk shards of ``walk_experiment``, whose feasible
     routes within the budget are the candidates) for every base of results/bases/bases.csv
-    with its drones of results/fleet/fleet.csv, and write ``outputs``. Returns the schedule
-    table."""
+    with its drones of results/fleet/fleet.csv, and write ``outputs`` (the plans fenced off
+    the zones of the ``no_fly`` polygon file, when given). Returns the schedule table."""
     field = read_field(field_path)
     bases = pd.read_csv(bases_path)
     fleet_table = pd.read_csv(fleet_path)
@@ -184,8 +186,10 @@ def run_campaign(
     with atomic_path(outputs.curve) as tmp:
         curve.to_csv(tmp, index=False)
     write_campaign_routes(table, routes, outputs.sorties)
-    speed_ms = settings.schedule.speed_kmh / 3.6
-    plans, records, placemarks = campaign_records(field, table, routes, settings.height_m, speed_ms)
+    speed_ms = settings.missions.speed_ms(settings.schedule.speed_kmh)
+    zones = read_no_fly(no_fly) if no_fly else None
+    builder = PlanBuilder(field, settings.missions, zones)
+    plans, records, placemarks, plan_table = campaign_records(builder, table, routes, speed_ms)
     write_geojson(records, outputs.geojson)
     with atomic_path(outputs.kml) as tmp:
         tmp.write_text(kml_document(f"DroneGo {source} campaign", placemarks))
@@ -193,5 +197,18 @@ def run_campaign(
     out.mkdir(parents=True, exist_ok=True)
     for name, plan in plans.items():
         write_json(out / name, plan)
+    with atomic_path(out / "plans.csv") as tmp:
+        plan_table.to_csv(tmp, index=False)
+    if len(plan_table):
+        log.info(
+            "plans at %.1f m/s: %d to %d mission items (median %g), lowest clearance %.1f m, "
+            "%d no-fly zones fenced",
+            speed_ms,
+            plan_table["items"].min(),
+            plan_table["items"].max(),
+            plan_table["items"].median(),
+            plan_table["min_clearance_m"].min(),
+            len(builder.fences),
+        )
     log.info("wrote %d QGroundControl plans to %s", len(plans), out)
     return table

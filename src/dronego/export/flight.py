@@ -8,14 +8,17 @@ level); the drone flies it at :meth:`MissionSettings.speed_ms`.
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
+from pyproj import Transformer
 
 from dronego.data.field import Field
 from dronego.errors import ConfigError
+from dronego.export.legs import clear_altitudes, simplify_route
 
 
 @dataclass(frozen=True)
@@ -74,23 +77,82 @@ class MissionSettings:
 class FlightTrack:
     """The track of one route: ``cells`` (flat field index of each waypoint's cell, base
     first and last), ``xy`` (waypoint positions in the field's CRS, m), ``altitude_m``
-    (absolute altitude of each waypoint, m AMSL), ``length_m`` (3-D length of the legs, m)
-    and ``min_clearance_m`` (the lowest height above the terrain sampled along the legs, m)."""
+    (absolute altitude of each waypoint, m AMSL), ``length_m`` (3-D length of the legs, m),
+    ``min_clearance_m`` (the lowest height above the terrain along the legs, m), ``lonlat``
+    (waypoint longitude and latitude, degrees), ``route_cells`` (the route's cells, one
+    waypoint each before simplification) and ``terrain_m`` (each waypoint's terrain, m AMSL)."""
 
     cells: np.ndarray
     xy: np.ndarray
     altitude_m: np.ndarray
     length_m: float
     min_clearance_m: float
+    lonlat: np.ndarray | None = None
+    route_cells: int = 0
+    terrain_m: np.ndarray | None = None
 
 
-def flight_track(field: Field, route: np.ndarray, settings: MissionSettings) -> FlightTrack:
-    """The flight track of ``route`` (flat cell indices): one waypoint per cell centre at the
-    cell's terrain + ``settings.height_m``."""
-    cells = np.asarray(route, dtype=np.int64)
-    rows, cols = np.divmod(cells, field.grid.width)
+@functools.lru_cache(maxsize=8)
+def _to_lonlat(crs: str) -> Transformer:
+    """The transformer from a grid CRS to EPSG:4326 (lon, lat), made once per CRS: making one
+    takes longer than transforming a route."""
+    return Transformer.from_crs(crs, "EPSG:4326", always_xy=True)
+
+
+def free_cells(field: Field) -> np.ndarray:
+    """1 per flat cell where a leg may pass over a cell that is not its route's: land outside
+    every no-fly zone (uint8)."""
+    return ((field.land == 1) & (field.no_fly == 0)).ravel().astype(np.uint8)
+
+
+def flight_track(
+    field: Field,
+    route: np.ndarray,
+    settings: MissionSettings,
+    free: np.ndarray | None = None,
+) -> FlightTrack:
+    """The flight track of ``route`` (flat cell indices, base first and last; consecutive
+    cells are one K8 move or a two-cell move along an axis, which overflies the middle cell).
+
+    Waypoints are the route's cells where a longer straight leg would not do: one that dips
+    below ``settings.min_clearance_m`` above the terrain or strays more than
+    ``settings.altitude_tolerance_m`` from terrain + ``settings.height_m`` anywhere along it,
+    misses a cell the route is credited with (:func:`dronego.routes.geometry.route_cells`) or
+    crosses a no-fly zone or the sea the route does not fly over
+    (:func:`dronego.export.legs.simplify_route`). Each waypoint flies at its cell's terrain +
+    ``height_m``, raised where a leg (a route's own move over a ridge) would still dip below
+    ``min_clearance_m`` (:func:`dronego.export.legs.clear_altitudes`). ``free``:
+    :func:`free_cells` of ``field``, given to save recomputing it for many routes."""
+    route = np.ascontiguousarray(route, dtype=np.int64)
+    width = field.grid.width
+    elevation = np.ascontiguousarray(field.elevation, dtype=np.float64).ravel()
+    if free is None:
+        free = free_cells(field)
+    keep = simplify_route(
+        route,
+        width,
+        elevation,
+        free,
+        settings.height_m,
+        settings.min_clearance_m,
+        settings.altitude_tolerance_m,
+    )
+    cells = route[keep]
+    terrain = elevation[cells]
+    altitude = terrain + settings.height_m
+    lowest = clear_altitudes(cells, width, elevation, altitude, settings.min_clearance_m)
+    rows, cols = np.divmod(cells, width)
     t = field.grid.transform
     xy = np.column_stack([t.c + (cols + 0.5) * t.a, t.f + (rows + 0.5) * t.e])
-    altitude = field.elevation[rows, cols].astype(float) + settings.height_m
     legs = np.sqrt((np.diff(xy, axis=0) ** 2).sum(axis=1) + np.diff(altitude) ** 2)
-    return FlightTrack(cells, xy, altitude, float(legs.sum()), settings.height_m)
+    lon, lat = _to_lonlat(str(field.grid.crs)).transform(xy[:, 0], xy[:, 1])
+    return FlightTrack(
+        cells,
+        xy,
+        altitude,
+        float(legs.sum()),
+        float(lowest),
+        np.column_stack([lon, lat]),
+        len(route),
+        terrain,
+    )

@@ -1,49 +1,74 @@
-"""Flight-tool exports of chosen routes: KML and QGroundControl mission plans (.plan JSON).
+"""Flight-tool exports of chosen routes: KML and QGroundControl mission plans (.plan JSON),
+and the table of the plans (``plans.csv``, docs/outputs.md).
 
-Drones fly at a constant height above ground: each waypoint's altitude is the field's
-elevation of its cell plus the configured height, written as absolute altitude above mean
-sea level (MAVLink frame MAV_FRAME_GLOBAL, QGroundControl altitude mode "AMSL").
+A plan flies a route's flight track (:func:`dronego.export.flight.flight_track`): take off at
+the base, set the ground speed the schedule uses (MAV_CMD_DO_CHANGE_SPEED), fly the track's
+waypoints at their absolute altitudes above mean sea level (MAVLink frame MAV_FRAME_GLOBAL,
+QGroundControl altitude mode "AMSL"), return to launch. The no-fly zones are the plan's
+geoFence exclusion polygons.
 """
 
 from __future__ import annotations
 
-import functools
 from collections.abc import Sequence
 from typing import Any
 from xml.sax.saxutils import escape
 
 import numpy as np
-from pyproj import Transformer
 
 from dronego.data.field import Field
+from dronego.errors import ConfigError
+from dronego.export.flight import FlightTrack, MissionSettings, flight_track, free_cells
 
 MAV_CMD_NAV_WAYPOINT = 16
 MAV_CMD_NAV_RETURN_TO_LAUNCH = 20
 MAV_CMD_NAV_TAKEOFF = 22
+MAV_CMD_DO_CHANGE_SPEED = 178
 MAV_FRAME_GLOBAL = 0
+MAV_FRAME_MISSION = 2
 MAV_FRAME_GLOBAL_RELATIVE_ALT = 3
+#: MAV_CMD_DO_CHANGE_SPEED's param1: the speed set is the ground speed.
+SPEED_TYPE_GROUND = 1
 QGC_ALTITUDE_MODE_RELATIVE = 1
 QGC_ALTITUDE_MODE_AMSL = 2
 QGC_FIRMWARE_PX4 = 12
 QGC_VEHICLE_MULTIROTOR = 2
 
+#: Columns of ``plans.csv`` after the sortie's own (plan, base, sortie, drone...).
+PLAN_FACTS = [
+    "items",
+    "waypoints",
+    "cells",
+    "speed_ms",
+    "length_m",
+    "route_m",
+    "min_clearance_m",
+    "fenced_zones",
+]
 
-@functools.lru_cache(maxsize=8)
-def _to_lonlat(crs: str) -> Transformer:
-    """The transformer from a grid CRS to EPSG:4326 (lon, lat), made once per CRS: making one
-    takes longer than transforming a route."""
-    return Transformer.from_crs(crs, "EPSG:4326", always_xy=True)
+
+def track_waypoints(track: FlightTrack) -> np.ndarray:
+    """(lat, lon, altitude AMSL in m) of every waypoint of a flight track."""
+    return np.column_stack([track.lonlat[:, 1], track.lonlat[:, 0], track.altitude_m])
 
 
-def route_waypoints(field: Field, cells: np.ndarray, height_m: float) -> np.ndarray:
-    """(lat, lon, altitude AMSL in m) of every cell centre of a route (flat cell indices)."""
-    rows, cols = np.divmod(np.asarray(cells, dtype=np.int64), field.grid.width)
-    t = field.grid.transform
-    xs = t.c + (cols + 0.5) * t.a
-    ys = t.f + (rows + 0.5) * t.e
-    lon, lat = _to_lonlat(str(field.grid.crs)).transform(xs, ys)
-    altitude = field.elevation[rows, cols].astype(float) + height_m
-    return np.column_stack([lat, lon, altitude])
+def fence_polygons(zones: Any) -> list[dict[str, Any]]:
+    """The QGroundControl geoFence exclusion polygons of the no-fly ``zones`` (a GeoDataFrame
+    of polygons in EPSG:4326, :func:`dronego.data.no_fly.read_no_fly`; None: no zone): each
+    polygon's outer ring as [lat, lon] vertices, without the closing repeat."""
+    if zones is None:
+        return []
+    polygons = []
+    for polygon in zones.geometry:
+        ring = list(polygon.exterior.coords)[:-1]
+        polygons.append(
+            {
+                "inclusion": False,
+                "polygon": [[float(lat), float(lon)] for lon, lat, *_ in ring],
+                "version": 1,
+            }
+        )
+    return polygons
 
 
 def _item(
@@ -67,19 +92,60 @@ def _item(
     }
 
 
-def qgc_plan(waypoints: np.ndarray, height_m: float, cruise_speed_ms: float) -> dict[str, Any]:
-    """A QGroundControl plan: take off at the first waypoint (the base) to ``height_m``, fly
-    every waypoint at its AMSL altitude, return to launch."""
+def _command(jump_id: int, command: int, frame: int, params: list) -> dict:
+    return {
+        "autoContinue": True,
+        "command": command,
+        "doJumpId": jump_id,
+        "frame": frame,
+        "params": params,
+        "type": "SimpleItem",
+    }
+
+
+def plan_items(waypoints: int) -> int:
+    """The mission items of a plan of ``waypoints`` track waypoints (base first and last):
+    take-off, the speed, every waypoint after the base, return to launch."""
+    return waypoints + 2
+
+
+def qgc_plan(
+    name: str,
+    track: FlightTrack,
+    settings: MissionSettings,
+    speed_ms: float,
+    fences: Sequence[dict[str, Any]] = (),
+) -> dict[str, Any]:
+    """The QGroundControl plan ``name`` of a flight track: take off at the base to its
+    waypoint's height above the ground (``settings.height_m`` unless raised), set the ground
+    speed ``speed_ms`` (m/s), fly every later waypoint at its AMSL altitude, return to launch;
+    ``fences``: :func:`fence_polygons`. More items than ``settings.max_items`` is a
+    :class:`ConfigError` naming the plan and its count."""
+    waypoints = track_waypoints(track)
+    count = plan_items(len(waypoints))
+    if count > settings.max_items:
+        raise ConfigError(
+            f"config key missions.max_items: plan {name} has {count} mission items, "
+            f"more than {settings.max_items}"
+        )
     home = waypoints[0]
+    ground = float(track.terrain_m[0])
+    height_m = float(home[2]) - ground  # settings.height_m, or more where the base was raised
     items = [
         _item(
             1,
             MAV_CMD_NAV_TAKEOFF,
             MAV_FRAME_GLOBAL_RELATIVE_ALT,
-            [0, 0, 0, None, float(home[0]), float(home[1]), float(height_m)],
-            float(height_m),
+            [0, 0, 0, None, float(home[0]), float(home[1]), height_m],
+            height_m,
             QGC_ALTITUDE_MODE_RELATIVE,
-        )
+        ),
+        _command(
+            2,
+            MAV_CMD_DO_CHANGE_SPEED,
+            MAV_FRAME_MISSION,
+            [SPEED_TYPE_GROUND, float(speed_ms), -1, 0, 0, 0, 0],
+        ),
     ]
     for lat, lon, alt in waypoints[1:]:
         items.append(
@@ -91,26 +157,25 @@ def qgc_plan(waypoints: np.ndarray, height_m: float, cruise_speed_ms: float) -> 
                 float(alt),
             )
         )
-    rtl = {
-        "autoContinue": True,
-        "command": MAV_CMD_NAV_RETURN_TO_LAUNCH,
-        "doJumpId": len(items) + 1,
-        "frame": MAV_FRAME_GLOBAL_RELATIVE_ALT,
-        "params": [0, 0, 0, 0, 0, 0, 0],
-        "type": "SimpleItem",
-    }
-    items.append(rtl)
+    items.append(
+        _command(
+            len(items) + 1,
+            MAV_CMD_NAV_RETURN_TO_LAUNCH,
+            MAV_FRAME_GLOBAL_RELATIVE_ALT,
+            [0, 0, 0, 0, 0, 0, 0],
+        )
+    )
     return {
         "fileType": "Plan",
-        "geoFence": {"circles": [], "polygons": [], "version": 2},
+        "geoFence": {"circles": [], "polygons": list(fences), "version": 2},
         "groundStation": "QGroundControl",
         "mission": {
-            "cruiseSpeed": float(cruise_speed_ms),
+            "cruiseSpeed": float(speed_ms),
             "firmwareType": QGC_FIRMWARE_PX4,
             "globalPlanAltitudeMode": QGC_ALTITUDE_MODE_AMSL,
             "hoverSpeed": 5,
             "items": items,
-            "plannedHomePosition": [float(home[0]), float(home[1]), float(home[2] - height_m)],
+            "plannedHomePosition": [float(home[0]), float(home[1]), ground],
             "vehicleType": QGC_VEHICLE_MULTIROTOR,
             "version": 2,
         },
@@ -121,7 +186,7 @@ def qgc_plan(waypoints: np.ndarray, height_m: float, cruise_speed_ms: float) -> 
 
 def kml_document(name: str, routes: Sequence[tuple[str, str, np.ndarray]]) -> str:
     """A KML document with one LineString placemark per (name, description, waypoints)
-    route; altitudes absolute (m AMSL)."""
+    route; waypoints (lat, lon, altitude) with absolute altitudes (m AMSL)."""
     placemarks = []
     for title, description, waypoints in routes:
         coords = " ".join(f"{lon:.7f},{lat:.7f},{alt:.1f}" for lat, lon, alt in waypoints)
@@ -136,37 +201,78 @@ def kml_document(name: str, routes: Sequence[tuple[str, str, np.ndarray]]) -> st
     )
 
 
+class PlanBuilder:
+    """Builds the flight plans of routes on one field: ``settings`` (config ``missions``),
+    the no-fly ``zones`` (:func:`dronego.data.no_fly.read_no_fly`, or None) as every plan's
+    geoFence. Used by the walk's and planner's exports and by the campaign alike."""
+
+    def __init__(self, field: Field, settings: MissionSettings, zones: Any = None) -> None:
+        self.field = field
+        self.settings = settings
+        self.fences = fence_polygons(zones)
+        self._free = free_cells(field)
+
+    def track(self, route: np.ndarray) -> FlightTrack:
+        """The flight track of ``route`` (flat cells, base first and last)."""
+        return flight_track(self.field, route, self.settings, self._free)
+
+    def plan(
+        self, name: str, route: np.ndarray, speed_ms: float, route_m: float
+    ) -> tuple[dict[str, Any], FlightTrack, dict[str, Any]]:
+        """The plan ``name`` (file name without .plan) of ``route`` flown at ``speed_ms``
+        (m/s; the route's own length ``route_m``, m): the QGroundControl plan, its track and
+        its row of plans.csv (:data:`PLAN_FACTS`, with ``plan``, the file name)."""
+        track = self.track(route)
+        plan = qgc_plan(name, track, self.settings, speed_ms, self.fences)
+        facts = {
+            "plan": f"{name}.plan",
+            "items": len(plan["mission"]["items"]),
+            "waypoints": len(track.cells),
+            "cells": track.route_cells,
+            "speed_ms": float(speed_ms),
+            "length_m": track.length_m,
+            "route_m": float(route_m),
+            "min_clearance_m": track.min_clearance_m,
+            "fenced_zones": len(self.fences),
+        }
+        return plan, track, facts
+
+
 def mission_plans(
-    field: Field,
+    builder: PlanBuilder,
     chosen: Any,
     walks: Any,
     drone: str,
-    cruise_speed_ms: float,
-    height_m: float,
+    drone_speed_kmh: float,
     experiment: str,
-) -> tuple[dict[str, dict[str, Any]], list[dict[str, Any]], str]:
+) -> tuple[dict[str, dict[str, Any]], list[dict[str, Any]], str, list[dict[str, Any]]]:
     """The flight plans of one experiment's fleet routes: one QGroundControl plan per sortie.
 
     ``chosen``: ``results/combine/<experiment>/fleet_routes.csv`` (base, order, walker,
     coverage); ``walks``: the walkers with routes, indexed by (base, walker); ``drone`` the
-    reconnaissance drone flying at ``cruise_speed_ms`` and ``height_m`` above ground. Returns
-    the plans by file name (``base_<b>_sortie_<order>.plan``), one record per sortie (with a
-    3-D LineString ``geometry``, lon/lat/altitude AMSL) and the KML document of them all.
-    """
+    reconnaissance drone (``drone_speed_kmh``; its plans fly at
+    :meth:`MissionSettings.speed_ms`). Returns the plans by file name
+    (``base_<b>_sortie_<order>.plan``), one record per sortie (with a 3-D LineString
+    ``geometry`` of the track, lon/lat/altitude AMSL), the KML document of them all and the
+    rows of plans.csv."""
     from shapely.geometry import LineString
 
-    plans, rows, kml_routes = {}, [], []
+    settings = builder.settings
+    speed_ms = settings.speed_ms(drone_speed_kmh)
+    plans, rows, kml_routes, table = {}, [], [], []
     for r in chosen.itertuples():
         walk = walks.loc[(r.base, r.walker)]
-        points = route_waypoints(field, walk["route"], height_m)
         name = f"base_{r.base}_sortie_{r.order}"
-        plans[f"{name}.plan"] = qgc_plan(points, height_m, cruise_speed_ms)
+        plan, track, facts = builder.plan(name, walk["route"], speed_ms, walk["distance_m"])
+        plans[facts["plan"]] = plan
+        points = track_waypoints(track)
         description = (
             f"experiment {experiment}, base {r.base}, sortie {r.order}, walker {r.walker}, "
             f"drone {drone}, {walk['distance_m'] / 1000:.2f} km, coverage {r.coverage:.2f}, "
-            f"{height_m:g} m above ground"
+            f"{settings.height_m:g} m above ground at {speed_ms:.1f} m/s"
         )
         kml_routes.append((name, description, points))
+        table.append({"plan": facts.pop("plan"), "base": r.base, "sortie": r.order, **facts})
         rows.append(
             {
                 "experiment": experiment,
@@ -177,9 +283,10 @@ def mission_plans(
                 "distance_m": float(walk["distance_m"]),
                 "coverage": r.coverage,
                 "waypoints": len(points),
-                "height_m": height_m,
+                "height_m": settings.height_m,
+                "speed_ms": speed_ms,
                 "plan": f"{name}.plan",
                 "geometry": LineString([(lon, lat, alt) for lat, lon, alt in points]),
             }
         )
-    return plans, rows, kml_document(f"DroneGo {experiment} fleet routes", kml_routes)
+    return plans, rows, kml_document(f"DroneGo {experiment} fleet routes", kml_routes), table
