@@ -24,6 +24,14 @@ candidates and the importance of their union (and that per second), and the camp
 base's drones flying that pool alone (:func:`dronego.campaign.run.fly_campaign`): the share of
 the base's reach filmed in ``campaign.hours`` and the hours to each target share.
 
+``missions``: the flight tracks of walk routes (docs/model.md, "Missions") on the field of
+``--results`` (else built from the mirror) from base 1, K = 8 and K = 12, with the default
+``missions`` settings: per K the route cells (one waypoint each before simplification) and the
+track's waypoints and mission items (median, 90th percentile, largest; also for the routes
+of at least 100 cells), the plans over
+``missions.max_items`` before and after, the lowest clearance, and the time per
+:func:`dronego.export.flight.flight_track` call.
+
 Both read the run from ``--results`` (default ``<root>/results``) and its config from
 ``--config`` (default ``<results>/report/config.yaml``, else ``<root>/config/config.yaml``),
 and write their plans to ``--out`` (default a temporary folder, removed afterwards).
@@ -37,6 +45,7 @@ configurations.
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import sys
 import time
 from pathlib import Path
@@ -270,6 +279,59 @@ def bench_walks(
         f"{one_moves / 1e6:.2f} M accepted moves/s per core (target >= 10); "
         f"{one_moves / ref_moves_rate:,.0f} x the reference per core (target >= 500)"
     )
+
+
+def bench_missions(root: Path, results: Path, walkers: int) -> None:
+    """Items per plan before and after simplification, and flight_track's time; print."""
+    import numpy as np
+
+    from dronego.export.flight import MissionSettings
+    from dronego.export.missions import PlanBuilder, plan_items
+    from dronego.walk.engine import simulate
+
+    field, where, origin, base_from, settings, seed = _walk_inputs(root, results)
+    missions = MissionSettings()
+    builder = PlanBuilder(field, missions)
+    print(
+        f"field: {where} ({field.grid.height} x {field.grid.width} cells); base 1 at row "
+        f"{origin[0]}, column {origin[1]} ({base_from}); {missions}"
+    )
+    for k in (8, 12):
+        walk = dataclasses.replace(settings, K=k)
+        result = simulate(field, origin, walk, np.arange(walkers), seed)
+        home = np.flatnonzero((result.table["outcome"] == "home").to_numpy())
+        routes = [result.route(int(i)) for i in home]
+        builder.track(routes[0])  # compile apart
+        start = time.perf_counter()
+        tracks = [builder.track(r) for r in routes]
+        elapsed = time.perf_counter() - start
+        before = np.array([plan_items(len(r)) for r in routes])
+        after = np.array([plan_items(len(t.cells)) for t in tracks])
+        cells = np.array([len(r) for r in routes])
+        waypoints = np.array([len(t.cells) for t in tracks])
+        lowest = min(t.min_clearance_m for t in tracks)
+
+        def spread(values):
+            return (
+                f"median {np.median(values):g}, p90 {np.percentile(values, 90):g}, "
+                f"max {values.max()}"
+            )
+
+        print(
+            f"K = {k}: {len(routes)} feasible routes of {walkers} walks; route cells "
+            f"{spread(cells)}; track waypoints {spread(waypoints)}; items before "
+            f"{spread(before)}, after {spread(after)}; plans over {missions.max_items} items "
+            f"before {(before > missions.max_items).sum()}, after "
+            f"{(after > missions.max_items).sum()}; lowest clearance {lowest:.1f} m; "
+            f"{1e3 * elapsed / len(routes):.3f} ms per flight_track"
+        )
+        long = cells >= 100
+        if long.any():
+            print(
+                f"K = {k}, the {long.sum()} routes of at least 100 cells: items before "
+                f"{spread(before[long])}, after {spread(after[long])}; waypoints / cells "
+                f"{waypoints[long].sum() / cells[long].sum():.2f}"
+            )
 
 
 def _run_config(results: Path, config: Path | None, root: Path) -> dict:
@@ -538,6 +600,12 @@ def main(argv: list[str] | None = None) -> int:
     campaign.add_argument(
         "--methods", nargs="+", default=["joint", "sequential"], help="methods to compare"
     )
+    missions = sub.add_parser("missions", help="flight tracks of walk routes: items, time")
+    missions.add_argument("--root", type=Path, default=ROOT, help="project root")
+    missions.add_argument(
+        "--results", type=Path, default=None, help="a run's results folder (<root>/results)"
+    )
+    missions.add_argument("--walkers", type=int, default=2000, help="walks per K")
     args = parser.parse_args(argv)
     results = args.results or args.root / "results"
     if args.command == "packing":
@@ -559,6 +627,8 @@ def main(argv: list[str] | None = None) -> int:
             args.time_limit,
             args.iteration_limit,
         )
+    elif args.command == "missions":
+        bench_missions(args.root, results, args.walkers)
     elif args.command == "campaign":
         bench_campaign(
             args.root,
