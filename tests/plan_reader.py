@@ -17,8 +17,9 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
+import shapely
 from pyproj import Transformer
-from shapely.geometry import LineString, box
+from shapely.geometry import LineString
 
 MAV_CMD_NAV_WAYPOINT = 16
 MAV_CMD_NAV_RETURN_TO_LAUNCH = 20
@@ -238,12 +239,16 @@ def check_flight(
     xmin, ymin, xmax, ymax = line.bounds
     c0, c1 = int((xmin - t.c) // size) - 1, int((xmax - t.c) // size) + 1
     r0, r1 = int((t.f - ymax) // size) - 1, int((t.f - ymin) // size) + 1
-    crossed, entered = set(), set()
-    for r in range(max(r0, 0), min(r1, field.grid.height - 1) + 1):
-        for c in range(max(c0, 0), min(c1, width - 1) + 1):
-            square = box(t.c + c * size, t.f - (r + 1) * size, t.c + (c + 1) * size, t.f - r * size)
-            if line.intersection(square).length > 1e-6:
-                crossed.add((r, c))
+    rr, cc = np.mgrid[
+        max(r0, 0) : min(r1, field.grid.height - 1) + 1, max(c0, 0) : min(c1, width - 1) + 1
+    ]
+    rr, cc = rr.ravel(), cc.ravel()
+    squares = shapely.box(
+        t.c + cc * size, t.f - (rr + 1) * size, t.c + (cc + 1) * size, t.f - rr * size
+    )
+    inside = shapely.length(shapely.intersection(line, squares))
+    crossed = set(zip(rr[inside > 1e-6].tolist(), cc[inside > 1e-6].tolist(), strict=True))
+    entered = set(zip(rr[inside > CORNER_M].tolist(), cc[inside > CORNER_M].tolist(), strict=True))
     missed = credited - crossed
     assert not missed, f"cells the route is credited with but the plan misses: {sorted(missed)}"
     for r, c in entered:

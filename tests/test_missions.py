@@ -138,6 +138,15 @@ def test_legs_go_round_a_no_fly_cell_and_plans_fence_it(tmp_path, reader):
         assert (lat, lon) == pytest.approx((y, x), abs=2e-7)
 
 
+def test_legs_do_not_cut_across_the_sea(tmp_path, reader):
+    cells = [(10, 0), (10, 1), (9, 2), (9, 3), (9, 4)]
+    field = toy_field(20, dict.fromkeys(cells, 1.0), sea=[(10, 2)])
+    route = out_and_back(cells)
+    read, track, _ = read_back(tmp_path, reader, PlanBuilder(field, MISSIONS), route)
+    check_flight(read, field, route)
+    assert len(track.cells) > 3
+
+
 def _crossed_by_straight_leg(field, a, b):
     """Flat cells whose square the straight line between the centres of cells a and b
     crosses for a positive length (shapely)."""
