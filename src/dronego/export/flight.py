@@ -99,17 +99,10 @@ def _to_lonlat(crs: str) -> Transformer:
     return Transformer.from_crs(crs, "EPSG:4326", always_xy=True)
 
 
-def free_cells(field: Field) -> np.ndarray:
-    """1 per flat cell where a leg may pass over a cell that is not its route's: land outside
-    every no-fly zone (uint8)."""
-    return ((field.land == 1) & (field.no_fly == 0)).ravel().astype(np.uint8)
-
-
 def flight_track(
     field: Field,
     route: np.ndarray,
     settings: MissionSettings,
-    free: np.ndarray | None = None,
 ) -> FlightTrack:
     """The flight track of ``route`` (flat cell indices, base first and last; consecutive
     cells are one K8 move or a two-cell move along an axis, which overflies the middle cell).
@@ -121,24 +114,22 @@ def flight_track(
     crosses a no-fly zone or the sea the route does not fly over
     (:func:`dronego.export.legs.simplify_route`). Each waypoint flies at its cell's terrain +
     ``height_m``, raised where a leg (a route's own move over a ridge) would still dip below
-    ``min_clearance_m`` (:func:`dronego.export.legs.clear_altitudes`). ``free``:
-    :func:`free_cells` of ``field``, given to save recomputing it for many routes."""
+    ``min_clearance_m`` (:func:`dronego.export.legs.clear_altitudes`)."""
     route = np.ascontiguousarray(route, dtype=np.int64)
     width = field.grid.width
-    elevation = np.ascontiguousarray(field.elevation, dtype=np.float64).ravel()
-    if free is None:
-        free = free_cells(field)
+    elevation = np.ascontiguousarray(field.elevation).ravel()  # a view: no copy per route
     keep = simplify_route(
         route,
         width,
         elevation,
-        free,
+        np.ascontiguousarray(field.land).ravel(),
+        np.ascontiguousarray(field.no_fly).ravel(),
         settings.height_m,
         settings.min_clearance_m,
         settings.altitude_tolerance_m,
     )
     cells = route[keep]
-    terrain = elevation[cells]
+    terrain = elevation[cells].astype(np.float64)
     altitude = terrain + settings.height_m
     lowest = clear_altitudes(cells, width, elevation, altitude, settings.min_clearance_m)
     rows, cols = np.divmod(cells, width)

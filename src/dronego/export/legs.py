@@ -63,12 +63,22 @@ def leg_cells(r0, c0, r1, c1, width, cells, t0, t1):
 
 
 @njit(cache=True)
+def _in_box(cell, width, box):
+    """The index of flat ``cell`` in the route's bounding ``box`` (first row, first column,
+    columns): a leg between two cells of a route never leaves the route's bounding box."""
+    row, col = divmod(cell, width)
+    return (row - box[0]) * box[2] + (col - box[1])
+
+
+@njit(cache=True)
 def _leg_fits(
     a,
     b,
     width,
     elevation,
-    free,
+    land,
+    no_fly,
+    box,
     credit,
     stamp,
     seen,
@@ -84,7 +94,8 @@ def _leg_fits(
     """Whether the straight leg from the centre of flat cell ``a`` to that of ``b`` (each at
     its terrain + ``height``) may replace the sub-route between them: it keeps
     ``min_clearance`` above and within ``tolerance`` of terrain + ``height`` everywhere, crosses
-    only cells that are ``free`` or of the sub-route (``credit == stamp``), and crosses all
+    only land outside the no-fly zones (``land`` 1, ``no_fly`` 0) or cells of the sub-route
+    (``credit == stamp``, indexed in the route's ``box``: :func:`_in_box`), and crosses all
     ``credited`` cells of the sub-route."""
     r0, c0 = divmod(a, width)
     r1, c1 = divmod(b, width)
@@ -94,44 +105,42 @@ def _leg_fits(
     covered = 0
     for i in range(n):
         c = cells[i]
-        own = credit[c] == stamp
-        if not own and not free[c]:
+        k = _in_box(c, width, box)
+        own = credit[k] == stamp
+        if not own and (land[c] != 1 or no_fly[c] != 0):
             return False
         for t in (t0[i], t1[i]):
             above = za + t * (zb - za) - elevation[c]
             if above < min_clearance or abs(above - height) > tolerance:
                 return False
-        if own and seen[c] != seen_stamp:
-            seen[c] = seen_stamp
+        if own and seen[k] != seen_stamp:
+            seen[k] = seen_stamp
             covered += 1
     return covered == credited
 
 
 @njit(cache=True)
-def simplify_route(route, width, elevation, free, height, min_clearance, tolerance):
+def simplify_route(route, width, elevation, land, no_fly, height, min_clearance, tolerance):
     """The positions in ``route`` (flat cells, base first and last) of the waypoints kept:
     greedily, each leg runs to the furthest cell along the route that a straight leg fits
     (:func:`_leg_fits`), looking up to :data:`LOOKAHEAD` cells past a leg that does not; the
-    route's own moves always fit. ``elevation`` (m) and ``free``
-    (1 where a leg may fly over a cell not of the route) are flat per cell. A two-cell move
-    credits its middle cell, which the straight leg must cross as well."""
+    route's own moves always fit. ``elevation`` (m), ``land`` and ``no_fly`` (1 on land, on a
+    no-fly cell) are the field's bands, flat. A two-cell move credits its middle cell, which
+    the straight leg must cross as well."""
     n = len(route)
-    ncell = len(elevation)
-    credit = np.zeros(ncell, np.int64)
-    seen = np.zeros(ncell, np.int64)
-    span = 1
-    for i in range(n - 1):
-        r0, c0 = divmod(route[i], width)
-        r1, c1 = divmod(route[i + 1], width)
-        span = max(span, abs(r1 - r0) + abs(c1 - c0))
-    size = 2 * (n + 1) * (span + 1) + 2
+    if n == 0:
+        return np.empty(0, np.int64)
+    rows = route // width
+    cols = route % width
+    box = np.array([rows.min(), cols.min(), cols.max() - cols.min() + 1])
+    cells_in_box = (rows.max() - rows.min() + 1) * box[2]
+    credit = np.zeros(cells_in_box, np.int64)
+    seen = np.zeros(cells_in_box, np.int64)
+    size = (rows.max() - rows.min() + 1) + box[2] + 2
     cells = np.empty(size, np.int64)
     t0 = np.empty(size)
     t1 = np.empty(size)
     keep = np.empty(n, np.int64)
-    kept = 0
-    if n == 0:
-        return keep[:0]
     keep[0] = 0
     kept = 1
     stamp = 0
@@ -140,8 +149,9 @@ def simplify_route(route, width, elevation, free, height, min_clearance, toleran
     while i < n - 1:
         stamp += 1
         credited = 0
-        if credit[route[i]] != stamp:
-            credit[route[i]] = stamp
+        k = _in_box(route[i], width, box)
+        if credit[k] != stamp:
+            credit[k] = stamp
             credited += 1
         best = i + 1
         misses = 0
@@ -151,12 +161,13 @@ def simplify_route(route, width, elevation, free, height, min_clearance, toleran
             r0, c0 = divmod(route[j], width)
             r1, c1 = divmod(nxt, width)
             if abs(r1 - r0) == 2 or abs(c1 - c0) == 2:
-                middle = (route[j] + nxt) // 2
-                if credit[middle] != stamp:
-                    credit[middle] = stamp
+                k = _in_box((route[j] + nxt) // 2, width, box)
+                if credit[k] != stamp:
+                    credit[k] = stamp
                     credited += 1
-            if credit[nxt] != stamp:
-                credit[nxt] = stamp
+            k = _in_box(nxt, width, box)
+            if credit[k] != stamp:
+                credit[k] = stamp
                 credited += 1
             j += 1
             if j == i + 1:
@@ -167,7 +178,9 @@ def simplify_route(route, width, elevation, free, height, min_clearance, toleran
                 nxt,
                 width,
                 elevation,
-                free,
+                land,
+                no_fly,
+                box,
                 credit,
                 stamp,
                 seen,

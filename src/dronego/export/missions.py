@@ -18,7 +18,7 @@ import numpy as np
 
 from dronego.data.field import Field
 from dronego.errors import ConfigError
-from dronego.export.flight import FlightTrack, MissionSettings, flight_track, free_cells
+from dronego.export.flight import FlightTrack, MissionSettings, flight_track
 
 MAV_CMD_NAV_WAYPOINT = 16
 MAV_CMD_NAV_RETURN_TO_LAUNCH = 20
@@ -210,11 +210,10 @@ class PlanBuilder:
         self.field = field
         self.settings = settings
         self.fences = fence_polygons(zones)
-        self._free = free_cells(field)
 
     def track(self, route: np.ndarray) -> FlightTrack:
         """The flight track of ``route`` (flat cells, base first and last)."""
-        return flight_track(self.field, route, self.settings, self._free)
+        return flight_track(self.field, route, self.settings)
 
     def plan(
         self, name: str, route: np.ndarray, speed_ms: float, route_m: float
