@@ -151,6 +151,11 @@ def test_run_sorties_and_run_campaign(project, fleet, tmp_path):
     assert json.loads(plans[0].read_text())["fileType"] == "Plan"
     plan_table = pd.read_csv(outputs.missions / "plans.csv")
     assert sorted(plan_table["plan"]) == [p.name for p in plans]
+    # the plans fly the schedule's speed: the drone's, at most missions.max_speed_ms
+    speed = min(settings.schedule.speed_kmh / 3.6, MISSIONS["max_speed_ms"])
+    for path in plans:
+        items = json.loads(path.read_text())["mission"]["items"]
+        assert [i["params"][1] for i in items if i["command"] == 178] == [speed]
     # the curve's "all" scope ends at the share of the road importance within reach filmed
     curve = pd.read_csv(outputs.curve)
     sorties_table = pd.read_parquet(outputs.sorties)
