@@ -132,21 +132,24 @@ def credited_cells(field, route) -> set[tuple[int, int]]:
     return credited
 
 
-def _terrain(field, x, y) -> np.ndarray:
+def _terrain(field, x, y) -> tuple[np.ndarray, np.ndarray]:
     """The terrain (m) under points (x, y in the field's CRS): the elevation of the cell each
     lies in; a point within :data:`CORNER_M` of a cell's border lies on the border, and gets
     the lowest cell touching it there (a leg through a cell corner does not fly over the two
-    other cells)."""
+    other cells). Also whether each point is such a border point."""
     t = field.grid.transform
     size = float(t.a)
     elevation = field.elevation.astype(float)
     lowest = np.full(len(x), np.inf)
+    cells = []
     for ex in (-CORNER_M, CORNER_M):
         for ey in (-CORNER_M, CORNER_M):
             rows = np.clip(np.floor((t.f - y - ey) / size).astype(int), 0, field.grid.height - 1)
             cols = np.clip(np.floor((x + ex - t.c) / size).astype(int), 0, field.grid.width - 1)
             lowest = np.minimum(lowest, elevation[rows, cols])
-    return lowest
+            cells.append(rows * field.grid.width + cols)
+    border = np.any(np.array(cells) != cells[0], axis=0)
+    return lowest, border
 
 
 @dataclass(frozen=True)
@@ -223,7 +226,8 @@ def check_flight(
         n = max(2, math.ceil(math.hypot(dx, dy) / step_m) + 1)
         s = (np.arange(n) + 0.5) / n
         px, py, pz = x[k] + s * dx, y[k] + s * dy, z[k] + s * dz
-        above = pz - _terrain(field, px, py)
+        terrain, border = _terrain(field, px, py)
+        above = pz - terrain
         lowest = min(lowest, float(above.min()), z[k] - ground[k], z[k + 1] - ground[k + 1])
         # A leg longer than any single move replaces several moves: it must keep close to
         # terrain + height (unless a waypoint of it was raised over a ridge).
@@ -232,7 +236,8 @@ def check_flight(
             and abs(z[k + 1] - ground[k + 1] - height_m) < 1e-6
         )
         if level and math.hypot(dx, dy) > 2 * size + 1e-6:
-            assert np.abs(above - height_m).max() <= tolerance_m + 1e-6, (k, above)
+            inner = above[~border]  # on a border, which cell is under the leg is moot
+            assert np.abs(inner - height_m).max() <= tolerance_m + 1e-6, (k, inner)
     assert lowest >= min_clearance_m - 1e-6, lowest
     line = LineString(np.column_stack([x, y]))
     # Which cells the legs fly over for a positive length (shapely), near the track only.
