@@ -12,6 +12,7 @@ import geopandas as gpd
 import numpy as np
 import pandas as pd
 import pytest
+import shapely
 from affine import Affine
 from shapely.geometry import LineString
 
@@ -379,7 +380,7 @@ def test_interactive_map_has_a_planner_entry_with_its_fleet_routes():
 
 def run_export_missions(tmp_path: Path, field: Field, plans: pd.DataFrame, fleet_routes, **extra):
     """workflow/scripts/export_missions.py with a snakemake object of the given params and
-    wildcards (``extra``: params, wildcards as dicts)."""
+    wildcards (``extra``: input, params, wildcards as dicts; input adds to the usual)."""
     from snakemake.iocontainers import Namedlist
 
     write_field(field, tmp_path / "field.tif")
@@ -401,6 +402,7 @@ def run_export_missions(tmp_path: Path, field: Field, plans: pd.DataFrame, fleet
                     "shards": [str(shard)],
                     "fleet_routes": str(tmp_path / "fleet_routes.csv"),
                     "field": str(tmp_path / "field.tif"),
+                    **extra.get("input", {}),
                 }
             ),
             "output": Namedlist(fromdict={"missions": str(out)}),
@@ -470,6 +472,44 @@ def test_missions_are_written_for_the_planners_fleet_routes(tmp_path):
 
 
 # --------------------------------------------------------------------------- report
+
+
+def test_missions_fence_the_no_fly_zones(tmp_path):
+    field = small_map_field()
+    t = field.grid.transform
+    corner = shapely.box(t.c, t.f - 300.0, t.c + 300.0, t.f)  # the 3 x 3 cells top left
+    zones = gpd.GeoDataFrame({"name": ["helipad"]}, geometry=[corner], crs=ALBERS)
+    zones.to_crs("EPSG:4326").to_file(tmp_path / "zones.geojson", driver="GeoJSON")
+    field.no_fly[:3, :3] = 1
+    field.land[:3, :3] = 0
+    plans = planned_table(field.grid, {1: (5, 5)})
+    fleet = plans[plans["problem"] == "fleet"]
+    fleet_routes = pd.DataFrame(
+        {
+            "experiment": "planner",
+            "base": 1,
+            "order": fleet["vehicle"].to_numpy(),
+            "walker": fleet["walker"].to_numpy(),
+            "coverage": fleet["coverage"].to_numpy(),
+            "union_NC": [20.0, 32.0],
+            "reach_normalised": np.nan,
+        }
+    )
+    out = run_export_missions(
+        tmp_path,
+        field,
+        plans,
+        fleet_routes,
+        input={"no_fly": str(tmp_path / "zones.geojson")},
+        params={"experiment": "planner"},
+    )
+    assert (pd.read_csv(out / "plans.csv")["fenced_zones"] == 1).all()
+    to_lonlat = gpd.GeoSeries([corner], crs=ALBERS).to_crs("EPSG:4326").iloc[0]
+    expected = {(round(lat, 7), round(lon, 7)) for lon, lat in to_lonlat.exterior.coords}
+    for name in ("base_1_sortie_1.plan", "base_1_sortie_2.plan"):
+        (fence,) = json.loads((out / name).read_text())["geoFence"]["polygons"]
+        assert fence["inclusion"] is False and len(fence["polygon"]) == 4
+        assert {(round(lat, 7), round(lon, 7)) for lat, lon in fence["polygon"]} == expected
 
 
 def summary_table() -> pd.DataFrame:
