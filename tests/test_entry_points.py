@@ -4,9 +4,11 @@
 import json
 from dataclasses import replace
 
+import geopandas as gpd
 import numpy as np
 import pandas as pd
 import pytest
+import shapely
 
 from dronego.campaign.inputs import CampaignRunSettings, SortieSettings
 from dronego.campaign.run import CampaignOutputs, run_campaign, run_sorties
@@ -136,6 +138,11 @@ def test_run_sorties_and_run_campaign(project, fleet, tmp_path):
     drones = schedule.groupby("base")["drone"]
     assert 2 <= drones.max()[1] <= 3 and drones.max()[2] == 1
     assert (schedule["landing_h"] <= CAMPAIGN["hours"] + 1e-9).all()
+    # a no-fly zone over the sea in a corner of the field: every plan fences it
+    t = field.grid.transform
+    zone = shapely.box(t.c, t.f - 200.0, t.c + 200.0, t.f)
+    zones = gpd.GeoDataFrame({"name": ["closed"]}, geometry=[zone], crs=field.grid.crs)
+    zones.to_file(tmp_path / "zones.gpkg", driver="GPKG")
     one = run_campaign(
         "planner",
         pools,
@@ -144,8 +151,13 @@ def test_run_sorties_and_run_campaign(project, fleet, tmp_path):
         paths["fleet"],
         replace(settings, routes=1),
         CampaignOutputs.in_folder(tmp_path / "one"),
+        no_fly=tmp_path / "zones.gpkg",
     )
     assert (one["drone"] == 1).all() and (one["base"] == 1).any()
+    for path in sorted((tmp_path / "one" / "missions").glob("*.plan")):
+        (fence,) = json.loads(path.read_text())["geoFence"]["polygons"]
+        assert fence["inclusion"] is False and len(fence["polygon"]) == 4
+    assert (pd.read_csv(tmp_path / "one" / "missions" / "plans.csv")["fenced_zones"] == 1).all()
     plans = sorted(outputs.missions.glob("*.plan"))
     assert len(plans) == len(schedule)
     assert json.loads(plans[0].read_text())["fileType"] == "Plan"
