@@ -13,6 +13,8 @@ import shapely
 from dronego.campaign.inputs import CampaignRunSettings, SortieSettings
 from dronego.campaign.run import CampaignOutputs, run_campaign, run_sorties
 from dronego.data.field import write_field
+from dronego.errors import ConfigError
+from dronego.export.flight import MissionSettings
 from dronego.planner.plan import PlannerSettings
 from dronego.planner.run import run_planner
 from dronego.routes.geometry import route_cells
@@ -168,6 +170,18 @@ def test_run_sorties_and_run_campaign(project, fleet, tmp_path):
     for path in plans:
         items = json.loads(path.read_text())["mission"]["items"]
         assert [i["params"][1] for i in items if i["command"] == 178] == [speed]
+    # a plan over missions.max_items is an error naming it, and nothing is written
+    with pytest.raises(ConfigError, match=r"plan base_\d_drone_\d_sortie_\d\d has \d+ mission"):
+        run_campaign(
+            "planner",
+            pools,
+            paths["field"],
+            paths["bases"],
+            paths["fleet"],
+            replace(settings, missions=MissionSettings(max_items=4)),
+            CampaignOutputs.in_folder(tmp_path / "tiny"),
+        )
+    assert not (tmp_path / "tiny" / "schedule.csv").exists()
     # the curve's "all" scope ends at the share of the road importance within reach filmed
     curve = pd.read_csv(outputs.curve)
     sorties_table = pd.read_parquet(outputs.sorties)

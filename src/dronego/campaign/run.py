@@ -181,15 +181,16 @@ def run_campaign(
             100 * target,
             f"{hours:.2f} h" if hours == hours else f"more than {settings.schedule.hours:g} h",
         )
+    # The plans first: one over missions.max_items stops the run before anything is written.
+    speed_ms = settings.missions.speed_ms(settings.schedule.speed_kmh)
+    zones = read_no_fly(no_fly) if no_fly else None
+    builder = PlanBuilder(field, settings.missions, zones)
+    plans, records, placemarks, plan_table = campaign_records(builder, table, routes, speed_ms)
     with atomic_path(outputs.schedule) as tmp:
         table.to_csv(tmp, index=False)
     with atomic_path(outputs.curve) as tmp:
         curve.to_csv(tmp, index=False)
     write_campaign_routes(table, routes, outputs.sorties)
-    speed_ms = settings.missions.speed_ms(settings.schedule.speed_kmh)
-    zones = read_no_fly(no_fly) if no_fly else None
-    builder = PlanBuilder(field, settings.missions, zones)
-    plans, records, placemarks, plan_table = campaign_records(builder, table, routes, speed_ms)
     write_geojson(records, outputs.geojson)
     with atomic_path(outputs.kml) as tmp:
         tmp.write_text(kml_document(f"DroneGo {source} campaign", placemarks))
