@@ -38,6 +38,7 @@ from dronego.campaign.summary import campaign_summary
 from dronego.data.field import write_field
 from dronego.errors import ConfigError, InputDataError
 from dronego.export.flight import MissionSettings, flight_track
+from dronego.export.missions import PlanBuilder
 from dronego.files import write_geojson, write_json
 from dronego.planner.plan import PlannerSettings, prepare
 from dronego.plots.campaign import clock_ticks, night_spans, plot_coverage_curve
@@ -308,12 +309,18 @@ def test_the_outputs_of_a_toy_campaign(tmp_path):
         "base_1_drone_1_sortie_02.plan",
     ]
     assert (table["time_limit_s"] == 30.0).all() and (table["method"] == "joint").all()
-    plans, records, placemarks = campaign_records(field, table, routes, 50.0, SPEED / 3.6)
-    assert list(plans) == table["plan"].tolist() and len(placemarks) == 2
+    missions = MissionSettings()
+    speed_ms = missions.speed_ms(SPEED)
+    plans, records, placemarks, facts = campaign_records(
+        PlanBuilder(field, missions), table, routes, speed_ms
+    )
+    assert list(plans) == table["plan"].tolist() == facts["plan"].tolist()
+    assert len(placemarks) == 2 and speed_ms == 20.0
     for name, route in zip(table["plan"], routes, strict=True):
-        check_plan(plans[name], field, route, 50.0)
+        check_plan(plans[name], field, route, 50.0, speed_ms=speed_ms)
     assert records.crs.to_epsg() == 4326
-    assert [len(g.coords) for g in records.geometry] == [len(r) for r in routes]
+    waypoints = [len(plans[name]["mission"]["items"]) - 2 for name in table["plan"]]
+    assert [len(g.coords) for g in records.geometry] == waypoints == facts["waypoints"].tolist()
     summary = campaign_summary(table, curve, [0.5, 0.8, 0.95], settings_.hours)
     row = summary[summary["scope"] == "all"].iloc[0]
     assert row["share"] == pytest.approx(1.0) and row["sorties"] == 2
@@ -736,7 +743,8 @@ def toy_campaign_files(tmp_path):
     scopes = campaign_scopes(field, {1: BASE}, BUDGET)
     curve = coverage_curve(schedule, routes, importance, 30, scopes)
     table = schedule_table(schedule, curve, "planner", "B")
-    plans, records, _ = campaign_records(field, table, routes, 50.0, 20.0)
+    builder = PlanBuilder(field, MissionSettings(), None)
+    plans, records, _, _ = campaign_records(builder, table, routes, 20.0)
     write_geojson(records, tmp_path / "sorties.geojson")
     for name, plan in plans.items():
         write_json(tmp_path / name, plan)

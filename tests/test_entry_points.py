@@ -4,18 +4,22 @@
 import json
 from dataclasses import replace
 
+import geopandas as gpd
 import numpy as np
 import pandas as pd
 import pytest
+import shapely
 
 from dronego.campaign.inputs import CampaignRunSettings, SortieSettings
 from dronego.campaign.run import CampaignOutputs, run_campaign, run_sorties
 from dronego.data.field import write_field
+from dronego.errors import ConfigError
+from dronego.export.flight import MissionSettings
 from dronego.planner.plan import PlannerSettings
 from dronego.planner.run import run_planner
 from dronego.routes.geometry import route_cells
 
-from helpers import small_field
+from helpers import MISSIONS, small_field
 
 PLANNER = {
     "routes": None,
@@ -123,7 +127,7 @@ def test_run_sorties_and_run_campaign(project, fleet, tmp_path):
         _keys(PLANNER, "routes reserve_share"),
         MFD_KM,
         fleet,
-        50,
+        MISSIONS,
     )
     assert settings.budget_m == sorties.planner.budget_m
     outputs = CampaignOutputs.in_folder(tmp_path / "campaign")
@@ -136,6 +140,11 @@ def test_run_sorties_and_run_campaign(project, fleet, tmp_path):
     drones = schedule.groupby("base")["drone"]
     assert 2 <= drones.max()[1] <= 3 and drones.max()[2] == 1
     assert (schedule["landing_h"] <= CAMPAIGN["hours"] + 1e-9).all()
+    # a no-fly zone over the sea in a corner of the field: every plan fences it
+    t = field.grid.transform
+    zone = shapely.box(t.c, t.f - 200.0, t.c + 200.0, t.f)
+    zones = gpd.GeoDataFrame({"name": ["closed"]}, geometry=[zone], crs=field.grid.crs)
+    zones.to_file(tmp_path / "zones.gpkg", driver="GPKG")
     one = run_campaign(
         "planner",
         pools,
@@ -144,11 +153,35 @@ def test_run_sorties_and_run_campaign(project, fleet, tmp_path):
         paths["fleet"],
         replace(settings, routes=1),
         CampaignOutputs.in_folder(tmp_path / "one"),
+        no_fly=tmp_path / "zones.gpkg",
     )
     assert (one["drone"] == 1).all() and (one["base"] == 1).any()
-    plans = sorted(outputs.missions.iterdir())
+    for path in sorted((tmp_path / "one" / "missions").glob("*.plan")):
+        (fence,) = json.loads(path.read_text())["geoFence"]["polygons"]
+        assert fence["inclusion"] is False and len(fence["polygon"]) == 4
+    assert (pd.read_csv(tmp_path / "one" / "missions" / "plans.csv")["fenced_zones"] == 1).all()
+    plans = sorted(outputs.missions.glob("*.plan"))
     assert len(plans) == len(schedule)
     assert json.loads(plans[0].read_text())["fileType"] == "Plan"
+    plan_table = pd.read_csv(outputs.missions / "plans.csv")
+    assert sorted(plan_table["plan"]) == [p.name for p in plans]
+    # the plans fly the schedule's speed: the drone's, at most missions.max_speed_ms
+    speed = min(settings.schedule.speed_kmh / 3.6, MISSIONS["max_speed_ms"])
+    for path in plans:
+        items = json.loads(path.read_text())["mission"]["items"]
+        assert [i["params"][1] for i in items if i["command"] == 178] == [speed]
+    # a plan over missions.max_items is an error naming it, and nothing is written
+    with pytest.raises(ConfigError, match=r"plan base_\d_drone_\d_sortie_\d\d has \d+ mission"):
+        run_campaign(
+            "planner",
+            pools,
+            paths["field"],
+            paths["bases"],
+            paths["fleet"],
+            replace(settings, missions=MissionSettings(max_items=4)),
+            CampaignOutputs.in_folder(tmp_path / "tiny"),
+        )
+    assert not (tmp_path / "tiny" / "schedule.csv").exists()
     # the curve's "all" scope ends at the share of the road importance within reach filmed
     curve = pd.read_csv(outputs.curve)
     sorties_table = pd.read_parquet(outputs.sorties)
@@ -196,8 +229,7 @@ def test_run_campaign_in_daily_windows_and_again_on_day_two(project, fleet, tmp_
         _keys(PLANNER, "routes reserve_share"),
         MFD_KM,
         fleet,
-        50,
-        missions=missions,
+        missions,
     )
     assert settings.schedule.speed_kmh == pytest.approx(72.0)
     day_one = CampaignOutputs.in_folder(tmp_path / "one")

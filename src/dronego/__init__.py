@@ -14,7 +14,7 @@ imports Snakemake. One sub-package per stage of the pipeline (docs/model.md):
 - :mod:`dronego.report`: the rendered report.
 
 Shared: :mod:`dronego.config`, :mod:`dronego.errors`, :mod:`dronego.files`,
-:mod:`dronego.logs`; :mod:`dronego.bench` holds the benchmarks.
+:mod:`dronego.logs`; :mod:`dronego.bench` holds the benchmarks (one module per stage).
 """
 
 __version__ = "0.1.0"

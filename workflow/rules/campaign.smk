@@ -57,6 +57,7 @@ rule plan_campaign:
         bases=rules.cluster_bases.output.bases,
         fleet=rules.select_fleet.output.fleet,
         filmed=campaign_filmed,
+        no_fly=no_fly_input,
     output:
         schedule="results/campaign/{source}/schedule.csv",
         curve="results/campaign/{source}/curve.csv",
@@ -80,7 +81,6 @@ rule plan_campaign:
             for key in ("hours", "turnaround_min", "targets", "start", "timezone", "windows")
         },
         walk_experiment=CAMPAIGN_WALKS,
-        height_m=config["missions"]["height_m"],
         missions=config["missions"],
         bbox=config["region"]["bbox"],
     message:

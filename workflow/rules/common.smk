@@ -52,7 +52,8 @@ MIRROR = project_path(config["data"]["mirror"])
 
 
 def no_fly_input(wildcards=None):
-    """The no-fly zones' polygon file (config field.no_fly) as a list: [] when none is set."""
+    """The no-fly zones' polygon file (config field.no_fly, resolved like every config path)
+    as a list: [] when none is set."""
     path = config["field"]["no_fly"]
     return [] if path is None else [project_path(path)]
 

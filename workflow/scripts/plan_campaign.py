@@ -18,8 +18,7 @@ def main(snakemake) -> None:
         params.planner,
         params.mfd_km,
         fleet,
-        params.height_m,
-        missions=params.missions,
+        params.missions,
         bbox=params.bbox,
     )
     outputs = CampaignOutputs(
@@ -41,6 +40,7 @@ def main(snakemake) -> None:
         outputs,
         params.walk_experiment,
         filmed=list(inputs.filmed),
+        no_fly=inputs.get("no_fly") or None,
     )
 
 

@@ -89,16 +89,14 @@ class CampaignRunSettings:
     """The settings of a source's campaign: ``schedule``, ``budget_m`` (the longest sortie,
     m: a walk candidate must fit it, and the reach of every base is judged by it), ``drone``
     (the reconnaissance drone's name), ``routes`` (``planner.routes``), ``targets`` (shares of
-    the reach the log reports the hours to), ``height_m`` (the flight plans' height above
-    ground, m) and ``missions`` (how the flight plans are made; their length is the airborne
-    time)."""
+    the reach the log reports the hours to) and ``missions`` (how the flight plans are made,
+    config ``missions``)."""
 
     schedule: CampaignSettings
     budget_m: float
     drone: str
     routes: int | None = None
     targets: tuple[float, ...] = ()
-    height_m: float = 50.0
     missions: MissionSettings = field(default_factory=MissionSettings)
 
     @classmethod
@@ -108,25 +106,18 @@ class CampaignRunSettings:
         planner: Mapping[str, Any],
         mfd_km: float | None,
         fleet: Fleet,
-        height_m: float,
-        missions: Mapping[str, Any] | None = None,
+        missions: Mapping[str, Any],
         bbox: Sequence[float] | None = None,
     ) -> CampaignRunSettings:
         """From the config's ``campaign`` keys (hours, turnaround_min, targets; start,
         timezone, windows), ``planner`` keys (routes, reserve_share), ``walks.mfd_km``, the
-        fleet, ``missions.height_m``, the ``missions`` section (speed cap and flight plans)
-        and ``region.bbox`` (daylight)."""
-        plans = (
-            MissionSettings.from_config(missions)
-            if missions is not None
-            else MissionSettings(height_m=float(height_m))
-        )
+        fleet, the ``missions`` section (speed cap and flight plans) and ``region.bbox``
+        (daylight)."""
         return cls(
             schedule=CampaignSettings.from_config(campaign, fleet, missions, bbox),
             budget_m=route_budget_m(mfd_km, fleet, planner["reserve_share"]),
             drone=str(reconnaissance_drone(fleet)),
             routes=planner["routes"],
             targets=tuple(float(t) for t in campaign["targets"]),
-            height_m=float(height_m),
-            missions=plans,
+            missions=MissionSettings.from_config(missions),
         )

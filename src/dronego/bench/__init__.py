@@ -1,0 +1,159 @@
+"""Benchmarks that print figures: ``python -m dronego.bench packing``, ``... walks``,
+``... planner``, ``... campaign`` and ``... missions``.
+
+``walks``: the walk engine on the Puerto Rico field from base 1 (K = 8, modified model):
+walks and accepted moves per second on 1 thread and on all cores, compile time apart, and
+the plain-Python reference (:mod:`dronego.walk.reference`) on a small sample, with their ratio.
+Targets: 10 000 walks in at most 1 s on 2 cores, at least 10 million accepted moves per
+second per core, at least 500 times the reference per core.
+
+``planner``: the planner (docs/model.md section 9) on every base of a ``make run``'s results
+by the workflow's entry point :func:`dronego.planner.run.run_planner`, with the run's config
+(or ``--time-limit``, the solver seconds of a base, shared by its problems as in the workflow;
+``--iteration-limit``): per base and problem the coverage (measured on the field), the
+solver's claimed coverage, the tight bound and gap, the preparation and solver times, against
+the walk's best feasible single route and greedy fleet set of the same run (experiment
+``planner.compare_experiment``). Targets: at least 5x the walk's best single route at every
+base, at least 7x the walk's fleet set on average over the bases.
+
+``campaign``: the two ways to plan the planner's candidate sorties of a base for the campaign
+(docs/model.md section 10), ``joint`` and ``sequential``, on every base of a ``make run``'s
+results by the entry point :func:`dronego.campaign.run.run_sorties`, with the run's config (or
+``--time-limit``, the solver seconds of a base): per base and method the wall time, the
+candidates and the importance of their union (and that per second), and the campaign of the
+base's drones flying that pool alone (:func:`dronego.campaign.run.fly_campaign`): the share of
+the base's reach filmed in ``campaign.hours`` and the hours to each target share.
+
+``missions``: the flight tracks of walk routes (docs/model.md, "Missions") on the field of
+``--results`` (else built from the mirror) from base 1, K = 8 and K = 12, with the default
+``missions`` settings: per K the route cells (one waypoint each before simplification) and the
+track's waypoints and mission items (median, 90th percentile, largest; also for the routes
+of at least 100 cells), the plans over
+``missions.max_items`` before and after, the lowest clearance, and the time per
+:func:`dronego.export.flight.flight_track` call.
+
+Both read the run from ``--results`` (default ``<root>/results``) and its config from
+``--config`` (default ``<results>/report/config.yaml``, else ``<root>/config/config.yaml``),
+and write their plans to ``--out`` (default a temporary folder, removed afterwards).
+
+``packing``: every cargo-bay decision of the default config (targets: all under 10 s in
+total) and one container per base (target: each under 60 s). The containers are those of
+``--results`` (``results/``) when ``make run`` has produced them, else the paper's three
+configurations.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from dronego.bench.fleet import bench_packing
+from dronego.bench.solvers import bench_campaign, bench_planner
+from dronego.bench.walks import bench_missions, bench_walks
+
+ROOT = Path(__file__).resolve().parents[3]
+
+
+def _run_options(parser: argparse.ArgumentParser) -> None:
+    """The options naming a run's files: its results, its config and where to write."""
+    parser.add_argument(
+        "--results", type=Path, default=None, help="the run's results folder (<root>/results)"
+    )
+    parser.add_argument(
+        "--config",
+        type=Path,
+        default=None,
+        help="the run's config (<results>/report/config.yaml, else <root>/config/config.yaml)",
+    )
+    parser.add_argument(
+        "--out", type=Path, default=None, help="where to write the plans (a temporary folder)"
+    )
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(
+        prog="python -m dronego.bench",
+        description=__doc__,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    sub = parser.add_subparsers(dest="command", required=True)
+    packing = sub.add_parser("packing", help="cargo-bay decisions and container packings")
+    packing.add_argument("--root", type=Path, default=ROOT, help="project root")
+    packing.add_argument(
+        "--results", type=Path, default=None, help="a run's results folder (<root>/results)"
+    )
+    packing.add_argument("--repeat", type=int, default=3, help="repetitions of the bay timing")
+    walks = sub.add_parser("walks", help="walk engine on 1 and all cores vs the reference")
+    walks.add_argument("--root", type=Path, default=ROOT, help="project root")
+    walks.add_argument(
+        "--results", type=Path, default=None, help="a run's results folder (<root>/results)"
+    )
+    walks.add_argument("--walkers", type=int, default=10_000, help="walkers per timing")
+    walks.add_argument(
+        "--reference-walkers", type=int, default=200, help="walkers for the plain-Python reference"
+    )
+    walks.add_argument("--repeat", type=int, default=3, help="repetitions of each engine timing")
+    planner = sub.add_parser("planner", help="planned routes of every base vs the walk")
+    planner.add_argument("--root", type=Path, default=ROOT, help="project root")
+    _run_options(planner)
+    planner.add_argument(
+        "--time-limit", type=float, default=None, help="solver seconds per base (config)"
+    )
+    planner.add_argument(
+        "--iteration-limit", type=int, default=None, help="solver iterations per problem"
+    )
+    campaign = sub.add_parser(
+        "campaign", help="the campaign's candidate sorties: joint vs sequential"
+    )
+    campaign.add_argument("--root", type=Path, default=ROOT, help="project root")
+    _run_options(campaign)
+    campaign.add_argument(
+        "--time-limit", type=float, default=None, help="solver seconds per base (config)"
+    )
+    campaign.add_argument(
+        "--methods", nargs="+", default=["joint", "sequential"], help="methods to compare"
+    )
+    missions = sub.add_parser("missions", help="flight tracks of walk routes: items, time")
+    missions.add_argument("--root", type=Path, default=ROOT, help="project root")
+    missions.add_argument(
+        "--results", type=Path, default=None, help="a run's results folder (<root>/results)"
+    )
+    missions.add_argument("--walkers", type=int, default=2000, help="walks per K")
+    args = parser.parse_args(argv)
+    results = args.results or args.root / "results"
+    if args.command == "packing":
+        bench_packing(args.root, results, args.repeat)
+    elif args.command == "walks":
+        bench_walks(
+            args.root,
+            results,
+            args.walkers,
+            args.reference_walkers,
+            args.repeat,
+        )
+    elif args.command == "planner":
+        bench_planner(
+            args.root,
+            results,
+            args.config,
+            args.out,
+            args.time_limit,
+            args.iteration_limit,
+        )
+    elif args.command == "missions":
+        bench_missions(args.root, results, args.walkers)
+    elif args.command == "campaign":
+        bench_campaign(
+            args.root,
+            results,
+            args.config,
+            args.out,
+            args.time_limit,
+            args.methods,
+        )
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
