@@ -793,3 +793,93 @@ def test_learning_sentence_follows_the_figures():
     text = report.learning_sentence(better, settings)
     assert "learning **helps**" in text
     assert "matches or beats the learned network at some base" in text
+
+
+def plans_csv(tmp_path, name, rows):
+    """A missions folder with a plans.csv of ``rows`` (items, waypoints, cells, speed,
+    length, route, clearance, zones)."""
+    folder = tmp_path / name
+    folder.mkdir()
+    columns = [
+        "items",
+        "waypoints",
+        "cells",
+        "speed_ms",
+        "length_m",
+        "route_m",
+        "min_clearance_m",
+        "fenced_zones",
+    ]
+    frame = pd.DataFrame(rows, columns=columns)
+    frame.insert(0, "plan", [f"p{i}.plan" for i in range(len(frame))])
+    frame.to_csv(folder / "plans.csv", index=False)
+    return str(folder)
+
+
+MISSIONS = {
+    "height_m": 50,
+    "max_speed_ms": 20,
+    "min_clearance_m": 30,
+    "altitude_tolerance_m": 15,
+    "max_items": 500,
+}
+
+
+def test_flight_plan_table_and_sentence(tmp_path):
+    folders = {
+        "walk: modified": plans_csv(
+            tmp_path,
+            "walk",
+            [(10, 7, 20, 20.0, 1500, 2000, 31.5, 2), (30, 27, 60, 20.0, 4500, 5000, 44.0, 2)],
+        ),
+        "campaign: planner": plans_csv(
+            tmp_path, "campaign", [(20, 17, 100, 20.0, 9000, 9900, 30.0, 2)]
+        ),
+    }
+    plans = report.read_plan_tables(folders)
+    table = report.flight_plan_table(plans, 500).set_index("export")
+    walk = table.loc["walk: modified"]
+    assert walk["plans"] == 2
+    assert walk["items: median"] == 20.0
+    assert walk["items: largest (limit 500)"] == 30
+    assert walk["waypoints per route cell"] == pytest.approx(34 / 80)
+    assert walk["speed (m/s)"] == "20"
+    assert walk["lowest clearance (m)"] == 31.5
+    assert walk["track km"] == pytest.approx(6.0) and walk["route km"] == pytest.approx(7.0)
+    assert walk["fenced zones"] == "2"
+    assert table.loc["campaign: planner", "items: largest (limit 500)"] == 20
+    text = report.flight_plan_sentence(plans, MISSIONS, "B", 79.0)
+    assert "20.0 m/s" in text and "21.9 m/s (79 km/h), capped" in text
+    assert "3 plans keep 28% of their routes' cells" in text  # (7 + 27 + 17) / (20 + 60 + 100)
+    assert "at most 30 items (limit 500)" in text and "at least 30.0 m above" in text
+    slow = report.flight_plan_sentence(plans, MISSIONS, "C", 50.0)
+    assert "capped" not in slow and "drone C's own speed (50 km/h)" in slow
+
+
+def test_windows_and_clock_sentences():
+    windows = pd.DataFrame(
+        {
+            "start_h": [0.0, 23.9],
+            "end_h": [12.7, 24.0],
+            "start_local": ["2017-09-21T06:00:00-04:00", "2017-09-22T05:52:00-04:00"],
+            "end_local": ["2017-09-21T18:42:00-04:00", "2017-09-22T06:00:00-04:00"],
+        }
+    )
+    text = report.windows_sentence(windows, 24)
+    assert "21 Sep 06:00 to 18:42 and 22 Sep 05:52 to 06:00" in text
+    assert "12.8 h of flying in the 24 h" in text
+    round_clock = windows.iloc[:1].assign(end_h=24.0)
+    assert "round the clock" in report.windows_sentence(round_clock, 24)
+    summary = pd.DataFrame(
+        {
+            "source": ["planner", "walk"],
+            "scope": ["all", "all"],
+            "share_filmed_before": [0.25, 0.0],
+            "clock_to_50": ["2017-09-21T12:17:54-04:00", None],
+            "clock_to_80": ["2017-09-22T08:56:40-04:00", None],
+        }
+    )
+    text = report.clock_sentence(summary, [0.5, 0.8])
+    assert "starts from 25.0 % filmed before" in text
+    assert "50 % at 21 Sep 12:17 and 80 % at 22 Sep 08:56" in text
+    assert "The walk's campaign reaches none of the targets." in text

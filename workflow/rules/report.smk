@@ -6,7 +6,8 @@
 # and report_manifest (common.smk). The planner's inputs (planner.smk) are those of notebook
 # 04_planner, section "Planner vs walk", and the planner's routes of the interactive map; the
 # campaign's (campaign.smk) those of 05_campaign, section "Campaign", and the campaigns'
-# sorties of the map, per source (REPORT_PER_SOURCE, as {source: path}).
+# sorties of the map, per source (REPORT_PER_SOURCE, as {source: path}); every export's
+# flight plans (missions folders) those of 05_campaign, section "Flight plans".
 
 REPORT_NOTEBOOKS = ["01_field_and_fleet", "02_routes", "03_analyses", "04_planner", "05_campaign"]
 
@@ -21,6 +22,7 @@ REPORT_PER_EXPERIMENT = {
     "fleet_routes_csv": rules.combine_routes.output.fleet_routes,
     "island_csv": rules.combine_routes.output.island,
     "chosen_routes_geojson": rules.combine_routes.output.geojson,
+    "missions_dir": rules.export_missions.output[0],
 }
 
 # The report's per-source inputs: notebook parameter -> the plan_campaign output it collects for
@@ -28,6 +30,8 @@ REPORT_PER_EXPERIMENT = {
 REPORT_PER_SOURCE = {
     "campaign_schedule_csv": rules.plan_campaign.output.schedule,
     "campaign_sorties_geojson": rules.plan_campaign.output.geojson,
+    "campaign_windows_csv": rules.plan_campaign.output.windows,
+    "campaign_missions_dir": rules.plan_campaign.output.missions,
 }
 
 
@@ -52,6 +56,7 @@ rule render_report:
         items_csv=rules.pack_containers.output.packed_items,
         containers_png=rules.pack_containers.output.figure,
         routes_png=per_experiment("routes_png"),
+        missions_dir=per_experiment("missions_dir"),
         walk_summary_csv=per_experiment("walk_summary_csv"),
         pairs_csv=per_experiment("pairs_csv"),
         fleet_routes_csv=per_experiment("fleet_routes_csv"),
@@ -78,6 +83,13 @@ rule render_report:
         campaign_sorties_geojson=expand(
             REPORT_PER_SOURCE["campaign_sorties_geojson"], source=CAMPAIGN_SOURCES
         ),
+        campaign_windows_csv=expand(
+            REPORT_PER_SOURCE["campaign_windows_csv"], source=CAMPAIGN_SOURCES
+        ),
+        campaign_missions_dir=expand(
+            REPORT_PER_SOURCE["campaign_missions_dir"], source=CAMPAIGN_SOURCES
+        ),
+        planner_missions_dir=rules.export_planned_missions.output[0],
         data=report_data,
         manifest_csv=report_manifest,
     output:

@@ -1,7 +1,7 @@
 """The report (docs/report.md): the paper's reference numbers (:mod:`.paper`), the tables and
 computed sentences of the notebooks, one module per notebook (:mod:`.field_and_fleet`,
-:mod:`.routes`, :mod:`.analyses`, :mod:`.planner`, :mod:`.campaign`; the display helpers they
-share in :mod:`.display`),
+:mod:`.routes`, :mod:`.analyses`, :mod:`.planner`, :mod:`.campaign`, :mod:`.missions`; the
+display helpers they share in :mod:`.display`),
 data sources (:mod:`.provenance`), figures (:mod:`.images`), the offline interactive map
 (:mod:`.map`) and the rendering into one HTML file (:mod:`.render`). The notebooks use these
 names as ``report.<name>``."""
@@ -19,6 +19,8 @@ from dronego.report.analyses import (
 from dronego.report.campaign import (
     campaign_sentence,
     campaign_table,
+    clock_sentence,
+    windows_sentence,
 )
 from dronego.report.display import (
     say,
@@ -41,6 +43,11 @@ from dronego.report.map import (
     figure_html,
     interactive_map,
     planned_chosen_routes,
+)
+from dronego.report.missions import (
+    flight_plan_sentence,
+    flight_plan_table,
+    read_plan_tables,
 )
 from dronego.report.paper import (
     PAPER_BEST_CCR,
@@ -75,10 +82,13 @@ __all__ = [
     "SECTIONS",
     "campaign_sentence",
     "campaign_table",
+    "clock_sentence",
     "compact_image",
     "field_background",
     "field_key_figures",
     "figure_html",
+    "flight_plan_sentence",
+    "flight_plan_table",
     "headline_table",
     "interactive_map",
     "items_summary",
@@ -100,10 +110,12 @@ __all__ = [
     "provenance_table",
     "range_comparison",
     "reach_sentence",
+    "read_plan_tables",
     "reconnaissance_text",
     "render_notebooks",
     "say",
     "show_image",
     "table",
     "value_span",
+    "windows_sentence",
 ]

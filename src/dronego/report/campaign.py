@@ -89,3 +89,52 @@ def campaign_sentence(summary: pd.DataFrame, targets: Sequence[float]) -> str:
                         f"{b:.1f} h)."
                     )
     return " ".join(parts)
+
+
+def _clock(iso: str) -> str:
+    """'21 Sep 12:17' from a local ISO 8601 time (the offset dropped)."""
+    moment = pd.Timestamp(iso)
+    return f"{moment.day} {moment.strftime('%b %H:%M')}"
+
+
+def windows_sentence(windows: pd.DataFrame, hours: float) -> str:
+    """When the drones may fly (results/campaign/{source}/windows.csv): the windows in local
+    time and the hours of flying they leave in the horizon."""
+    if windows.empty:
+        return f"No flying window falls in the {hours:g} h horizon: no sortie can fly."
+    flying = float((windows["end_h"] - windows["start_h"]).sum())
+    start = _clock(windows["start_local"].iloc[0])
+    if len(windows) == 1 and windows["start_h"].iloc[0] == 0 and windows["end_h"].iloc[0] >= hours:
+        return f"The drones fly round the clock: {hours:g} h from {start}."
+    spans = [
+        f"{_clock(a)} to {pd.Timestamp(b).strftime('%H:%M')}"
+        for a, b in zip(windows["start_local"], windows["end_local"], strict=True)
+    ]
+    return (
+        f"Sorties take off and land inside the flying windows only ({_listed(spans)}, local "
+        f"time): {flying:.1f} h of flying in the {hours:g} h from the start; the nights are "
+        "shaded on the curve."
+    )
+
+
+def clock_sentence(summary: pd.DataFrame, targets: Sequence[float]) -> str:
+    """For each source, the share filmed before the campaign (when any) and the local clock
+    time each target share of the reach of all bases is reached."""
+    from dronego.campaign.summary import clock_column
+
+    rows = summary[summary["scope"] == "all"].set_index("source")
+    parts = []
+    for source, r in rows.iterrows():
+        name = SOURCE_NAMES.get(source, source)
+        before = float(r.get("share_filmed_before", 0.0) or 0.0)
+        times = [
+            f"{100 * t:g} % at {_clock(r[clock_column(t)])}"
+            for t in targets
+            if clock_column(t) in r and isinstance(r[clock_column(t)], str)
+        ]
+        text = f"{name[0].upper()}{name[1:]} campaign"
+        if before > 0:
+            text += f" starts from {100 * before:.1f} % filmed before (`campaign.filmed`) and"
+        text += " reaches " + (_listed(times) if times else "none of the targets") + "."
+        parts.append(text)
+    return " ".join(parts)

@@ -35,6 +35,7 @@ SECTIONS: tuple[str, ...] = (
     "Data sources and licences",
     "Planner vs walk",
     "Campaign",
+    "Flight plans",
 )
 
 
