@@ -271,3 +271,21 @@ def test_run_campaign_in_daily_windows_and_again_on_day_two(project, fleet, tmp_
     assert island_two["share"].iloc[0] == pytest.approx(island_one["share"].iloc[-1])
     assert island_two["share"].iloc[0] > 0
     assert again["new_coverage"].sum() < schedule["new_coverage"].sum()
+
+
+def test_a_campaign_sortie_fits_the_flight_time_at_the_plans_speed(fleet):
+    # Drone B: 79 km/h for 40 min, MFD 52.67 km. Flown at the capped 20 m/s its battery lasts
+    # 20 * 40 * 60 = 48 000 m; uncapped (a cap above 21.9 m/s) the MFD; the reserve applies
+    # to either. The planner's own routes (section 9) keep the MFD budget.
+    campaign = _keys(CAMPAIGN, "hours turnaround_min method time_limit_s iteration_limit targets")
+    for cap, reserve, budget in ((20, 0.0, 48_000.0), (30, 0.0, 52_666.67), (20, 0.1, 43_200.0)):
+        planner = {**_keys(PLANNER, "routes exact_radius_m"), "reserve_share": reserve}
+        missions = {**MISSIONS, "max_speed_ms": cap}
+        sorties = SortieSettings.from_config(campaign, planner, None, fleet, 3, missions)
+        run = CampaignRunSettings.from_config(campaign, planner, None, fleet, missions)
+        assert sorties.planner.budget_m == pytest.approx(budget, abs=0.01)
+        assert run.budget_m == pytest.approx(budget, abs=0.01)
+        longest = run.schedule.sortie_hours(run.budget_m) * 60  # minutes in the air
+        assert longest <= 40.0 * (1 - reserve) + 1e-9
+        own = PlannerSettings.from_config({**PLANNER, "reserve_share": reserve}, None, fleet, 3)
+        assert own.budget_m == pytest.approx(52_666.67 * (1 - reserve), abs=0.01)

@@ -811,6 +811,7 @@ def plans_csv(tmp_path, name, rows):
         "fenced_zones",
     ]
     frame = pd.DataFrame(rows, columns=columns)
+    frame["airborne_min"] = frame["length_m"] / frame["speed_ms"] / 60
     frame.insert(0, "plan", [f"p{i}.plan" for i in range(len(frame))])
     frame.to_csv(folder / "plans.csv", index=False)
     return str(folder)
@@ -847,13 +848,18 @@ def test_flight_plan_table_and_sentence(tmp_path):
     assert walk["lowest clearance (m)"] == 31.5
     assert walk["track km"] == pytest.approx(6.0) and walk["route km"] == pytest.approx(7.0)
     assert walk["fenced zones"] == "2"
+    assert walk["longest airborne (min)"] == pytest.approx(4500 / 20 / 60)
     assert table.loc["campaign: planner", "items: largest (limit 500)"] == 20
-    text = report.flight_plan_sentence(plans, MISSIONS, "B", 79.0)
+    text = report.flight_plan_sentence(plans, MISSIONS, "B", 79.0, 40.0)
     assert "20.0 m/s" in text and "21.9 m/s (79 km/h), capped" in text
     assert "3 plans keep 28% of their routes' cells" in text  # (7 + 27 + 17) / (20 + 60 + 100)
     assert "at most 30 items (limit 500)" in text and "at least 30.0 m above" in text
-    slow = report.flight_plan_sentence(plans, MISSIONS, "C", 50.0)
+    assert "Every plan lands within drone B's 40 min flight time." in text
+    slow = report.flight_plan_sentence(plans, MISSIONS, "C", 50.0, 3.0)
     assert "capped" not in slow and "drone C's own speed (50 km/h)" in slow
+    # 3.75 and 7.5 min in the air (the longer walk plan, the campaign's) against 3 min
+    assert "**2 plans are in the air longer than drone C's 3 min flight time**" in slow
+    assert "(1 of walk: modified, 1 of campaign: planner)" in slow
 
 
 def test_windows_and_clock_sentences():

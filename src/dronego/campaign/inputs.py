@@ -10,13 +10,14 @@ planner and the sortie budget).
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
 from dronego.campaign.schedule import CampaignSettings
 from dronego.export.flight import MissionSettings
-from dronego.fleet.reconnaissance import route_budget_m
+from dronego.fleet.reconnaissance import sortie_budget_m
 from dronego.fleet.selection import reconnaissance_drone
 from dronego.fleet.tables import Fleet
 from dronego.planner.plan import PlannerSettings
@@ -34,11 +35,14 @@ def pool_settings(
     mfd_km: float | None,
     fleet: Fleet,
     seed: int,
+    speed_kmh: float | None = None,
 ) -> PlannerSettings:
-    """The planner's settings for a base's pool of sorties: the sortie budget and
-    ``planner.exact_radius_m``, ``campaign.time_limit_s`` and ``iteration_limit`` (per solve),
-    the seed; no progress checkpoints; the pool's starting loops."""
-    return PlannerSettings.from_config(
+    """The planner's settings for a base's pool of sorties: the sortie budget (for sorties
+    flown at ``speed_kmh``, the schedule's speed, when given:
+    :func:`~dronego.fleet.reconnaissance.sortie_budget_m`) and ``planner.exact_radius_m``,
+    ``campaign.time_limit_s`` and ``iteration_limit`` (per solve), the seed; no progress
+    checkpoints; the pool's starting loops."""
+    settings = PlannerSettings.from_config(
         planner,
         mfd_km,
         fleet,
@@ -49,6 +53,10 @@ def pool_settings(
         thetas=POOL_THETAS,
         turns=POOL_TURNS,
     )
+    if speed_kmh is None:
+        return settings
+    budget = sortie_budget_m(mfd_km, fleet, planner["reserve_share"], speed_kmh)
+    return dataclasses.replace(settings, budget_m=budget)
 
 
 @dataclass(frozen=True)
@@ -77,9 +85,10 @@ class SortieSettings:
         iteration_limit; start, timezone, windows), ``planner`` keys (routes, reserve_share,
         exact_radius_m), ``walks.mfd_km``, the fleet, the seed, ``missions`` (the speed cap)
         and ``region.bbox`` (daylight)."""
+        schedule = CampaignSettings.from_config(campaign, fleet, missions, bbox)
         return cls(
-            schedule=CampaignSettings.from_config(campaign, fleet, missions, bbox),
-            planner=pool_settings(planner, campaign, mfd_km, fleet, seed),
+            schedule=schedule,
+            planner=pool_settings(planner, campaign, mfd_km, fleet, seed, schedule.speed_kmh),
             method=str(campaign["method"]),
         )
 
@@ -113,9 +122,10 @@ class CampaignRunSettings:
         timezone, windows), ``planner`` keys (routes, reserve_share), ``walks.mfd_km``, the
         fleet, the ``missions`` section (speed cap and flight plans) and ``region.bbox``
         (daylight)."""
+        schedule = CampaignSettings.from_config(campaign, fleet, missions, bbox)
         return cls(
-            schedule=CampaignSettings.from_config(campaign, fleet, missions, bbox),
-            budget_m=route_budget_m(mfd_km, fleet, planner["reserve_share"]),
+            schedule=schedule,
+            budget_m=sortie_budget_m(mfd_km, fleet, planner["reserve_share"], schedule.speed_kmh),
             drone=str(reconnaissance_drone(fleet)),
             routes=planner["routes"],
             targets=tuple(float(t) for t in campaign["targets"]),

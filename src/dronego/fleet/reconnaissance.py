@@ -25,6 +25,21 @@ def route_budget_m(mfd_km: float | None, fleet: Fleet, reserve_share: float) -> 
     return max_flight_distance_m(mfd_km, fleet) * (1.0 - float(reserve_share))
 
 
+def sortie_budget_m(
+    mfd_km: float | None, fleet: Fleet, reserve_share: float, speed_kmh: float
+) -> float:
+    """The longest campaign sortie (m) for the reconnaissance drone flying at ``speed_kmh``
+    (its plans' ground speed, km/h): the distance it covers in its flight time at that speed,
+    at most the MFD of :func:`max_flight_distance_m` (MFD = its own speed x flight time, so a
+    drone flying slower than its own speed covers less before its battery is spent), times
+    (1 - ``planner.reserve_share``)."""
+    drone = fleet.drones.loc[reconnaissance_drone(fleet)]
+    in_flight_time_m = float(speed_kmh) * float(drone["flight_time_min"]) / 60.0 * 1000.0
+    return min(max_flight_distance_m(mfd_km, fleet), in_flight_time_m) * (
+        1.0 - float(reserve_share)
+    )
+
+
 def base_origin(bases: pd.DataFrame, base: int) -> tuple[int, int]:
     """(row, col) of ``base`` in a bases table (results/bases/bases.csv, column ``base``)."""
     row = bases.set_index("base").loc[base]

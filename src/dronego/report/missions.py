@@ -20,8 +20,9 @@ def read_plan_tables(folders: Mapping[str, str]) -> dict[str, pd.DataFrame]:
 def flight_plan_table(plans: Mapping[str, pd.DataFrame], max_items: int) -> pd.DataFrame:
     """One row per export: its plans, their mission items (median and largest, against
     ``max_items``), the waypoints kept per route cell, the ground speed they set (m/s), the
-    lowest clearance above the terrain along any leg (m), the track's length against the
-    route's (km, all plans together) and the no-fly zones each plan fences."""
+    lowest clearance above the terrain along any leg (m), the longest time in the air (min),
+    the track's length against the route's (km, all plans together) and the no-fly zones each
+    plan fences."""
     rows = []
     for label, table in plans.items():
         if table.empty:
@@ -38,6 +39,7 @@ def flight_plan_table(plans: Mapping[str, pd.DataFrame], max_items: int) -> pd.D
                 "waypoints per route cell": float(table["waypoints"].sum() / table["cells"].sum()),
                 "speed (m/s)": ", ".join(f"{s:g}" for s in speeds),
                 "lowest clearance (m)": float(table["min_clearance_m"].min()),
+                "longest airborne (min)": float(table["airborne_min"].max()),
                 "track km": float(table["length_m"].sum() / 1000),
                 "route km": float(table["route_m"].sum() / 1000),
                 "fenced zones": ", ".join(str(z) for z in zones),
@@ -51,9 +53,11 @@ def flight_plan_sentence(
     missions: Mapping[str, float],
     drone: str,
     drone_speed_kmh: float,
+    flight_time_min: float,
 ) -> str:
     """How the plans fly: the speed they set against the drone's (capped by
-    ``missions.max_speed_ms``), their height, the clearance they keep and their size."""
+    ``missions.max_speed_ms``), their height, the clearance they keep, their size, and the
+    exports whose plans stay in the air longer than the drone's ``flight_time_min``."""
     tables = [t for t in plans.values() if not t.empty]
     if not tables:
         return "No flight plan was exported."
@@ -79,4 +83,24 @@ def flight_plan_sentence(
         f"(limit {int(missions['max_items'])}) and at least "
         f"{every['min_clearance_m'].min():.1f} m above the terrain along every leg."
     )
+    over = {
+        label: int((t["airborne_min"] > flight_time_min + 1e-6).sum())
+        for label, t in plans.items()
+        if not t.empty
+    }
+    over = {label: n for label, n in over.items() if n}
+    if over:
+        listed = ", ".join(f"{n} of {label}" for label, n in over.items())
+        text += (
+            f" **{sum(over.values())} plans are in the air longer than drone {drone}'s "
+            f"{flight_time_min:g} min flight time** ({listed}): their routes are planned to the "
+            f"MFD at the drone's own speed, so at the capped speed they would run out of "
+            "battery. The campaign's sorties are planned to the distance flown in the flight "
+            "time at the plans' speed and all fit."
+            if not any(label.startswith("campaign") for label in over)
+            else f" **{sum(over.values())} plans are in the air longer than drone {drone}'s "
+            f"{flight_time_min:g} min flight time** ({listed})."
+        )
+    else:
+        text += f" Every plan lands within drone {drone}'s {flight_time_min:g} min flight time."
     return text
