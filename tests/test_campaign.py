@@ -842,3 +842,27 @@ def test_day_two_pool_is_planned_on_the_roads_not_filmed(tmp_path, fleet):
     _, day_two, _ = run_sorties(1, *paths, settings_, tmp_path / "two.parquet", filmed)
     assert day_two.routes and not any(west & set(r.tolist()) for r in day_two.routes)
     assert any(loop_cells(field, EAST) <= set(r.tolist()) for r in day_two.routes)
+
+
+def test_flown_lines_mark_every_cell_they_cross_exactly():
+    from shapely.geometry import LineString, box
+
+    from dronego.campaign.filmed import segment_cells
+
+    # through the corner (2, 1): the two cells it only touches there are not crossed
+    rows, cols = segment_cells(np.array([0.5, 0.5]), np.array([3.5, 1.5]))
+    assert list(zip(rows.tolist(), cols.tolist(), strict=True)) == [(0, 0), (0, 1), (1, 2), (1, 3)]
+    # random segments against shapely: the cells whose square the segment runs through for a
+    # positive length (short corner chords included, which sampling would miss)
+    rng = np.random.default_rng(7)
+    for _ in range(300):
+        start, end = rng.uniform(0, 6, 2), rng.uniform(0, 6, 2)
+        segment = LineString([start, end])
+        expected = {
+            (r, c)
+            for r in range(7)
+            for c in range(7)
+            if segment.intersection(box(c, r, c + 1, r + 1)).length > 1e-9
+        }
+        rows, cols = segment_cells(start, end)
+        assert set(zip(rows.tolist(), cols.tolist(), strict=True)) == expected

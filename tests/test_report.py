@@ -885,7 +885,15 @@ def test_windows_and_clock_sentences():
             "clock_to_80": ["2017-09-22T08:56:40-04:00", None],
         }
     )
+    summary["hours_to_50"] = [6.3, float("nan")]
+    summary["hours_to_80"] = [26.9, float("nan")]
     text = report.clock_sentence(summary, [0.5, 0.8])
     assert "starts from 25.0 % filmed before" in text
     assert "50 % at 21 Sep 12:17 and 80 % at 22 Sep 08:56" in text
     assert "The walk's campaign reaches none of the targets." in text
+    # day two: half was filmed before, so 50 % holds at the start (0 h)
+    again = summary.assign(share_filmed_before=[0.6, 0.0], hours_to_50=[0.0, float("nan")])
+    again.loc[0, "clock_to_50"] = "2017-09-22T05:00:00-04:00"
+    assert "50 % already at the start and 80 % at 22 Sep 08:56" in report.clock_sentence(
+        again, [0.5, 0.8]
+    )

@@ -5,11 +5,12 @@ A file of routes flown is the campaign's own sorties.geojson (3-D LineStrings, l
 any LineString or MultiLineString file that geopandas reads (GeoJSON, GeoPackage; any CRS),
 or a QGroundControl ``.plan`` (its take-off position and the lat/lon of its waypoint items);
 a folder stands for the ``.plan`` files in it. Every field cell a line passes through counts
-as filmed: the lines are sampled every quarter of a cell.
+as filmed: every cell a straight piece of a line crosses (exactly, not sampled).
 """
 
 from __future__ import annotations
 
+import itertools
 import json
 from collections.abc import Sequence
 from pathlib import Path
@@ -97,29 +98,47 @@ def read_flown_lines(path: StrPath) -> tuple[list[shapely.Geometry], str]:
     return lines, str(frame.crs or "EPSG:4326")
 
 
+def segment_cells(start: np.ndarray, end: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(rows, cols) of every cell the straight segment from ``start`` to ``end`` (column, row
+    in grid units, floats) runs through for a positive length, in order: cut where it crosses
+    each column and row line, one cell per piece between cuts (a corner touch is no piece)."""
+    (x0, y0), (x1, y1) = start, end
+    cuts = [np.array([0.0, 1.0])]
+    for a, b in ((x0, x1), (y0, y1)):
+        if b != a:
+            lines = np.arange(np.floor(min(a, b)) + 1.0, np.ceil(max(a, b)))
+            cuts.append((lines - a) / (b - a))
+    ts = np.unique(np.clip(np.concatenate(cuts), 0.0, 1.0))
+    pieces = np.diff(ts) > 1e-9
+    middle = 0.5 * (ts[:-1] + ts[1:])[pieces]
+    if not len(middle):  # a point: its own cell
+        middle = np.array([0.0])
+    cols = np.floor(x0 + middle * (x1 - x0)).astype(np.int64)
+    rows = np.floor(y0 + middle * (y1 - y0)).astype(np.int64)
+    return rows, cols
+
+
 def line_cells(field: Field, lines: Sequence[shapely.Geometry], crs: str) -> np.ndarray:
-    """The distinct flat field cells the ``lines`` (in ``crs``) pass through, sampled every
-    quarter of a cell along them; points outside the grid are dropped."""
+    """The distinct flat field cells the ``lines`` (in ``crs``) pass through: every cell a
+    straight piece of a line crosses for a positive length (exact, not sampled); cells outside
+    the grid are dropped."""
     grid = field.grid
     transform = Transformer.from_crs(crs, grid.crs, always_xy=True)
-    step = grid.cell_size / 4.0
+    t = grid.transform
     cells = []
     for geometry in lines:
         projected = shapely.transform(
             geometry, lambda xy: np.column_stack(transform.transform(xy[:, 0], xy[:, 1]))
         )
-        parts = getattr(projected, "geoms", [projected])
-        for part in parts:
-            if part.length == 0:
-                points = np.asarray(part.coords)[:1]
-            else:
-                distances = np.append(np.arange(0.0, part.length, step), part.length)
-                points = shapely.get_coordinates(shapely.line_interpolate_point(part, distances))
-            t = grid.transform
-            cols = np.floor((points[:, 0] - t.c) / t.a).astype(np.int64)
-            rows = np.floor((points[:, 1] - t.f) / t.e).astype(np.int64)
-            inside = (rows >= 0) & (rows < grid.height) & (cols >= 0) & (cols < grid.width)
-            cells.append(rows[inside] * grid.width + cols[inside])
+        for part in getattr(projected, "geoms", [projected]):
+            xy = shapely.get_coordinates(part)
+            # grid units: column and row as floats
+            units = np.column_stack([(xy[:, 0] - t.c) / t.a, (xy[:, 1] - t.f) / t.e])
+            pairs = itertools.pairwise(units) if len(units) > 1 else [(units[0], units[0])]
+            for start, end in pairs:
+                rows, cols = segment_cells(start, end)
+                inside = (rows >= 0) & (rows < grid.height) & (cols >= 0) & (cols < grid.width)
+                cells.append(rows[inside] * grid.width + cols[inside])
     return np.unique(np.concatenate(cells)) if cells else np.zeros(0, dtype=np.int64)
 
 

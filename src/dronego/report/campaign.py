@@ -128,7 +128,12 @@ def clock_sentence(summary: pd.DataFrame, targets: Sequence[float]) -> str:
         name = SOURCE_NAMES.get(source, source)
         before = float(r.get("share_filmed_before", 0.0) or 0.0)
         times = [
-            f"{100 * t:g} % at {_clock(r[clock_column(t)])}"
+            f"{100 * t:g} % "
+            + (
+                "already at the start"
+                if r[target_column(t)] == 0 and before >= t
+                else f"at {_clock(r[clock_column(t)])}"
+            )
             for t in targets
             if clock_column(t) in r and isinstance(r[clock_column(t)], str)
         ]
