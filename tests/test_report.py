@@ -28,7 +28,7 @@ from dronego.data.field import Field
 from dronego.data.grid import Grid
 from dronego.errors import ReportError
 
-from helpers import ALBERS, ROOT, map_bases_and_destinations
+from helpers import ALBERS, MISSIONS, ROOT, map_bases_and_destinations
 
 NOTEBOOKS = sorted((ROOT / "notebooks").glob("*.ipynb"))
 
@@ -815,15 +815,6 @@ def plans_csv(tmp_path, name, rows):
     frame.insert(0, "plan", [f"p{i}.plan" for i in range(len(frame))])
     frame.to_csv(folder / "plans.csv", index=False)
     return str(folder)
-
-
-MISSIONS = {
-    "height_m": 50,
-    "max_speed_ms": 20,
-    "min_clearance_m": 30,
-    "altitude_tolerance_m": 15,
-    "max_items": 500,
-}
 
 
 def test_flight_plan_table_and_sentence(tmp_path):

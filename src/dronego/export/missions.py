@@ -84,12 +84,7 @@ def _item(
         "AMSLAltAboveTerrain": None,
         "Altitude": altitude,
         "AltitudeMode": mode,
-        "autoContinue": True,
-        "command": command,
-        "doJumpId": jump_id,
-        "frame": frame,
-        "params": params,
-        "type": "SimpleItem",
+        **_command(jump_id, command, frame, params),
     }
 
 
