@@ -108,6 +108,14 @@ def finished_jobs(output: str) -> list[tuple[datetime, str, str]]:
     ]
 
 
+def distinct_jobs(output: str) -> set[tuple[str, str]]:
+    """(Snakemake job id, rule) of every job Snakemake reported finished, each once: when a
+    SLURM group job (profiles/slurm: group report) ends, Snakemake 9 may print "Finished
+    jobid" several times for one job of the group (seen: 3 times for compare_learning, with
+    "53 of 51 steps (104%) done"), while the group's log shows each rule run once."""
+    return {(jobid, rule) for _, jobid, rule in finished_jobs(output)}
+
+
 @dataclass
 class RuleRun:
     """One rule run inside a SLURM job: the rule and the cores its Snakemake was given."""

@@ -27,6 +27,7 @@ import pytest
 from cluster import (
     SqueuePoller,
     benchmark_seconds,
+    distinct_jobs,
     finished_jobs,
     local_rules,
     overhead_table,
@@ -137,7 +138,7 @@ def cluster_run(tmp_path_factory, mirror, cpus, local_run):
     }
     local_wall = local_run[1]
     groups = sum(1 for s in subs if s.label.startswith("group_"))
-    jobs = len(finished_jobs(output))
+    jobs = len(distinct_jobs(output))
     print(
         f"\nCluster run ({PROFILE.relative_to(ROOT) if PROFILE.is_relative_to(ROOT) else PROFILE}"
         f", --cores {cpus}): {wall:.0f} s, {len(subs)} SLURM jobs ({groups} group jobs), "
@@ -164,8 +165,8 @@ def test_every_job_ran_in_a_slurm_job(cluster_run, local_run):
     output = cluster_run["output"]
     subs = cluster_run["submissions"]
     assert subs, f"no job was submitted to SLURM:\n{output[-3000:]}"
-    counted = Counter(rule for _, _, rule in finished_jobs(output) if rule not in LOCAL_RULES)
-    local = Counter(rule for _, _, rule in finished_jobs(local_run[2]) if rule not in LOCAL_RULES)
+    counted = Counter(rule for _, rule in distinct_jobs(output) if rule not in LOCAL_RULES)
+    local = Counter(rule for _, rule in distinct_jobs(local_run[2]) if rule not in LOCAL_RULES)
     in_slurm: Counter[str] = Counter()
     for sub in subs:
         assert sub.log.is_file(), f"SLURM job {sub.slurm_id}: no log {sub.log}"
