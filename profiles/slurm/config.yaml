@@ -38,8 +38,12 @@ slurm-init-seconds-before-status-checks: 40
 # A chain asks SLURM for the CPUs of its largest job, and the plugin runs a group's jobs one
 # after another anyway (snakemake-executor-plugin-slurm issue #469). Jobs that could run side
 # by side are left out of the groups: a group job asks for their sum but would still run them
-# one by one, holding CPUs that idle. The one exception is the report group, whose last job
-# waits for everything else. The walk shards and the heavy rules (build_field, plan_routes,
+# one by one, holding CPUs that idle. The exceptions are the report group, whose last job
+# waits for everything else, and the plans group, whose two exports of the planner's routes
+# (export_planned_routes, export_planned_missions) both follow summarise_plans: with
+# export_planned_missions a job of its own, Snakemake 9.27 once submitted the report group
+# while it had not run (render_report reads its folder of plans), and the group failed
+# waiting for it. The walk shards and the heavy rules (build_field, plan_routes,
 # plan_sorties, learn_experience) stay jobs of their own. Submitting the shards as one SLURM
 # array job (slurm-array-jobs: simulate_walks, plugin 2.8.0) was tried and not kept: each task
 # still starts its own Snakemake, and the test config's cluster run took 329 s against 317 s
@@ -54,6 +58,7 @@ groups:
   export_missions: combine
   summarise_plans: plans
   export_planned_routes: plans
+  export_planned_missions: plans
   compare_learning: report
   summarise_campaigns: report
   render_report: report
