@@ -22,11 +22,20 @@ destinations: config/destinations.csv
 data:
   source: auto
   mirror: ../shared/data/puerto-rico
+  # data.source: files reads these (paths relative to the project root)
+  files:
+    roads: null
+    roads_attribute: highway
+    elevation: null
+    land: null
+    contours: null
   http:
     timeout_s: 60
     retries: 3
     backoff_s: 2
   download:
+    elevation: auto
+    copernicus_url: "https://copernicus-dem-30m.s3.amazonaws.com/Copernicus_DSM_COG_10_{tile}_DEM/Copernicus_DSM_COG_10_{tile}_DEM.tif"
     elevation_url: "https://prd-tnm.s3.amazonaws.com/StagedProducts/Elevation/1/TIFF/current/{tile}/USGS_1_{tile}.tif"
     land: null
     contours: null

@@ -60,16 +60,63 @@ properties:
     description: Where the raw inputs (elevation, roads, land outline, contours) come from.
     type: object
     additionalProperties: false
-    required: [source, mirror, http, download, highway_classes]
+    required: [source, mirror, files, http, download, highway_classes]
     properties:
       source:
         description: >-
           "mirror": a local folder with a MANIFEST.csv (data.mirror), every file verified by
-          sha256 before it is copied; "download": the internet (Overpass for roads, USGS 3DEP
-          for elevation, data.download.land and contours as given); "auto" (default): mirror
-          when data.mirror holds a MANIFEST.csv, else download.
+          sha256 before it is copied; "download": the internet (Overpass for roads, elevation
+          from data.download.elevation, data.download.land and contours as given); "files": the
+          user's own files (data.files), no manifest needed; "auto" (default): mirror when
+          data.mirror holds a MANIFEST.csv, else download.
         type: string
-        enum: [auto, mirror, download]
+        enum: [auto, mirror, download, files]
+      files:
+        description: >-
+          The user's own inputs of data.source = files, paths relative to the project root;
+          each file's path, size and sha256 is recorded in the dataset's provenance.json.
+        type: object
+        additionalProperties: false
+        required: [roads, roads_attribute, elevation, land, contours]
+        properties:
+          roads:
+            description: >-
+              Roads: an OpenStreetMap extract (.osm.pbf or .osm; its highway ways filtered by
+              data.highway_classes) or a vector file (GeoPackage, GeoJSON, Shapefile; any CRS)
+              whose road class is the attribute data.files.roads_attribute.
+            type: [string, "null"]
+            minLength: 1
+          roads_attribute:
+            description: >-
+              The attribute of a non-OSM roads file holding each road's class, the names of
+              field.importance (default highway).
+            type: string
+            minLength: 1
+          elevation:
+            description: >-
+              One or more GeoTIFF DEMs in any CRS (a path, a glob such as dem/*.tif, or a list
+              of them), mosaicked and reprojected onto the field, nodata honoured.
+            oneOf:
+              - {type: "null"}
+              - {type: string, minLength: 1}
+              - type: array
+                minItems: 1
+                items:
+                  description: A GeoTIFF path or glob.
+                  type: string
+                  minLength: 1
+          land:
+            description: >-
+              Optional land outline (polygons, any vector format and CRS); null: land from the
+              elevation (docs/model.md section 2).
+            type: [string, "null"]
+            minLength: 1
+          contours:
+            description: >-
+              Optional contour lines (any vector format and CRS; elevation attribute
+              field.contour_attribute) that fill land cells without a DEM value.
+            type: [string, "null"]
+            minLength: 1
       mirror:
         description: >-
           Offline copy of the raw inputs, a folder with MANIFEST.csv (default
@@ -102,13 +149,27 @@ properties:
         description: Sources of data.source = download.
         type: object
         additionalProperties: false
-        required: [elevation_url, land, contours, overpass_url, overpass_timeout_s, use_cache,
-                   cache_folder]
+        required: [elevation, elevation_url, copernicus_url, land, contours, overpass_url,
+                   overpass_timeout_s, use_cache, cache_folder]
         properties:
+          elevation:
+            description: >-
+              Which DEM to download: 3dep (USGS 3DEP 1 arc-second, the United States only),
+              copernicus (Copernicus DEM GLO-30, worldwide; tiles that do not exist, open sea,
+              are skipped) or auto (default: 3DEP when the region lies inside its coverage,
+              else Copernicus).
+            type: string
+            enum: [auto, 3dep, copernicus]
           elevation_url:
             description: >-
-              URL template of the elevation tiles, with {tile} for the tile's north-west corner
+              URL template of the 3DEP tiles, with {tile} for the tile's north-west corner
               (e.g. n19w067); default the USGS 3DEP 1-arc-second GeoTIFF tiles.
+            type: string
+            pattern: "\\{tile\\}"
+          copernicus_url:
+            description: >-
+              URL template of the Copernicus GLO-30 tiles, with {tile} for the tile's name part
+              (e.g. N18_00_W067_00); default the public cloud-optimised GeoTIFFs on AWS.
             type: string
             pattern: "\\{tile\\}"
           land:
@@ -164,8 +225,10 @@ properties:
     properties:
       crs:
         description: >-
-          Equal-area projection of the grid (PROJ string or EPSG code). Default the Albers
-          projection for Puerto Rico and the Virgin Islands (the National Atlas CRS).
+          Equal-area projection of the grid (PROJ string or EPSG code), or auto: an Albers
+          equal-area projection centred on region.bbox with standard parallels from it (the
+          default for a new region). Puerto Rico's config keeps the Albers projection for
+          Puerto Rico and the Virgin Islands (the National Atlas CRS).
         type: string
         minLength: 1
       cell_size_m:
