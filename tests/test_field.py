@@ -26,7 +26,6 @@ from dronego.data.field import (
     BANDS,
     build_field,
     field_summary,
-    largest_landmass,
     rasterize_land,
     read_field,
     road_importance,
@@ -35,7 +34,6 @@ from dronego.data.field import (
 )
 from dronego.data.grid import Grid, grid_for_bounds
 from dronego.data.run import FieldInputs, FieldOutputs, run_field
-from dronego.errors import InputDataError
 
 from helpers import ALBERS, WEIGHTS, field_settings, write_tile
 
@@ -139,17 +137,6 @@ def test_rasterize_land_uses_cell_centres():
     assert land[:, 10].sum() == 0  # centre 1050 lies 10 m outside
 
 
-def test_largest_landmass_keeps_one_8_connected_patch():
-    mask = np.zeros((6, 6), bool)
-    mask[0, 0] = True
-    mask[2:5, 2:5] = True
-    mask[5, 5] = True  # diagonal neighbour of the big patch: connected
-    out = largest_landmass(mask)
-    assert out.sum() == 10 and out[0, 0] == 0 and out[5, 5] == 1
-    with pytest.raises(InputDataError, match="no cell above 0 m"):
-        largest_landmass(np.zeros((3, 3), bool))
-
-
 # ---------------------------------------------------------------------------- elevation
 
 
@@ -244,7 +231,8 @@ def test_build_field_without_contours_fills_from_neighbours(tmp_path):
 
 
 def test_build_field_derives_land_from_elevation(tmp_path):
-    # DEM: a plane > 0 m except a 0 m sea strip; land = the largest patch above 0 m.
+    # DEM: a plane > 0 m except a 0 m sea strip; land = the patches above 0 m with a road:
+    # the road runs on the east patch only, so the west patch is dropped.
     tile = tmp_path / "t.tif"
     cols = np.mgrid[0:120, 0:120][1]
     data = (5 + cols).astype(np.int16)
@@ -263,7 +251,7 @@ def test_build_field_derives_land_from_elevation(tmp_path):
         dst.write(data, 1)
     roads = gpd.GeoDataFrame(
         {"highway": ["secondary"]},
-        geometry=[LineString([(-66.19, 18.35), (-66.11, 18.35)])],
+        geometry=[LineString([(-66.15, 18.35), (-66.11, 18.35)])],
         crs="EPSG:4326",
     )
     field, _ = build_field(
@@ -278,12 +266,13 @@ def test_build_field_derives_land_from_elevation(tmp_path):
 
 
 def test_field_geotiff_round_trip_with_band_names(tmp_path):
-    field, _ = synthetic_field(tmp_path, with_contours=False, cell_size_m=200, margin_m=0)
+    # 250 m cells (not a multiple of the roads' offsets, so that road cells exist).
+    field, _ = synthetic_field(tmp_path, with_contours=False, cell_size_m=250, margin_m=0)
     write_field(field, tmp_path / "field.tif")
     with rasterio.open(tmp_path / "field.tif") as src:
         assert src.descriptions == BANDS
         assert src.crs.to_dict()["proj"] == "aea"
-        assert src.res == (200.0, 200.0)
+        assert src.res == (250.0, 250.0)
     back = read_field(tmp_path / "field.tif")
     for name in BANDS:
         assert np.array_equal(back.band(name), field.band(name))

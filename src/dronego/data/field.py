@@ -22,7 +22,7 @@ from scipy import ndimage
 from shapely.geometry import box
 
 from dronego.data import elevation as elev
-from dronego.data.grid import Grid, grid_for_bounds
+from dronego.data.grid import AUTO_CRS, Grid, grid_for_bounds, resolve_crs
 from dronego.data.no_fly import no_fly_summary, rasterize_no_fly
 from dronego.errors import InputDataError
 from dronego.files import atomic_path
@@ -100,27 +100,94 @@ def rasterize_land(land: shapely.Geometry, grid: Grid) -> np.ndarray:
     )
 
 
-def largest_landmass(above_sea: np.ndarray) -> np.ndarray:
-    """The largest 8-connected patch of True cells (uint8 mask)."""
-    labels, count = ndimage.label(above_sea, structure=np.ones((3, 3), dtype=bool))
+#: How land is found without a land outline (docs/model.md section 2), as the summary states it.
+ELEVATION_LAND_RULE = (
+    "elevation: sea is every cell at or below 0 m or without elevation that is 8-connected to "
+    "the grid's edge through such cells; land is every other cell with an elevation (so a "
+    "closed depression at or below 0 m is land), on each 8-connected landmass holding at least "
+    "one road cell; landmasses without a road cell are dropped"
+)
+#: How land is found from a land outline.
+OUTLINE_LAND_RULE = (
+    "outline: land is every cell whose centre lies inside the land outline clipped to "
+    "region.bbox, whatever its elevation"
+)
+#: Which land the drones may fly over, as the summary states it.
+FLYABLE_RULE = "land cells outside every no-fly zone (band land = 1)"
+
+_EIGHT = np.ones((3, 3), dtype=bool)
+
+
+def edge_sea(elevation: np.ndarray) -> np.ndarray:
+    """The sea of a grid without a land outline (bool): the cells at or below 0 m or without
+    elevation (NaN) that are 8-connected to the grid's edge through such cells. A region
+    whose edge is all above 0 m (inland) has no sea, and a closed depression is not sea."""
+    low = np.isnan(elevation) | (elevation <= 0)
+    labels, _ = ndimage.label(low, structure=_EIGHT)
+    edge = np.concatenate([labels[0], labels[-1], labels[:, 0], labels[:, -1]])
+    return np.isin(labels, np.unique(edge[edge > 0]))
+
+
+def road_landmasses(
+    elevation: np.ndarray, importance: np.ndarray
+) -> tuple[np.ndarray, dict[str, Any]]:
+    """Land from ``elevation`` (m, NaN where unknown) by :data:`ELEVATION_LAND_RULE`: the cells
+    with an elevation outside :func:`edge_sea`, on every 8-connected landmass that holds a
+    cell of positive ``importance`` (a road cell). Returns the land mask (uint8) and the
+    summary block: the rule, the landmasses kept (cells, road cells; largest first) and the
+    number and cells of the landmasses dropped. The mask is all 0 when no landmass holds a
+    road cell (:func:`build_field` then stops with :func:`no_road_error`)."""
+    candidates = ~np.isnan(elevation) & ~edge_sea(elevation)
+    labels, count = ndimage.label(candidates, structure=_EIGHT)
     if count == 0:
-        raise InputDataError("no cell above 0 m: cannot derive land from elevation")
-    sizes = np.bincount(labels.ravel())
-    sizes[0] = 0
-    return (labels == int(np.argmax(sizes))).astype(np.uint8)
+        raise InputDataError(
+            "no land: every cell with an elevation is at or below 0 m and connects to the "
+            "grid's edge (give a land outline, data.files.land, for a region below sea level)"
+        )
+    cells = np.bincount(labels.ravel(), minlength=count + 1)
+    roads = np.bincount(labels.ravel(), weights=(importance > 0).ravel(), minlength=count + 1)
+    kept = [i for i in range(1, count + 1) if roads[i] > 0]
+    kept.sort(key=lambda i: -cells[i])
+    dropped = [i for i in range(1, count + 1) if roads[i] == 0]
+    mask = np.isin(labels, kept).astype(np.uint8)
+    block = {
+        "rule": ELEVATION_LAND_RULE,
+        "flyable": FLYABLE_RULE,
+        "landmasses": [{"cells": int(cells[i]), "road_cells": int(roads[i])} for i in kept],
+        "landmasses_dropped": len(dropped),
+        "cells_dropped": int(cells[dropped].sum()) if dropped else 0,
+    }
+    return mask, block
 
 
 def road_weight(highway: str, weights: Mapping[str, float]) -> float:
-    """Importance weight of an OSM ``highway`` class: ``*_link`` takes its parent's, unknown 0."""
-    parent = highway[: -len("_link")] if highway.endswith("_link") else highway
+    """Importance weight of an OSM ``highway`` class: its own weight when ``weights`` lists it,
+    else a ``*_link`` takes its parent's; unknown 0."""
+    if highway in weights:
+        return float(weights[highway])
+    parent = highway.removesuffix("_link")
     return float(weights.get(parent, 0.0))
+
+
+def no_road_error(roads: gpd.GeoDataFrame, weights: Mapping[str, float]) -> InputDataError:
+    """The error of a region where no road of a weighted class reaches a (land) cell: it names
+    the classes the roads input holds (with their ways) and the config keys to change."""
+    found = roads["highway"].astype(str).value_counts() if "highway" in roads.columns else {}
+    held = ", ".join(f"{name} ({int(n)} ways)" for name, n in found.items()) or "no way at all"
+    return InputDataError(
+        f"no road of a weighted class ({', '.join(weights)}) reaches a land cell of the field; "
+        f"the roads input holds {held}. Give those classes a weight in field.importance (and "
+        "list them in data.highway_classes), or check region.bbox against the roads input"
+    )
 
 
 def road_importance(
     roads: gpd.GeoDataFrame, grid: Grid, weights: Mapping[str, float], buffer_m: float
 ) -> np.ndarray:
     """Rasterise roads buffered by ``buffer_m`` metres: a cell whose centre lies in a buffer
-    takes that road class's weight; where classes overlap the highest weight wins (float32)."""
+    takes that road class's weight; where classes overlap the highest weight wins (float32).
+    All 0 when no road of a weighted class lies inside the grid (:func:`build_field` then
+    stops with :func:`no_road_error`)."""
     if "highway" not in roads.columns:
         raise InputDataError("roads layer has no 'highway' attribute")
     roads = roads.to_crs(grid.crs)
@@ -128,7 +195,6 @@ def road_importance(
     roads = roads.assign(weight=weight)[weight > 0]
     out = np.zeros(grid.shape, dtype=np.float32)
     if roads.empty:
-        log.warning("no road of a weighted class (%s) inside the grid", dict(weights))
         return out
     # Burn in ascending weight so that a heavier class overwrites a lighter one.
     for w, group in sorted(roads.groupby("weight"), key=lambda item: item[0]):
@@ -145,9 +211,10 @@ class FieldSettings:
     """How the field is built (config ``field.*`` and ``region.bbox``).
 
     ``bbox``: west, south, east, north (degrees, EPSG:4326); ``crs``: the equal-area grid's
-    CRS; ``cell_size_m`` and ``margin_m`` (around the land, m); ``weights``: importance of each
-    OSM road class; ``road_buffer_m``: a cell is a road cell within this distance (m) of a
-    road; ``contour_attribute``: the contour layer's elevation field;
+    CRS, resolved (``field.crs: auto`` becomes :func:`~dronego.data.grid.auto_crs` of the
+    bbox; ``crs_auto`` says so); ``cell_size_m`` and ``margin_m`` (around the land, m);
+    ``weights``: importance of each OSM road class; ``road_buffer_m``: a cell is a road cell
+    within this distance (m) of a road; ``contour_attribute``: the contour layer's elevation field;
     ``fill_max_distance_m``: how far (m) land cells without a DEM value are filled from their
     neighbours when there is no land outline.
     """
@@ -160,19 +227,22 @@ class FieldSettings:
     road_buffer_m: float
     contour_attribute: str = "Contour"
     fill_max_distance_m: float = 1000.0
+    crs_auto: bool = False
 
     @classmethod
     def from_config(cls, field: Mapping[str, Any], bbox: Sequence[float]) -> FieldSettings:
-        """From the config's ``field`` section and ``region.bbox``."""
+        """From the config's ``field`` section and ``region.bbox`` (``field.crs: auto``
+        resolved here, once)."""
         return cls(
             bbox=tuple(bbox),
-            crs=field["crs"],
+            crs=resolve_crs(field["crs"], bbox),
             cell_size_m=field["cell_size_m"],
             margin_m=field["margin_m"],
             weights=field["importance"],
             road_buffer_m=field["road_buffer_m"],
             contour_attribute=field["contour_attribute"],
             fill_max_distance_m=field["fill_max_distance_m"],
+            crs_auto=field["crs"].strip().lower() == AUTO_CRS,
         )
 
 
@@ -187,16 +257,19 @@ def build_field(
 ) -> tuple[Field, dict[str, Any]]:
     """Build the field of docs/model.md section 2 with ``settings``.
 
-    Land is the outline ``land`` clipped to the bbox when given, otherwise the
-    cells above 0 m that connect to the largest landmass. Elevation is the DEM
+    Land is the outline ``land`` clipped to the bbox when given (:data:`OUTLINE_LAND_RULE`),
+    otherwise found from the elevation (:func:`road_landmasses`: every landmass with a road
+    cell; an inland region has no sea). Elevation is the DEM
     mosaic (``tiles``) averaged onto the grid; land cells without a DEM value are filled by
     linear interpolation of the contour lines (coastline = 0 m) when
     ``contours`` is given (needs ``land``), else from the surrounding values. Road
     importance comes from ``roads`` (OSM highways). Every cell that a polygon of ``no_fly``
     (no-fly zones from :func:`dronego.data.no_fly.read_no_fly`, any CRS) touches gets
     no_fly 1, land 0 and importance 0 (its elevation is kept).
-    Returns the field and diagnostics (e.g. contour-vs-DEM agreement, and the ``no_fly``
-    block of :func:`dronego.data.no_fly.no_fly_summary`).
+    No road cell of a weighted class on land is an :class:`InputDataError`
+    (:func:`no_road_error`). Returns the field and diagnostics (the ``crs`` rule, the ``land``
+    block, e.g. contour-vs-DEM agreement, and the ``no_fly`` block of
+    :func:`dronego.data.no_fly.no_fly_summary`).
     """
     bbox, crs, margin_m = settings.bbox, settings.crs, settings.margin_m
     cell_size_m, weights, road_buffer_m = (
@@ -216,20 +289,28 @@ def build_field(
     source = np.where(has_dem, elev.SOURCE_DEM, elev.SOURCE_NONE).astype(np.uint8)
     elevation = np.where(has_dem, dem, np.nan).astype(np.float32)
     fill_cells = max(1, math.ceil(fill_max_distance_m / grid.cell_size))
-    diagnostics: dict[str, Any] = {}
+    diagnostics: dict[str, Any] = {
+        "crs_rule": "auto: Albers equal-area centred on region.bbox"
+        if settings.crs_auto
+        else "field.crs"
+    }
+    importance = road_importance(roads, grid, weights, road_buffer_m)
+    if not importance.any():
+        raise no_road_error(roads, weights)
 
     if land_geom is not None:
         land_mask = rasterize_land(land_geom, grid)
+        diagnostics["land"] = {"rule": OUTLINE_LAND_RULE, "flyable": FLYABLE_RULE}
     else:
         filled = elev.fill_from_neighbours(elevation, has_dem, fill_cells)
-        land_mask = largest_landmass(filled > 0)
+        land_mask, diagnostics["land"] = road_landmasses(filled, importance)
         elevation = np.where(land_mask == 1, filled, elevation)
         source[(land_mask == 1) & ~has_dem] = elev.SOURCE_NEIGHBOURS
         if contours is not None:
             log.warning("contours are used only with a land outline (the coastline is 0 m)")
     on_land = land_mask == 1
-    if not on_land.any():
-        raise InputDataError("the region has no land cell")
+    if not importance[on_land].any():
+        raise no_road_error(roads, weights)
 
     gap = on_land & np.isnan(elevation)
     if contours is not None and land_geom is not None:
@@ -269,7 +350,6 @@ def build_field(
 
     elevation = np.where(on_land, elevation, 0.0).astype(np.float32)
     source = np.where(on_land, source, elev.SOURCE_NONE).astype(np.uint8)
-    importance = road_importance(roads, grid, weights, road_buffer_m)
     importance[~on_land] = 0.0
     land_mask = land_mask.astype(np.uint8)
     zones: list[dict] = []

@@ -80,3 +80,48 @@ def grid_for_bounds(
     height = round((y1 - y0) / cell_size)
     transform = Affine(cell_size, 0.0, x0, 0.0, -cell_size, y1)
     return Grid(crs=crs, transform=transform, width=width, height=height)
+
+
+#: The config value of ``field.crs`` that derives the grid's CRS from ``region.bbox``.
+AUTO_CRS = "auto"
+
+
+def auto_crs(bbox: tuple[float, float, float, float] | list[float]) -> str:
+    """The equal-area CRS of ``field.crs: auto`` for ``bbox`` (west, south, east, north in
+    degrees, EPSG:4326), as a PROJ string in metres on the WGS84 datum.
+
+    Albers equal-area conic centred on the bbox (``lon_0`` and ``lat_0`` at its centre) with
+    standard parallels at 1/6 and 5/6 of its latitude span (the usual rule, which keeps the
+    scale error smallest over the span). Where those two parallels are (nearly) symmetric
+    about the equator (their latitudes sum to less than 1 degree), the cone degenerates, so the
+    CRS is the Lambert cylindrical equal-area projection true to scale at the equator,
+    shifted so that the bbox's centre is at (0, 0). A bbox crossing the antimeridian (west >=
+    east) is out of scope and raises ValueError.
+    """
+    west, south, east, north = (float(v) for v in bbox)
+    if not (west < east and south < north):
+        raise ValueError(
+            f"bbox must be [west, south, east, north] with west < east and south < north "
+            f"(one that crosses the antimeridian is not supported), got {list(bbox)}"
+        )
+    lon_0 = (west + east) / 2
+    lat_0 = (south + north) / 2
+    span = north - south
+    lat_1, lat_2 = south + span / 6, south + 5 * span / 6
+    tail = "+x_0=0 +y_0={y_0} +datum=WGS84 +units=m +no_defs"
+    if abs(lat_1 + lat_2) < 1.0:
+        cea = f"+proj=cea +lon_0={lon_0:.6f} +lat_ts=0 "
+        y_centre = Transformer.from_crs(
+            "EPSG:4326", CRS.from_user_input(cea + tail.format(y_0=0)), always_xy=True
+        ).transform(lon_0, lat_0)[1]
+        return cea + tail.format(y_0=f"{-y_centre:.3f}")
+    return (
+        f"+proj=aea +lat_0={lat_0:.6f} +lon_0={lon_0:.6f} +lat_1={lat_1:.6f} +lat_2={lat_2:.6f} "
+        + tail.format(y_0=0)
+    )
+
+
+def resolve_crs(crs: str, bbox: tuple[float, float, float, float] | list[float]) -> str:
+    """The grid CRS for the config's ``field.crs``: :func:`auto_crs` of ``bbox`` for
+    ``auto``, else ``crs`` itself (a PROJ string or EPSG code)."""
+    return auto_crs(bbox) if crs.strip().lower() == AUTO_CRS else crs
