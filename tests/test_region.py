@@ -57,7 +57,7 @@ def test_auto_crs_is_equal_area_at_the_bbox_corners(bbox):
         ys = np.array([y, y, y + cell, y + cell])
         lons, lats = to_lonlat.transform(xs, ys)
         area, _ = geod.polygon_area_perimeter(lons, lats)
-        assert abs(area) == pytest.approx(cell**2, rel=1e-6), (lon, lat)
+        assert abs(area) == pytest.approx(cell**2, rel=1e-8), (lon, lat)
 
 
 @pytest.mark.parametrize("bbox", BBOXES)

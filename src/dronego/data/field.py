@@ -295,8 +295,6 @@ def build_field(
         else "field.crs"
     }
     importance = road_importance(roads, grid, weights, road_buffer_m)
-    if not importance.any():
-        raise no_road_error(roads, weights)
 
     if land_geom is not None:
         land_mask = rasterize_land(land_geom, grid)
