@@ -362,6 +362,9 @@ def test_run_field_writes_the_field_and_its_summary(tmp_path, caplog, outline):
     # The roads carry a primary and a motorway: the other weighted classes are warned of.
     ways = {row["class"]: row["ways"] for row in summary["road_classes"]}
     assert ways == {"motorway": 1, "trunk": 0, "primary": 1, "secondary": 0}
+    assert summary["unweighted_road_classes"] == []
+    assert summary["crs"] == settings.crs and summary["crs_rule"] == "field.crs"
+    assert summary["land"]["rule"].startswith("outline" if outline else "elevation")
     warned = sorted(
         r.getMessage().split()[4] for r in caplog.records if r.name == "dronego.data.run"
     )

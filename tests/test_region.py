@@ -19,6 +19,7 @@ from dronego.data.field import (
     field_summary,
     road_landmasses,
     road_weight,
+    unweighted_road_classes,
 )
 from dronego.data.grid import auto_crs, resolve_crs
 from dronego.errors import InputDataError
@@ -281,3 +282,15 @@ def test_a_listed_link_class_has_its_own_weight():
     assert road_weight("motorway", weights) == 2.0
     assert road_weight("trunk_link", {"trunk": 1.7}) == 1.7
     assert road_weight("residential", weights) == 0.0
+
+
+def test_unweighted_road_classes_count_the_ways_that_weigh_nothing():
+    roads = gpd.GeoDataFrame(
+        {"highway": ["residential", "motorway_link", "tertiary", "residential", "trunk"]},
+        geometry=[LineString([(0, 0), (1, 1)])] * 5,
+        crs="EPSG:4326",
+    )
+    assert unweighted_road_classes(roads, WEIGHTS) == [
+        {"class": "residential", "ways": 2},
+        {"class": "tertiary", "ways": 1},
+    ]

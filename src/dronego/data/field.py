@@ -435,6 +435,14 @@ def road_class_counts(roads: gpd.GeoDataFrame, weights: Mapping[str, float]) -> 
     ]
 
 
+def unweighted_road_classes(roads: gpd.GeoDataFrame, weights: Mapping[str, float]) -> list[dict]:
+    """The road classes of the roads input that weigh nothing (:func:`road_weight` 0) and how
+    many ways each has, most ways first: what ``field.importance`` could add."""
+    classes = roads["highway"].astype(str)
+    counts = classes[classes.map(lambda h: road_weight(h, weights)) == 0].value_counts()
+    return [{"class": str(name), "ways": int(n)} for name, n in counts.items()]
+
+
 def field_summary(
     field: Field, weights: Mapping[str, float], diagnostics: Mapping[str, Any] | None = None
 ) -> dict[str, Any]:

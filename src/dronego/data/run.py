@@ -21,6 +21,7 @@ from dronego.data.field import (
     build_field,
     field_summary,
     road_class_counts,
+    unweighted_road_classes,
     write_field,
 )
 from dronego.data.no_fly import read_no_fly, zone_masks
@@ -84,8 +85,9 @@ def run_field(inputs: FieldInputs, settings: FieldSettings, outputs: FieldOutput
     ``settings`` (and the no-fly zones of ``inputs.no_fly``: a destination inside one is an
     error naming both), locate the destinations on it, warn of every road class of
     ``settings.weights`` that no way of the roads carries, and write ``outputs``: the field
-    GeoTIFF and its summary (:func:`~dronego.data.field.field_summary`, with the road
-    classes' counts, the located destinations and the datasets' provenance)."""
+    GeoTIFF and its summary (:func:`~dronego.data.field.field_summary`, with the resolved
+    CRS and its rule, the land rule and landmasses, the road classes' counts, the classes of
+    the roads that weigh nothing, the located destinations and the datasets' provenance)."""
     destinations = read_destinations(inputs.destinations)
     zones = read_no_fly(inputs.no_fly) if inputs.no_fly is not None else None
     roads = read_dataset_layer(inputs.roads)
@@ -112,6 +114,7 @@ def run_field(inputs: FieldInputs, settings: FieldSettings, outputs: FieldOutput
     )
     summary = field_summary(field, settings.weights, diagnostics)
     summary["road_classes"] = road_class_counts(roads, settings.weights)
+    summary["unweighted_road_classes"] = unweighted_road_classes(roads, settings.weights)
     for row in summary["road_classes"]:
         if row["ways"] == 0:
             log.warning(
