@@ -43,15 +43,24 @@ data:
     overpass_timeout_s: 180
     use_cache: true
     cache_folder: resources/cache/osmnx
+  # OSM highway classes read (docs/model.md section 2): the four weighted classes of
+  # field.importance and their *_link ramps (a link takes its parent's weight unless
+  # field.importance lists it). tertiary and residential are left out: the paper weights four
+  # classes, and residential streets would make most built-up cells road cells. To keep one,
+  # list it here and give it a weight in field.importance.
   highway_classes: [motorway, motorway_link, trunk, trunk_link, primary, primary_link,
                     secondary, secondary_link]
 
 # The field (docs/model.md section 2).
 field:
+  # Puerto Rico's Albers (National Atlas); for another region, auto: an Albers equal-area
+  # CRS centred on region.bbox (docs/model.md section 2).
   crs: "+proj=aea +lat_0=15 +lon_0=-66.5 +lat_1=8 +lat_2=18 +x_0=0 +y_0=0 +datum=NAD83 +units=m +no_defs"
   cell_size_m: 100
   margin_m: 2000
   road_buffer_m: 50
+  # Weight per OSM highway class (the paper's series); a class not listed weighs 0, a
+  # *_link its parent's. Puerto Rico's mirror has no primary way.
   importance:
     motorway: 2.0
     trunk: 1.7320508075688772      # sqrt(3)
