@@ -172,6 +172,16 @@ SUMMARY = {
         {"class": "primary", "weight": 1.414214, "ways": 0},
         {"class": "secondary", "weight": 1.0, "ways": 12},
     ],
+    "unweighted_road_classes": [{"class": "residential", "ways": 1200}],
+    "crs": "+proj=aea +lat_0=18.4",
+    "crs_rule": "auto: Albers equal-area centred on region.bbox",
+    "land": {
+        "rule": "elevation: sea is ...",
+        "flyable": "land cells outside every no-fly zone (band land = 1)",
+        "landmasses": [{"cells": 35000, "road_cells": 2000}, {"cells": 563, "road_cells": 93}],
+        "landmasses_dropped": 2,
+        "cells_dropped": 17,
+    },
 }
 
 
@@ -188,6 +198,16 @@ def test_field_key_figures():
     # a configured class that no road carries is named, never listed as if it weighed
     assert figures["road class primary (weight 1.41)"].startswith("absent from the roads input")
     assert not any("secondary (weight" in q for q in figures.index)
+    assert figures["road classes of the input that weigh nothing"] == "residential (1,200 ways)"
+    crs = "+proj=aea +lat_0=18.4 (auto: Albers equal-area centred on region.bbox)"
+    assert figures["grid CRS"] == crs
+    assert figures["what counts as land"] == "elevation: sea is ..."
+    kept = "2 (35,000, 563); 2 without a road cell dropped (17 cells)"
+    assert figures["landmasses kept (cells)"] == kept
+    assert figures["land the drones may fly over"].startswith("land cells outside")
+    old = {k: v for k, v in SUMMARY.items() if k not in ("land", "crs_rule")}
+    quantities = set(report.field_key_figures(old).quantity)
+    assert not quantities & {"grid CRS", "what counts as land", "land the drones may fly over"}
 
 
 def test_plan_and_items_summaries():

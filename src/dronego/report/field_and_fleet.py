@@ -24,6 +24,7 @@ def field_key_figures(summary: Mapping[str, Any]) -> pd.DataFrame:
         ("land area (km²)", f"{summary['land_area_km2']:,.1f}"),
         ("road cells", f"{summary['road_cells']:,}"),
     ]
+    rows += land_and_crs_rows(summary)
     for r in summary.get("road_cells_per_weight", []):
         rows.append(
             (
@@ -39,6 +40,10 @@ def field_key_figures(summary: Mapping[str, Any]) -> pd.DataFrame:
                     "absent from the roads input: no cell carries this weight",
                 )
             )
+    unweighted = summary.get("unweighted_road_classes", [])
+    if unweighted:
+        names = ", ".join(f"{r['class']} ({r['ways']:,} ways)" for r in unweighted)
+        rows.append(("road classes of the input that weigh nothing", names))
     elevation = summary["elevation_m"]
     rows.append(("elevation range (m)", f"{elevation['min']:g} to {elevation['max']:g}"))
     for source, share in summary.get("elevation_source_share", {}).items():
@@ -66,6 +71,28 @@ def field_key_figures(summary: Mapping[str, Any]) -> pd.DataFrame:
         )
     rows.append(("destinations", ", ".join(d["id"] for d in summary.get("destinations", []))))
     return pd.DataFrame(rows, columns=["quantity", "value"])
+
+
+def land_and_crs_rows(summary: Mapping[str, Any]) -> list[tuple[str, str]]:
+    """The field summary's CRS rule, land rule and landmasses as (quantity, value) rows (none
+    for a summary written before they were recorded)."""
+    rows = []
+    if "crs_rule" in summary:
+        rows.append(("grid CRS", f"{summary['crs']} ({summary['crs_rule']})"))
+    land = summary.get("land")
+    if land:
+        rows.append(("what counts as land", land["rule"]))
+        if "landmasses" in land:
+            cells = ", ".join(f"{m['cells']:,}" for m in land["landmasses"])
+            rows.append(
+                (
+                    "landmasses kept (cells)",
+                    f"{len(land['landmasses'])} ({cells}); {land['landmasses_dropped']} "
+                    f"without a road cell dropped ({land['cells_dropped']:,} cells)",
+                )
+            )
+        rows.append(("land the drones may fly over", land["flyable"]))
+    return rows
 
 
 def range_comparison(ranges: pd.DataFrame, drones: pd.DataFrame, mdc_factor: float) -> pd.DataFrame:
