@@ -24,7 +24,7 @@ from dronego.data.field import (
 from dronego.data.grid import auto_crs, resolve_crs
 from dronego.errors import InputDataError
 
-from helpers import WEIGHTS
+from helpers import ALBERS, WEIGHTS
 
 #: Regions of several latitudes: Puerto Rico's test region, the Dead Sea, Cape Town, Norway,
 #: a tall bbox of 10 degrees, and one across the equator (the cylindrical case).
@@ -294,3 +294,27 @@ def test_unweighted_road_classes_count_the_ways_that_weigh_nothing():
         {"class": "residential", "ways": 2},
         {"class": "tertiary", "ways": 1},
     ]
+
+
+# ---------------------------------------------------------------------------- real data
+
+
+def test_auto_crs_gives_the_test_region_the_same_field_as_its_albers(mirror):
+    """The San Juan test region (config/test.yaml) from the mirror, in Puerto Rico's Albers
+    and in field.crs auto: both equal-area, so land and road areas agree (the cells differ
+    only by where the grid falls)."""
+    bbox = (-66.18, 18.30, -65.98, 18.50)
+    inputs = {
+        "tiles": sorted((mirror / "elevation/srtm1").glob("*.hgt.zip")),
+        "roads": gpd.read_file(mirror / "roads/osm/pr_osm_highways_2024.gpkg", bbox=bbox),
+        "land": gpd.read_file(mirror / "land/pr_osm_island.gpkg"),
+    }
+    albers = FieldSettings(bbox, ALBERS, 100.0, 2000.0, WEIGHTS, 50.0)
+    auto = FieldSettings(bbox, auto_crs(bbox), 100.0, 2000.0, WEIGHTS, 50.0, crs_auto=True)
+    fields = [build_field(s, **inputs)[0] for s in (albers, auto)]
+    land = [int(f.land.sum()) for f in fields]
+    roads = [int((f.importance > 0).sum()) for f in fields]
+    assert land[1] == pytest.approx(land[0], rel=0.005)
+    assert roads[1] == pytest.approx(roads[0], rel=0.01)
+    heights = [float(f.elevation[f.land == 1].mean()) for f in fields]
+    assert heights[1] == pytest.approx(heights[0], abs=1.0)
