@@ -206,7 +206,9 @@ properties:
       highway_classes:
         description: >-
           OpenStreetMap highway classes retrieved ("*_link" ways take their parent's weight in
-          field.importance). Default: motorway, trunk, primary and secondary with their links.
+          field.importance unless it lists the link). Default: motorway, trunk, primary and
+          secondary with their links (tertiary and residential left out, docs/model.md
+          section 2).
         type: array
         minItems: 1
         uniqueItems: true
