@@ -176,8 +176,9 @@ def no_road_error(roads: gpd.GeoDataFrame, weights: Mapping[str, float]) -> Inpu
     held = ", ".join(f"{name} ({int(n)} ways)" for name, n in found.items()) or "no way at all"
     return InputDataError(
         f"no road of a weighted class ({', '.join(weights)}) reaches a land cell of the field; "
-        f"the roads input holds {held}. Give those classes a weight in field.importance (and "
-        "list them in data.highway_classes), or check region.bbox against the roads input"
+        f"the roads input holds {held}. Give the classes to film a weight in field.importance "
+        "(and list them in data.highway_classes), or check region.bbox and the land against "
+        "the roads input"
     )
 
 
@@ -290,7 +291,7 @@ def build_field(
     elevation = np.where(has_dem, dem, np.nan).astype(np.float32)
     fill_cells = max(1, math.ceil(fill_max_distance_m / grid.cell_size))
     diagnostics: dict[str, Any] = {
-        "crs_rule": "auto: Albers equal-area centred on region.bbox"
+        "crs_rule": "auto: equal-area CRS centred on region.bbox (dronego.data.grid.auto_crs)"
         if settings.crs_auto
         else "field.crs"
     }
