@@ -10,11 +10,15 @@ import rasterio
 from werkzeug import Response
 
 from dronego.data.retrieve import (
+    choose_elevation_dataset,
+    copernicus_tile_names,
     copy_from_mirror,
     dataset_files,
+    download_elevation,
     download_elevation_tiles,
     download_file,
     elevation_tile_names,
+    in_3dep_coverage,
     read_manifest,
 )
 from dronego.errors import DownloadError, InputDataError
@@ -179,3 +183,151 @@ def test_download_elevation_all_absent_is_an_error(httpserver, tmp_path):
     template = httpserver.url_for("/{tile}.tif")
     with pytest.raises(DownloadError, match="no elevation tile"):
         download_elevation_tiles([-66.9, 18.1, -66.5, 18.5], template, tmp_path, **FAST)
+
+
+# ---------------------------------------------------------------------------- Copernicus GLO-30
+
+#: The default template's layout (config/config.yaml), served by the local server.
+COPERNICUS_PATH = "/cop/Copernicus_DSM_COG_10_{tile}_DEM/Copernicus_DSM_COG_10_{tile}_DEM.tif"
+PUERTO_RICO = [-67.40, 17.85, -65.50, 18.60]  # config/config.yaml region.bbox
+NEPAL = [80.0, 26.3, 88.2, 30.5]
+MOZAMBIQUE_BEIRA = [34.6, -20.2, 35.1, -19.6]
+
+
+def test_copernicus_tile_names_follow_south_west_corner():
+    # Northern and western hemispheres: N18_00_W067_00 covers 18..19 N, 67..66 W.
+    assert copernicus_tile_names([-66.5, 18.1, -65.9, 18.6]) == ["N18_00_W067_00", "N18_00_W066_00"]
+    # Southern and eastern: S20_00_E034_00 covers 20..19 S, 34..35 E.
+    assert copernicus_tile_names(MOZAMBIQUE_BEIRA) == [
+        "S21_00_E034_00",
+        "S21_00_E035_00",
+        "S20_00_E034_00",
+        "S20_00_E035_00",
+    ]
+    # Across the equator and the prime meridian: four tiles, south row first, west first.
+    assert copernicus_tile_names([-0.5, -0.5, 0.5, 0.5]) == [
+        "S01_00_W001_00",
+        "S01_00_E000_00",
+        "N00_00_W001_00",
+        "N00_00_E000_00",
+    ]
+    # Integer edges take no extra tile; three-digit longitudes keep their width.
+    assert copernicus_tile_names([-180.0, 10.0, -179.0, 11.0]) == ["N10_00_W180_00"]
+    assert copernicus_tile_names([179.2, -1.0, 180.0, 0.0]) == ["S01_00_E179_00"]
+
+
+def test_auto_picks_3dep_inside_its_coverage_and_copernicus_elsewhere():
+    assert in_3dep_coverage(PUERTO_RICO) == "Puerto Rico and US Virgin Islands"
+    assert choose_elevation_dataset("auto", PUERTO_RICO) == "3dep"
+    assert choose_elevation_dataset("auto", [-105.3, 39.6, -104.8, 40.0]) == "3dep"  # Denver
+    assert choose_elevation_dataset("auto", [-155.9, 19.0, -154.8, 20.3]) == "3dep"  # Hawaii
+    assert choose_elevation_dataset("auto", [-170.9, -14.4, -170.5, -14.2]) == "3dep"  # Tutuila
+    assert choose_elevation_dataset("auto", NEPAL) == "copernicus"
+    assert choose_elevation_dataset("auto", MOZAMBIQUE_BEIRA) == "copernicus"
+    # Partly outside every box (Puerto Rico to the Dominican Republic) is Copernicus.
+    assert choose_elevation_dataset("auto", [-69.0, 18.0, -66.0, 18.6]) == "copernicus"
+    # An explicit choice is kept, wherever the region is.
+    assert choose_elevation_dataset("3dep", NEPAL) == "3dep"
+    assert choose_elevation_dataset("copernicus", PUERTO_RICO) == "copernicus"
+    with pytest.raises(ValueError, match="srtm"):
+        choose_elevation_dataset("srtm", NEPAL)
+
+
+def test_copernicus_download_skips_missing_tiles_and_records_urls(httpserver, tmp_path):
+    # Two land tiles exist; the open-sea tiles answer 403 (as the S3 bucket does) or 404.
+    httpserver.no_handler_status_code = 404
+    for tile, west, north in (("S20_00_E034_00", 34, -19), ("S21_00_E034_00", 34, -20)):
+        data = write_tile(tmp_path / f"{tile}.src.tif", west=west, north=north).read_bytes()
+        httpserver.expect_request(COPERNICUS_PATH.format(tile=tile)).respond_with_data(data)
+    sea = COPERNICUS_PATH.format(tile="S20_00_E035_00")
+    httpserver.expect_request(sea).respond_with_data("AccessDenied", status=403)
+    templates = {
+        "3dep": httpserver.url_for("/usgs/{tile}.tif"),
+        "copernicus": httpserver.url_for(COPERNICUS_PATH),
+    }
+    out = tmp_path / "out"
+    bbox = [34.6, -20.2, 35.1, -19.6]  # Beira: tiles at 34 E and 35 E, 21 S and 20 S
+    record = download_elevation(bbox, "auto", templates, out, **FAST)
+    assert record["elevation_dataset"] == "copernicus" and record["elevation_choice"] == "auto"
+    assert record["dataset"] == "Copernicus DEM GLO-30" and "Copernicus" in record["licence"]
+    assert sorted(p.name for p in out.iterdir()) == ["S20_00_E034_00.tif", "S21_00_E034_00.tif"]
+    assert [f["url"] for f in record["files"]] == [
+        httpserver.url_for(COPERNICUS_PATH.format(tile=t))
+        for t in ("S21_00_E034_00", "S20_00_E034_00")
+    ]
+    assert record["absent"] == [
+        httpserver.url_for(COPERNICUS_PATH.format(tile=t))
+        for t in ("S21_00_E035_00", "S20_00_E035_00")
+    ]
+    with rasterio.open(out / "S20_00_E034_00.tif") as src:
+        assert src.bounds.top == -19
+    json.dumps(record)
+    assert not any("/usgs/" in entry[0].path for entry in httpserver.log)
+
+
+def test_copernicus_no_tile_is_an_error_naming_the_urls(httpserver, tmp_path):
+    httpserver.no_handler_status_code = 403
+    template = httpserver.url_for(COPERNICUS_PATH)
+    with pytest.raises(DownloadError, match=r"no elevation tile.*Copernicus.*S01_00_W001_00"):
+        download_elevation_tiles(
+            [-0.5, -0.5, 0.5, 0.5], template, tmp_path, dataset="copernicus", **FAST
+        )
+    assert len(httpserver.log) == 4 and list(tmp_path.iterdir()) == []
+
+
+def test_3dep_treats_403_as_a_failure_not_a_missing_tile(httpserver, tmp_path):
+    # Only Copernicus' bucket answers 403 for open sea; from 3DEP it is a real error.
+    httpserver.no_handler_status_code = 403
+    with pytest.raises(DownloadError, match="HTTP 403"):
+        download_elevation_tiles(
+            [-66.9, 18.1, -66.5, 18.5], httpserver.url_for("/{tile}.tif"), tmp_path, **FAST
+        )
+
+
+def test_auto_downloads_3dep_for_puerto_rico(httpserver, tmp_path):
+    httpserver.no_handler_status_code = 404
+    data = write_tile(tmp_path / "src.tif", west=-67, north=19).read_bytes()
+    httpserver.expect_request("/usgs/n19w067.tif").respond_with_data(data)
+    templates = {
+        "3dep": httpserver.url_for("/usgs/{tile}.tif"),
+        "copernicus": httpserver.url_for(COPERNICUS_PATH),
+    }
+    record = download_elevation([-66.9, 18.1, -66.5, 18.5], "auto", templates, tmp_path, **FAST)
+    assert record["elevation_dataset"] == "3dep" and record["dataset"] == "USGS 3DEP 1 arc-second"
+    assert record["threedep_coverage"] == "Puerto Rico and US Virgin Islands"
+    assert [p.name for p in tmp_path.glob("n*.tif")] == ["n19w067.tif"]
+    assert not any("/cop/" in entry[0].path for entry in httpserver.log)
+
+
+def test_copernicus_tile_retried_after_http_503_with_backoff(httpserver, tmp_path):
+    tile = COPERNICUS_PATH.format(tile="N27_00_E085_00")
+    data = write_tile(tmp_path / "src.tif", west=85, north=28).read_bytes()
+    httpserver.expect_ordered_request(tile).respond_with_data("slow down", status=503)
+    httpserver.expect_ordered_request(tile).respond_with_data("slow down", status=503)
+    httpserver.expect_ordered_request(tile).respond_with_data(data)
+    out = tmp_path / "out"
+    record = download_elevation_tiles(
+        [85.2, 27.6, 85.5, 27.8],
+        httpserver.url_for(COPERNICUS_PATH),
+        out,
+        dataset="copernicus",
+        timeout_s=5,
+        retries=2,
+        backoff_s=0.01,
+    )
+    assert len(httpserver.log) == 3 and record["absent"] == []
+    assert (out / "N27_00_E085_00.tif").read_bytes() == data
+    # One retry fewer than the failures: the tile fails and nothing is left behind.
+    httpserver.clear()
+    httpserver.expect_request(tile).respond_with_data("slow down", status=503)
+    with pytest.raises(DownloadError, match=r"N27_00_E085_00.*2 attempt.*503"):
+        download_elevation_tiles(
+            [85.2, 27.6, 85.5, 27.8],
+            httpserver.url_for(COPERNICUS_PATH),
+            tmp_path / "o2",
+            dataset="copernicus",
+            timeout_s=5,
+            retries=1,
+            backoff_s=0.01,
+        )
+    assert not (tmp_path / "o2").exists() or not any((tmp_path / "o2").iterdir())

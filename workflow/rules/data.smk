@@ -21,8 +21,13 @@ rule retrieve_elevation:
         source=DATA_SOURCE,
         mirror=MIRROR,
         bbox=config["region"]["bbox"],
-        # A function, so that Snakemake leaves the {tile} placeholder alone.
-        url=lambda wildcards: config["data"]["download"]["elevation_url"],
+        # auto (3DEP inside its US coverage, else Copernicus GLO-30), 3dep or copernicus.
+        elevation=config["data"]["download"]["elevation"],
+        # A function, so that Snakemake leaves the {tile} placeholders alone.
+        urls=lambda wildcards: {
+            "3dep": config["data"]["download"]["elevation_url"],
+            "copernicus": config["data"]["download"]["copernicus_url"],
+        },
         http=config["data"]["http"],
     message:
         "Retrieving elevation tiles ({params.source})"

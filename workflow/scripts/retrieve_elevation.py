@@ -1,8 +1,9 @@
-"""Retrieve elevation tiles: verified copies from the mirror, or USGS 3DEP downloads."""
+"""Retrieve elevation tiles: verified copies from the mirror, or USGS 3DEP / Copernicus GLO-30
+downloads."""
 
 from pathlib import Path
 
-from dronego.data.retrieve import copy_role_to_folder, download_elevation_tiles
+from dronego.data.retrieve import copy_role_to_folder, download_elevation
 from dronego.files import write_json
 from dronego.logs import setup_logging
 
@@ -15,7 +16,7 @@ def main(snakemake) -> None:
     if params.source == "mirror":
         record = copy_role_to_folder(params.mirror, "elevation_tile", out)
     else:
-        record = download_elevation_tiles(params.bbox, params.url, out, **params.http)
+        record = download_elevation(params.bbox, params.elevation, params.urls, out, **params.http)
     write_json(out / "provenance.json", record)
 
 

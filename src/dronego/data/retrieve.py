@@ -15,7 +15,7 @@ import math
 import os
 import shutil
 import time
-from collections.abc import Sequence
+from collections.abc import Collection, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -168,15 +168,16 @@ def download_file(
     retries: int = 3,
     backoff_s: float = 2.0,
     missing_ok: bool = False,
+    missing_status: Collection[int] = frozenset({404}),
     session: requests.Session | None = None,
 ) -> dict[str, Any] | None:
     """Download ``url`` to ``dest`` atomically, retrying transient failures.
 
     Connection errors, timeouts and the status codes in :data:`RETRY_STATUS`
     are retried up to ``retries`` times with exponential back-off starting at
-    ``backoff_s`` seconds. A 404 returns ``None`` when ``missing_ok`` (e.g. an
-    elevation tile that would be all sea), otherwise raises. Any failure raises
-    :class:`DownloadError` naming the URL and leaves no file at ``dest``.
+    ``backoff_s`` seconds. A status in ``missing_status`` (default 404) returns ``None``
+    when ``missing_ok`` (e.g. an elevation tile that would be all sea), otherwise raises.
+    Any failure raises :class:`DownloadError` naming the URL and leaves no file at ``dest``.
 
     Returns ``{"url", "path", "bytes", "sha256"}``.
     """
@@ -191,8 +192,8 @@ def download_file(
             time.sleep(pause)
         try:
             with http.get(url, stream=True, timeout=timeout_s) as response:
-                if response.status_code == 404 and missing_ok:
-                    log.info("%s: 404 not found (treated as absent)", url)
+                if missing_ok and response.status_code in missing_status:
+                    log.info("%s: HTTP %d (treated as absent)", url, response.status_code)
                     return None
                 if response.status_code in RETRY_STATUS:
                     last = f"HTTP {response.status_code} {response.reason}"
@@ -242,39 +243,157 @@ def elevation_tile_names(bbox: Sequence[float]) -> list[str]:
     return names
 
 
+def copernicus_tile_names(bbox: Sequence[float]) -> list[str]:
+    """Copernicus DEM GLO-30 tile name parts covering ``bbox`` (lon_min, lat_min, lon_max,
+    lat_max, degrees).
+
+    Tiles are 1 x 1 degree and named by their south-west corner: ``N18_00_W067_00`` covers
+    latitudes 18..19 N and longitudes 67..66 W, ``S01_00_E030_00`` latitudes 1 S..0 and
+    longitudes 30..31 E. The full tile is ``Copernicus_DSM_COG_10_{name}_DEM``.
+    """
+    west, south, east, north = bbox
+    names = []
+    for lat in range(math.floor(south), math.ceil(north)):
+        for lon in range(math.floor(west), math.ceil(east)):
+            ns = f"N{lat:02d}" if lat >= 0 else f"S{-lat:02d}"
+            ew = f"E{lon:03d}" if lon >= 0 else f"W{-lon:03d}"
+            names.append(f"{ns}_00_{ew}_00")
+    return names
+
+
+#: Approximate lon/lat boxes (lon_min, lat_min, lon_max, lat_max, degrees) of USGS 3DEP's
+#: 1-arc-second coverage: the United States and its territories. Approximate: a box also holds
+#: some sea and foreign land, and Alaska's western Aleutians (east of 180) are left out.
+THREEDEP_COVERAGE: dict[str, tuple[float, float, float, float]] = {
+    "conterminous United States": (-125.0, 24.0, -66.0, 50.0),
+    "Alaska": (-180.0, 51.0, -129.0, 72.0),
+    "Hawaii": (-161.0, 18.5, -154.5, 22.5),
+    "Puerto Rico and US Virgin Islands": (-68.0, 17.5, -64.5, 18.8),
+    "Guam and Northern Mariana Islands": (144.5, 13.0, 146.5, 21.0),
+    "American Samoa": (-171.5, -15.0, -168.0, -11.0),
+}
+
+#: What each elevation dataset's provenance says, and which HTTP codes mean "no such tile":
+#: 3DEP answers 404; the Copernicus bucket answers 403 or 404 for open-sea tiles.
+ELEVATION_DATASETS: dict[str, dict[str, Any]] = {
+    "3dep": {
+        "dataset": "USGS 3DEP 1 arc-second",
+        "licence": "public domain",
+        "missing_status": frozenset({404}),
+        "tile_names": elevation_tile_names,
+    },
+    "copernicus": {
+        "dataset": "Copernicus DEM GLO-30",
+        "licence": (
+            "Copernicus DEM licence (free use with attribution): (c) DLR e.V. 2010-2014 and "
+            "(c) Airbus Defence and Space GmbH 2014-2018 provided under COPERNICUS by the "
+            "European Union and ESA"
+        ),
+        "missing_status": frozenset({403, 404}),
+        "tile_names": copernicus_tile_names,
+    },
+}
+
+
+def in_3dep_coverage(bbox: Sequence[float]) -> str | None:
+    """The name of the :data:`THREEDEP_COVERAGE` box that holds all of ``bbox`` (lon_min,
+    lat_min, lon_max, lat_max, degrees), or ``None``."""
+    west, south, east, north = bbox
+    for name, (w, s, e, n) in THREEDEP_COVERAGE.items():
+        if w <= west and s <= south and east <= e and north <= n:
+            return name
+    return None
+
+
+def choose_elevation_dataset(choice: str, bbox: Sequence[float]) -> str:
+    """``3dep`` or ``copernicus`` for ``data.download.elevation`` = ``choice``: ``auto``
+    picks 3DEP when ``bbox`` lies inside its coverage (:func:`in_3dep_coverage`), else
+    Copernicus GLO-30."""
+    if choice in ELEVATION_DATASETS:
+        return choice
+    if choice != "auto":
+        raise ValueError(
+            f"data.download.elevation = {choice!r}: expected auto, {', '.join(ELEVATION_DATASETS)}"
+        )
+    return "3dep" if in_3dep_coverage(bbox) else "copernicus"
+
+
 def download_elevation_tiles(
     bbox: Sequence[float],
     url_template: str,
     dest_dir: str | os.PathLike[str],
+    *,
+    dataset: str = "3dep",
     **http: Any,
 ) -> dict[str, Any]:
-    """Download every elevation tile covering ``bbox`` into ``dest_dir``.
+    """Download every elevation tile of ``dataset`` (``3dep`` or ``copernicus``) covering
+    ``bbox`` into ``dest_dir``.
 
-    ``url_template`` contains ``{tile}``. Tiles answering 404 (all-sea tiles
-    that do not exist upstream) are recorded as absent; if none exists the
-    call fails. Returns the provenance record.
+    ``url_template`` contains ``{tile}`` (:func:`elevation_tile_names` for 3DEP,
+    :func:`copernicus_tile_names` for Copernicus). Tiles that do not exist upstream (all-sea
+    tiles: HTTP 404, and 403 from the Copernicus bucket) are logged and recorded as absent; if
+    none exists the call fails. Returns the provenance record.
     """
+    spec = ELEVATION_DATASETS[dataset]
     files, absent = [], []
-    for tile in elevation_tile_names(bbox):
+    for tile in spec["tile_names"](bbox):
         url = url_template.format(tile=tile)
         dest = Path(dest_dir) / f"{tile}{Path(url).suffix or '.tif'}"
-        got = download_file(url, dest, missing_ok=True, **http)
+        got = download_file(
+            url, dest, missing_ok=True, missing_status=spec["missing_status"], **http
+        )
         if got is None:
+            log.info("%s tile %s does not exist (open sea?): skipped", spec["dataset"], tile)
             absent.append(url)
         else:
             files.append(got)
     if not files:
+        codes = "/".join(str(c) for c in sorted(spec["missing_status"]))
         raise DownloadError(
-            f"no elevation tile found for bbox {list(bbox)}: every URL answered 404 ({absent})"
+            f"no elevation tile found for bbox {list(bbox)} in {spec['dataset']}: every URL "
+            f"answered {codes} ({absent}); check region.bbox and data.download.elevation"
         )
     return {
         "role": "elevation_tile",
         "mode": "download",
         "retrieved_at": now_utc(),
+        "dataset": spec["dataset"],
+        "licence": spec["licence"],
         "source": url_template,
         "files": files,
         "absent": absent,
     }
+
+
+def download_elevation(
+    bbox: Sequence[float],
+    choice: str,
+    url_templates: dict[str, str],
+    dest_dir: str | os.PathLike[str],
+    **http: Any,
+) -> dict[str, Any]:
+    """Download the elevation tiles of ``bbox`` from the dataset ``data.download.elevation``
+    = ``choice`` picks (:func:`choose_elevation_dataset`), ``url_templates`` giving each
+    dataset's template (keys ``3dep``, ``copernicus``).
+
+    The provenance record says which dataset was used, why (``choice``; under ``auto`` the
+    3DEP coverage box that held the bbox) and every URL fetched or found absent.
+    """
+    dataset = choose_elevation_dataset(choice, bbox)
+    box = in_3dep_coverage(bbox)
+    log.info(
+        "elevation: data.download.elevation = %s -> %s (3DEP coverage box: %s)",
+        choice,
+        dataset,
+        box or "none",
+    )
+    record = download_elevation_tiles(
+        bbox, url_templates[dataset], dest_dir, dataset=dataset, **http
+    )
+    record["elevation_choice"] = choice
+    record["elevation_dataset"] = dataset
+    record["threedep_coverage"] = box
+    return record
 
 
 def fetch_file(
