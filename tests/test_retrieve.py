@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 import threading
 
+import numpy as np
 import pytest
 import rasterio
 from werkzeug import Response
@@ -331,3 +332,32 @@ def test_copernicus_tile_retried_after_http_503_with_backoff(httpserver, tmp_pat
             backoff_s=0.01,
         )
     assert not (tmp_path / "o2").exists() or not any((tmp_path / "o2").iterdir())
+
+
+def test_copernicus_tiles_across_the_prime_meridian_feed_the_field_mosaic(httpserver, tmp_path):
+    # The download keeps the retrieve layout (tiles and provenance.json in one folder), so the
+    # field's mosaic reads both tiles: every cell of a grid across 0 E gets a DEM value.
+    from dronego.data.elevation import mosaic_to_grid
+    from dronego.data.grid import grid_for_bounds
+
+    httpserver.no_handler_status_code = 404
+    for tile, west in (("N00_00_W001_00", -1), ("N00_00_E000_00", 0)):
+        data = write_tile(tmp_path / f"{tile}.src.tif", west=west, north=1).read_bytes()
+        httpserver.expect_request(COPERNICUS_PATH.format(tile=tile)).respond_with_data(data)
+    out = tmp_path / "elevation"
+    download_elevation(
+        [-0.3, 0.2, 0.3, 0.4],
+        "copernicus",
+        {"copernicus": httpserver.url_for(COPERNICUS_PATH)},
+        out,
+        **FAST,
+    )
+    (out / "provenance.json").write_text("{}")
+    crs = "+proj=laea +lat_0=0.3 +lon_0=0 +datum=WGS84 +units=m"
+    grid = grid_for_bounds((-30000.0, -10000.0, 30000.0, 10000.0), 2000.0, 0.0, crs)
+    elevation = mosaic_to_grid(dataset_files(out), grid)
+    assert np.isfinite(elevation).all()
+    # The plane rises east within each tile: the west tile's eastern edge (about 10 * 59 m)
+    # lies far above the east tile's western edge (about 10 * 0 m).
+    half = grid.width // 2
+    assert elevation[:, half - 1].mean() > elevation[:, half].mean() + 400
