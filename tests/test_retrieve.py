@@ -300,7 +300,9 @@ def test_auto_downloads_3dep_for_puerto_rico(httpserver, tmp_path):
     assert not any("/cop/" in entry[0].path for entry in httpserver.log)
 
 
-def test_copernicus_tile_retried_after_http_503_with_backoff(httpserver, tmp_path):
+def test_copernicus_tile_retried_after_http_503_with_backoff(httpserver, tmp_path, monkeypatch):
+    pauses: list[float] = []
+    monkeypatch.setattr("dronego.data.retrieve.time.sleep", pauses.append)
     tile = COPERNICUS_PATH.format(tile="N27_00_E085_00")
     data = write_tile(tmp_path / "src.tif", west=85, north=28).read_bytes()
     httpserver.expect_ordered_request(tile).respond_with_data("slow down", status=503)
@@ -314,9 +316,10 @@ def test_copernicus_tile_retried_after_http_503_with_backoff(httpserver, tmp_pat
         dataset="copernicus",
         timeout_s=5,
         retries=2,
-        backoff_s=0.01,
+        backoff_s=0.5,
     )
     assert len(httpserver.log) == 3 and record["absent"] == []
+    assert pauses == [0.5, 1.0]  # exponential back-off from data.http.backoff_s, as for 3DEP
     assert (out / "N27_00_E085_00.tif").read_bytes() == data
     # One retry fewer than the failures: the tile fails and nothing is left behind.
     httpserver.clear()
