@@ -51,6 +51,19 @@ def project_path(path):
 MIRROR = project_path(config["data"]["mirror"])
 
 
+def user_files():
+    """data.files with its paths (and the elevation's paths or globs) resolved like every
+    config path; data.files.roads_attribute as it is."""
+    files = dict(config["data"]["files"])
+    for key in ("roads", "land", "contours"):
+        files[key] = project_path(files[key])
+    elevation = files["elevation"]
+    if elevation is not None:
+        items = [elevation] if isinstance(elevation, str) else elevation
+        files["elevation"] = [project_path(item) for item in items]
+    return files
+
+
 def no_fly_input(wildcards=None):
     """The no-fly zones' polygon file (config field.no_fly, resolved like every config path)
     as a list: [] when none is set."""
@@ -62,6 +75,8 @@ def dataset_available(role):
     """Whether an optional dataset (land outline, contours) is configured for this source."""
     if DATA_SOURCE == "mirror":
         return len(manifest_entries(MIRROR, role)) > 0
+    if DATA_SOURCE == "files":
+        return config["data"]["files"][role] is not None
     return config["data"]["download"][role] is not None
 
 

@@ -1,7 +1,8 @@
 # Retrieval of raw inputs, kept apart from processing. Each dataset lands in its own folder under
 # resources/data/ with a provenance.json (source, licence, sha256, retrieved at). With
 # data.source = mirror the files are verified against the mirror's MANIFEST.csv before they are
-# copied; with download they are fetched (Overpass via osmnx, USGS 3DEP tiles, given files).
+# copied; with download they are fetched (Overpass via osmnx, USGS 3DEP tiles, given files);
+# with files they are the user's own (data.files: an OSM extract or vector roads, GeoTIFFs).
 # They are local rules: on a cluster they run on the submitting host, where the network (and
 # the mirror) is, not in SLURM jobs on compute nodes that often have neither.
 
@@ -24,6 +25,7 @@ rule retrieve_elevation:
         # A function, so that Snakemake leaves the {tile} placeholder alone.
         url=lambda wildcards: config["data"]["download"]["elevation_url"],
         http=config["data"]["http"],
+        dem_files=user_files()["elevation"],
     message:
         "Retrieving elevation tiles ({params.source})"
     script:
@@ -44,6 +46,8 @@ rule retrieve_roads:
         overpass_timeout_s=config["data"]["download"]["overpass_timeout_s"],
         use_cache=config["data"]["download"]["use_cache"],
         cache_folder=config["data"]["download"]["cache_folder"],
+        roads_file=user_files()["roads"],
+        roads_attribute=config["data"]["files"]["roads_attribute"],
     message:
         "Retrieving roads ({params.source})"
     script:
@@ -60,6 +64,7 @@ rule retrieve_layer:
         mirror=MIRROR,
         location=lambda wildcards: project_path(config["data"]["download"][wildcards.layer]),
         http=config["data"]["http"],
+        layer_file=lambda wildcards: user_files()[wildcards.layer],
     message:
         "Retrieving the {wildcards.layer} layer ({params.source})"
     script:

@@ -1,7 +1,9 @@
-"""Retrieve elevation tiles: verified copies from the mirror, or USGS 3DEP downloads."""
+"""Retrieve elevation tiles: verified copies from the mirror, downloads, or the user's own
+GeoTIFFs (data.files.elevation)."""
 
 from pathlib import Path
 
+from dronego.data.files import copy_elevation_files
 from dronego.data.retrieve import copy_role_to_folder, download_elevation_tiles
 from dronego.files import write_json
 from dronego.logs import setup_logging
@@ -14,6 +16,8 @@ def main(snakemake) -> None:
     out.mkdir(parents=True, exist_ok=True)
     if params.source == "mirror":
         record = copy_role_to_folder(params.mirror, "elevation_tile", out)
+    elif params.source == "files":
+        record = copy_elevation_files(params.dem_files, params.bbox, out)
     else:
         record = download_elevation_tiles(params.bbox, params.url, out, **params.http)
     write_json(out / "provenance.json", record)

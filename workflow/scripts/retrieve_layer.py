@@ -1,9 +1,10 @@
-"""Retrieve an optional vector layer (land outline or contours): from the mirror, or the
-path or URL given in the config."""
+"""Retrieve an optional vector layer (land outline or contours): from the mirror, the path or
+URL given in the config, or the user's own file (data.files.<layer>)."""
 
 from pathlib import Path
 from urllib.parse import urlparse
 
+from dronego.data.files import copy_layer_file
 from dronego.data.retrieve import copy_role_to_folder, fetch_file
 from dronego.files import write_json
 from dronego.logs import setup_logging
@@ -17,6 +18,8 @@ def main(snakemake) -> None:
     out.mkdir(parents=True, exist_ok=True)
     if params.source == "mirror":
         record = copy_role_to_folder(params.mirror, layer, out)
+    elif params.source == "files":
+        record = copy_layer_file(params.layer_file, layer, out / f"{layer}.gpkg")
     else:
         name = Path(urlparse(params.location).path).name or f"{layer}.gpkg"
         record = fetch_file(params.location, out / name, layer, **params.http)

@@ -1,7 +1,9 @@
-"""Retrieve main roads: a verified copy from the mirror, or OpenStreetMap through osmnx."""
+"""Retrieve main roads: a verified copy from the mirror, OpenStreetMap through osmnx, or the
+user's own roads file (data.files.roads)."""
 
 from pathlib import Path
 
+from dronego.data.files import copy_roads_file
 from dronego.data.osm import configure_osmnx, download_roads
 from dronego.data.retrieve import copy_role_to_folder
 from dronego.files import write_json
@@ -15,6 +17,14 @@ def main(snakemake) -> None:
     out.mkdir(parents=True, exist_ok=True)
     if params.source == "mirror":
         record = copy_role_to_folder(params.mirror, "roads", out)
+    elif params.source == "files":
+        record = copy_roads_file(
+            params.roads_file,
+            params.highway_classes,
+            out / "roads.gpkg",
+            attribute=params.roads_attribute,
+            bbox=params.bbox,
+        )
     else:
         configure_osmnx(
             params.overpass_url, params.overpass_timeout_s, params.use_cache, params.cache_folder
