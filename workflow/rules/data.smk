@@ -26,6 +26,7 @@ rule retrieve_elevation:
         url=lambda wildcards: config["data"]["download"]["elevation_url"],
         http=config["data"]["http"],
         dem_files=user_files()["elevation"],
+        contours_given=config["data"]["files"]["contours"] is not None,
     message:
         "Retrieving elevation tiles ({params.source})"
     script:

@@ -17,7 +17,9 @@ def main(snakemake) -> None:
     if params.source == "mirror":
         record = copy_role_to_folder(params.mirror, "elevation_tile", out)
     elif params.source == "files":
-        record = copy_elevation_files(params.dem_files, params.bbox, out)
+        record = copy_elevation_files(
+            params.dem_files, params.bbox, out, contours=params.contours_given
+        )
     else:
         record = download_elevation_tiles(params.bbox, params.url, out, **params.http)
     write_json(out / "provenance.json", record)

@@ -291,15 +291,22 @@ def copy_elevation_files(
     bbox: Sequence[float],
     folder: str | os.PathLike[str],
     tolerance: float = COVERAGE_TOLERANCE,
+    contours: bool = False,
 ) -> dict[str, Any]:
     """Check the DEMs of ``data.files.elevation`` (:func:`elevation_paths`,
     :func:`check_dem`) and that together they cover ``bbox`` (lon/lat) but for ``tolerance``
-    of it, then copy each into ``folder`` (atomically, keeping its name) and return the
+    of it (with ``contours``, a contour layer fills the rest: a warning, not an error), then
+    copy each into ``folder`` (atomically, keeping its name) and return the
     provenance record. Nothing is copied when a check fails."""
     paths = elevation_paths(spec)
     dems = [check_dem(p) for p in paths]
     missing = uncovered_share(dems, bbox)
-    if missing > tolerance:
+    if missing > tolerance and contours:
+        log.warning(
+            "the DEM(s) leave %.1f %% of the bbox uncovered: the contours fill it",
+            100 * missing,
+        )
+    elif missing > tolerance:
         raise InputDataError(
             f"the DEM(s) {[str(p) for p in paths]} (data.files.elevation) leave "
             f"{100 * missing:.1f} % of the region's bbox {list(bbox)} uncovered (more than "

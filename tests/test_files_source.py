@@ -1,0 +1,406 @@
+"""data.source files: roads from an OSM extract (.osm.pbf written here with pyosmium) or a
+vector file, DEMs in any CRS (a UTM GeoTIFF), provenance, the field built from them, the
+equivalence with the mirror run, and every bad input failing early with the file named."""
+
+from __future__ import annotations
+
+import hashlib
+import json
+from pathlib import Path
+
+import geopandas as gpd
+import numpy as np
+import osmium
+import pytest
+import rasterio
+from pyproj import Transformer
+from rasterio.transform import from_origin
+from scipy.ndimage import binary_erosion
+from shapely.geometry import LineString, MultiLineString, box
+
+from dronego.data.elevation import mosaic_to_grid
+from dronego.data.field import FieldSettings, build_field
+from dronego.data.files import (
+    copy_elevation_files,
+    copy_layer_file,
+    copy_roads_file,
+    read_roads_file,
+)
+from dronego.data.grid import grid_for_bounds
+from dronego.data.retrieve import dataset_files, read_dataset_layer
+from dronego.data.run import FieldInputs, FieldOutputs, run_field
+from dronego.errors import InputDataError
+
+from helpers import ALBERS, WEIGHTS, field_settings
+
+#: A small region near San Juan (lon/lat W, S, E, N), about 5 x 5.5 km.
+BBOX = (-66.10, 18.40, -66.05, 18.45)
+UTM = "EPSG:32619"
+CLASSES = ["motorway", "trunk", "primary", "secondary"]
+
+
+def write_pbf(path: Path, ways: list[tuple[str, list[tuple[float, float]]]]) -> Path:
+    """An OSM extract (.osm.pbf or .osm by its name) of ``ways``: (highway class, lon/lat
+    points); each way gets its own nodes, way ids from 1, ref ``R<id>``."""
+    writer = osmium.SimpleWriter(str(path))
+    node = 1
+    for way_id, (highway, points) in enumerate(ways, start=1):
+        ids = []
+        for lon, lat in points:
+            writer.add_node(osmium.osm.mutable.Node(id=node, location=(lon, lat)))
+            ids.append(node)
+            node += 1
+        tags = {"highway": highway, "ref": f"R{way_id}"}
+        writer.add_way(osmium.osm.mutable.Way(id=way_id, nodes=ids, tags=tags))
+    writer.close()
+    return path
+
+
+def toy_ways() -> list[tuple[str, list[tuple[float, float]]]]:
+    """Roads of five classes across :data:`BBOX` (two of them not configured)."""
+    return [
+        ("motorway", [(-66.095, 18.425), (-66.055, 18.425)]),
+        ("primary", [(-66.075, 18.405), (-66.075, 18.445)]),
+        ("secondary", [(-66.09, 18.41), (-66.06, 18.44)]),
+        ("residential", [(-66.09, 18.44), (-66.06, 18.41)]),
+        ("footway", [(-66.08, 18.43), (-66.07, 18.43)]),
+    ]
+
+
+def utm_plane(x: np.ndarray, y: np.ndarray) -> np.ndarray:
+    """The toy DEM's elevation (m) at UTM x, y (m): a plane rising east and north."""
+    return 10.0 + 0.01 * (x - 790_000.0) + 0.02 * (y - 2_035_000.0)
+
+
+def write_utm_dem(
+    path: Path,
+    bbox=BBOX,
+    crs: str | None = UTM,
+    res: float = 30.0,
+    nodata: float = -9999.0,
+    hole: bool = True,
+) -> Path:
+    """A float32 GeoTIFF in UTM zone 19 N covering ``bbox`` (with 300 m to spare), values of
+    :func:`utm_plane`, and a 600 x 600 m block of ``nodata`` in its middle when ``hole``."""
+    to_utm = Transformer.from_crs("EPSG:4326", UTM, always_xy=True)
+    xs, ys = to_utm.transform(
+        [bbox[0], bbox[2], bbox[0], bbox[2]], [bbox[1], bbox[1], bbox[3], bbox[3]]
+    )
+    left, right = min(xs) - 300, max(xs) + 300
+    bottom, top = min(ys) - 300, max(ys) + 300
+    width, height = int((right - left) / res), int((top - bottom) / res)
+    cols, rows = np.meshgrid(np.arange(width), np.arange(height))
+    data = utm_plane(left + (cols + 0.5) * res, top - (rows + 0.5) * res).astype(np.float32)
+    if hole:
+        r0, c0 = height // 2, width // 2
+        data[r0 - 10 : r0 + 10, c0 - 10 : c0 + 10] = nodata
+    profile = {
+        "driver": "GTiff",
+        "width": width,
+        "height": height,
+        "count": 1,
+        "dtype": "float32",
+        "transform": from_origin(left, top, res, res),
+        "nodata": nodata,
+    }
+    if crs is not None:
+        profile["crs"] = crs
+    with rasterio.open(path, "w", **profile) as dst:
+        dst.write(data, 1)
+    return path
+
+
+def sha256(path: Path) -> str:
+    return hashlib.sha256(Path(path).read_bytes()).hexdigest()
+
+
+# ---------------------------------------------------------------------------- roads
+
+
+@pytest.mark.parametrize("name", ["extract.osm.pbf", "extract.osm"])
+def test_osm_extract_keeps_only_configured_classes_with_provenance(tmp_path, name):
+    src = write_pbf(tmp_path / name, toy_ways())
+    out = tmp_path / "roads"
+    out.mkdir()
+    record = copy_roads_file(src, CLASSES, out / "roads.gpkg", bbox=BBOX)
+    roads = read_dataset_layer(out)
+    assert sorted(roads["highway"]) == ["motorway", "primary", "secondary"]
+    assert roads.crs.to_epsg() == 4326
+    assert sorted(roads["ref"]) == ["R1", "R2", "R3"]
+    assert sorted(roads["osm_id"]) == ["way/1", "way/2", "way/3"]
+    assert record["mode"] == "files" and record["role"] == "roads"
+    (entry,) = record["files"]
+    assert entry["sha256"] == sha256(src)
+    assert entry["bytes"] == src.stat().st_size
+    assert entry["origin"] == str(src.resolve()) and "licence" not in entry
+
+
+def test_osm_extract_outside_bbox_is_clipped_away(tmp_path):
+    ways = [*toy_ways(), ("motorway", [(-65.5, 18.0), (-65.4, 18.0)])]
+    roads = read_roads_file(write_pbf(tmp_path / "x.osm.pbf", ways), CLASSES, bbox=BBOX)
+    assert len(roads) == 3
+
+
+def test_vector_roads_take_their_class_from_the_attribute(tmp_path):
+    lines = [LineString(points) for _, points in toy_ways()]
+    frame = gpd.GeoDataFrame(
+        {"fclass": [c for c, _ in toy_ways()]}, geometry=lines, crs="EPSG:4326"
+    ).to_crs(UTM)
+    path = tmp_path / "roads.gpkg"
+    frame.to_file(path)
+    roads = read_roads_file(path, CLASSES, attribute="fclass", bbox=BBOX)
+    assert sorted(roads["highway"]) == ["motorway", "primary", "secondary"]
+    assert roads.crs.to_epsg() == 4326
+    assert roads.geometry.iloc[0].coords[0] == pytest.approx((-66.095, 18.425), abs=1e-7)
+    with pytest.raises(InputDataError, match=r"roads\.gpkg: no attribute 'kind'.*fclass"):
+        read_roads_file(path, CLASSES, attribute="kind")
+
+
+# ---------------------------------------------------------------------------- elevation
+
+
+def test_utm_dem_is_reprojected_onto_the_field_and_nodata_honoured(tmp_path):
+    dem = write_utm_dem(tmp_path / "dem_utm.tif")
+    out = tmp_path / "elevation"
+    out.mkdir()
+    record = copy_elevation_files([str(dem)], BBOX, out)
+    assert record["files"][0]["sha256"] == sha256(dem)
+    assert record["uncovered_share"] == 0.0
+    grid = grid_for_bounds(
+        Transformer.from_crs("EPSG:4326", ALBERS, always_xy=True).transform_bounds(*BBOX),
+        100.0,
+        0,
+        ALBERS,
+    )
+    elevation = mosaic_to_grid(dataset_files(out), grid)
+    rows, cols = np.mgrid[0 : grid.height, 0 : grid.width]
+    x, y = grid.transform * (cols + 0.5, rows + 0.5)
+    ux, uy = Transformer.from_crs(ALBERS, UTM, always_xy=True).transform(x, y)
+    expected = utm_plane(ux, uy)
+    valid = np.isfinite(elevation)
+    # The hole (600 x 600 m of nodata) leaves NaN cells: never the nodata value averaged in.
+    assert (~valid).sum() >= 16
+    assert np.nanmin(elevation) > 0
+    # A plane averaged over a cell is its value at the cell's centre, to the 30 m pixels (0.2 m
+    # at its slope of 2.2 cm/m); cells half in the hole average the pixels left (up to 1.1 m).
+    error = np.abs(elevation[valid] - expected[valid])
+    assert np.percentile(error, 99) < 0.3 and error.max() < 1.5
+
+
+def test_several_dems_are_all_copied(tmp_path):
+    west = write_utm_dem(tmp_path / "a.tif", bbox=(-66.10, 18.40, -66.075, 18.45), hole=False)
+    east = write_utm_dem(tmp_path / "b.tif", bbox=(-66.075, 18.40, -66.05, 18.45), hole=False)
+    out = tmp_path / "elevation"
+    out.mkdir()
+    record = copy_elevation_files(str(tmp_path / "*.tif"), BBOX, out)
+    assert [Path(f["origin"]).name for f in record["files"]] == ["a.tif", "b.tif"]
+    assert [f["sha256"] for f in record["files"]] == [sha256(west), sha256(east)]
+    assert sorted(p.name for p in dataset_files(out)) == ["a.tif", "b.tif"]
+
+
+# ---------------------------------------------------------------------------- the field
+
+
+def test_field_from_files_end_to_end(tmp_path):
+    folders = {name: tmp_path / name for name in ("roads", "elevation", "field")}
+    for folder in folders.values():
+        folder.mkdir()
+    pbf = write_pbf(tmp_path / "region.osm.pbf", toy_ways())
+    dem = write_utm_dem(tmp_path / "dem.tif", hole=False)
+    for folder, record in (
+        (
+            folders["roads"],
+            copy_roads_file(pbf, CLASSES, folders["roads"] / "roads.gpkg", bbox=BBOX),
+        ),
+        (folders["elevation"], copy_elevation_files(str(dem), BBOX, folders["elevation"])),
+    ):
+        (folder / "provenance.json").write_text(json.dumps(record))
+    destinations = tmp_path / "destinations.csv"
+    destinations.write_text("id,name,lat,lon,MED1,MED2,MED3\nH,Hospital,18.425,-66.075,1,0,0\n")
+    run = run_field(
+        FieldInputs(folders["elevation"], folders["roads"], destinations),
+        field_settings(BBOX),
+        FieldOutputs.in_folder(folders["field"]),
+    )
+    counts = {row["class"]: row["ways"] for row in run.summary["road_classes"]}
+    assert counts == {"motorway": 1, "trunk": 0, "primary": 1, "secondary": 1}
+    assert run.field.land.sum() == run.field.land.size  # no sea: the plane is above 0 m
+    assert (run.field.importance == WEIGHTS["motorway"]).sum() > 30
+    assert run.summary["provenance"][1]["files"][0]["sha256"] == sha256(pbf)
+    assert (folders["field"] / "field.tif").is_file()
+
+
+# ---------------------------------------------------------------------------- equivalence
+
+
+def test_mirror_inputs_given_as_files_give_the_same_field(tmp_path, mirror):
+    """The San Juan test region from the mirror, and from the same inputs as files: roads
+    as a GeoPackage and as an .osm.pbf, the SRTM tile as one GeoTIFF in UTM zone 20 N."""
+    bbox = (-66.18, 18.30, -65.98, 18.50)
+    settings = FieldSettings(bbox, ALBERS, 100.0, 2000.0, WEIGHTS, 50.0)
+    roads = gpd.read_file(mirror / "roads/osm/pr_osm_highways_2024.gpkg")
+    land = mirror / "land/pr_osm_island.gpkg"
+    contours = mirror / "elevation/contours/contprl010a_contours.gpkg"
+    tiles = sorted((mirror / "elevation/srtm1").glob("*.hgt.zip"))
+    reference, _ = build_field(
+        settings,
+        tiles=tiles,
+        roads=roads,
+        land=gpd.read_file(land),
+        contours=gpd.read_file(contours),
+    )
+
+    clipped = roads.clip(box(-66.4, 18.1, -65.8, 18.7))
+    gpkg = tmp_path / "roads.gpkg"
+    clipped[["highway", "geometry"]].to_file(gpkg)
+    ways = []
+    for highway, geometry in zip(clipped["highway"], clipped.geometry, strict=True):
+        parts = geometry.geoms if isinstance(geometry, MultiLineString) else [geometry]
+        ways += [(highway, list(part.coords)) for part in parts if part.geom_type == "LineString"]
+    pbf = write_pbf(tmp_path / "roads.osm.pbf", ways)
+
+    # The SRTM tile east of 66 W, reprojected to one 10 m GeoTIFF in EPSG:32620.
+    from rasterio.warp import Resampling, calculate_default_transform, reproject
+
+    from dronego.data.elevation import raster_path
+
+    tile = mirror / "elevation/srtm1/N18W066.hgt.zip"
+    dem = tmp_path / "dem_32620.tif"
+    with rasterio.open(raster_path(tile)) as src:
+        window = rasterio.windows.Window(0, 1620, 540, 1080)  # 66 to 65.85 W, 18.55 to 18.25 N
+        data = src.read(1, window=window)
+        transform = src.window_transform(window)
+        height, width = data.shape
+        west, north = transform * (0, 0)
+        east, south = transform * (width, height)
+        dst_t, dst_w, dst_h = calculate_default_transform(
+            src.crs, "EPSG:32620", width, height, west, south, east, north, resolution=10
+        )
+        out = np.full((dst_h, dst_w), -32768, dtype=np.int16)
+        reproject(
+            data,
+            out,
+            src_transform=transform,
+            src_crs=src.crs,
+            src_nodata=src.nodata,
+            dst_transform=dst_t,
+            dst_crs="EPSG:32620",
+            dst_nodata=-32768,
+            resampling=Resampling.bilinear,
+        )
+    profile = dict(driver="GTiff", width=dst_w, height=dst_h, count=1, dtype="int16")
+    with rasterio.open(dem, "w", crs="EPSG:32620", transform=dst_t, nodata=-32768, **profile) as d:
+        d.write(out, 1)
+
+    folders = {n: tmp_path / n for n in ("elevation", "land", "contours", "gpkg", "pbf")}
+    for folder in folders.values():
+        folder.mkdir()
+    copy_elevation_files(str(dem), bbox, folders["elevation"], contours=True)
+    copy_layer_file(land, "land", folders["land"] / "land.gpkg")
+    copy_layer_file(contours, "contours", folders["contours"] / "contours.gpkg")
+    classes = list(WEIGHTS)
+    copy_roads_file(gpkg, classes, folders["gpkg"] / "roads.gpkg", bbox=bbox)
+    copy_roads_file(pbf, classes, folders["pbf"] / "roads.gpkg", bbox=bbox)
+
+    ref_roads = reference.importance > 0
+    ref_dem = reference.elevation_source == 1
+    for kind in ("gpkg", "pbf"):
+        field, _ = build_field(
+            settings,
+            tiles=dataset_files(folders["elevation"]),
+            roads=read_dataset_layer(folders[kind]),
+            land=read_dataset_layer(folders["land"]),
+            contours=read_dataset_layer(folders["contours"]),
+        )
+        assert field.grid.shape == reference.grid.shape
+        road = field.importance > 0
+        shared = (road & ref_roads).sum() / (road | ref_roads).sum()
+        assert shared >= 0.99, (kind, shared)
+        assert np.array_equal(field.land, reference.land)
+        # Cells away from the DEM's edge (66 W): a cell the edge cuts averages other pixels.
+        interior = binary_erosion(ref_dem, iterations=2)
+        both = interior & (field.elevation_source == 1) & (reference.land == 1)
+        dz = field.elevation[both] - reference.elevation[both]
+        diff = np.abs(dz)
+        print(
+            kind,
+            f"shared road cells {shared:.4f}",
+            f"DEM cells {both.sum()}",
+            f"median |dz| {np.median(diff):.2f} m, p99 {np.percentile(diff, 99):.2f} m",
+            f"max {diff.max():.2f} m, mean dz {np.mean(dz):.3f} m",
+        )
+        assert both.sum() >= 0.99 * (interior & (reference.land == 1)).sum()
+        # Tolerance: the tile resampled twice (bilinear to 10 m UTM, then averaged onto the
+        # 100 m cells) moves a cell's mean in steep terrain; measured: median 0.44 m, 99th
+        # percentile 5.5 m, bias +0.24 m.
+        assert np.median(diff) < 1.0 and np.percentile(diff, 99) < 8.0
+        assert abs(np.mean(dz)) < 0.5
+
+
+# ---------------------------------------------------------------------------- bad input
+
+
+def test_pbf_without_configured_classes_names_the_classes_found(tmp_path):
+    ways = [("residential", [(-66.09, 18.41), (-66.06, 18.44)])] * 2 + toy_ways()[-1:]
+    src = write_pbf(tmp_path / "small.osm.pbf", ways)
+    out = tmp_path / "roads.gpkg"
+    with pytest.raises(
+        InputDataError,
+        match=r"small\.osm\.pbf: no road of the configured classes.*"
+        r"residential \(2\), footway \(1\)",
+    ):
+        copy_roads_file(src, CLASSES, out, bbox=BBOX)
+    assert not out.exists()
+
+
+def test_dem_not_covering_the_bbox_says_the_share_missing(tmp_path):
+    dem = write_utm_dem(tmp_path / "half.tif", bbox=(-66.10, 18.40, -66.08, 18.45))
+    out = tmp_path / "elevation"
+    out.mkdir()
+    with pytest.raises(InputDataError, match=r"half\.tif.*leave 5\d\.\d % of the region's bbox"):
+        copy_elevation_files(str(dem), BBOX, out)
+    assert list(out.iterdir()) == []
+
+
+def test_dem_without_crs(tmp_path):
+    dem = write_utm_dem(tmp_path / "nocrs.tif", crs=None)
+    with pytest.raises(InputDataError, match=r"nocrs\.tif: the DEM has no CRS"):
+        copy_elevation_files(str(dem), BBOX, tmp_path)
+
+
+def test_truncated_files_are_named(tmp_path):
+    pbf = write_pbf(tmp_path / "full.osm.pbf", toy_ways())
+    cut = tmp_path / "cut.osm.pbf"
+    cut.write_bytes(pbf.read_bytes()[: pbf.stat().st_size // 2])
+    with pytest.raises(InputDataError, match=r"cut\.osm\.pbf: cannot read.*truncated"):
+        copy_roads_file(cut, CLASSES, tmp_path / "roads.gpkg")
+    dem = write_utm_dem(tmp_path / "full.tif")
+    bad = tmp_path / "cut.tif"
+    bad.write_bytes(dem.read_bytes()[: dem.stat().st_size // 2])
+    with pytest.raises(InputDataError, match=r"cut\.tif: cannot read the DEM.*truncated"):
+        copy_elevation_files(str(bad), BBOX, tmp_path / "x")
+    junk = tmp_path / "land.gpkg"
+    junk.write_bytes(b"not a geopackage" * 100)
+    with pytest.raises(InputDataError, match=r"land\.gpkg: cannot read the land file"):
+        copy_layer_file(junk, "land", tmp_path / "out.gpkg")
+    assert not (tmp_path / "roads.gpkg").exists() and not (tmp_path / "out.gpkg").exists()
+
+
+def test_unsupported_extension_lists_the_supported_ones(tmp_path):
+    csv = tmp_path / "roads.csv"
+    csv.write_text("a,b\n")
+    with pytest.raises(InputDataError, match=r"roads\.csv: unsupported roads file.*\.osm\.pbf"):
+        read_roads_file(csv, CLASSES)
+    png = tmp_path / "dem.png"
+    png.write_bytes(b"x")
+    with pytest.raises(InputDataError, match=r"dem\.png: unsupported elevation.*\.tif"):
+        copy_elevation_files(str(png), BBOX, tmp_path)
+
+
+def test_missing_files_are_named(tmp_path):
+    with pytest.raises(InputDataError, match=r"nowhere\.osm\.pbf: file of data\.files\.roads"):
+        read_roads_file(tmp_path / "nowhere.osm.pbf", CLASSES)
+    with pytest.raises(InputDataError, match=r"nodem\*\.tif: no file matches"):
+        copy_elevation_files(str(tmp_path / "nodem*.tif"), BBOX, tmp_path)
+    with pytest.raises(InputDataError, match=r"data\.files\.roads is not set"):
+        read_roads_file(None, CLASSES)
