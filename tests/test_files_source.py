@@ -198,6 +198,42 @@ def test_several_dems_are_all_copied(tmp_path):
     assert sorted(p.name for p in dataset_files(out)) == ["a.tif", "b.tif"]
 
 
+def test_dems_in_two_crss_are_mosaicked_each_in_its_own(tmp_path):
+    """The west half in UTM 19 N and the east half warped to EPSG:4326: one field from both."""
+    from rasterio.warp import Resampling, calculate_default_transform, reproject
+
+    west = write_utm_dem(tmp_path / "west.tif", bbox=(-66.10, 18.40, -66.075, 18.45), hole=False)
+    east_utm = write_utm_dem(
+        tmp_path / "east_utm.tif", bbox=(-66.075, 18.40, -66.05, 18.45), hole=False
+    )
+    east = tmp_path / "east_4326.tif"
+    with rasterio.open(east_utm) as src:
+        transform, width, height = calculate_default_transform(
+            src.crs, "EPSG:4326", src.width, src.height, *src.bounds
+        )
+        profile = src.profile | {"crs": "EPSG:4326", "transform": transform}
+        with rasterio.open(east, "w", **profile | {"width": width, "height": height}) as dst:
+            reproject(
+                rasterio.band(src, 1),
+                rasterio.band(dst, 1),
+                dst_nodata=src.nodata,
+                resampling=Resampling.bilinear,
+            )
+    grid = grid_for_bounds(
+        Transformer.from_crs("EPSG:4326", ALBERS, always_xy=True).transform_bounds(*BBOX),
+        100.0,
+        0,
+        ALBERS,
+    )
+    elevation = mosaic_to_grid([west, east], grid)
+    rows, cols = np.mgrid[0 : grid.height, 0 : grid.width]
+    x, y = grid.transform * (cols + 0.5, rows + 0.5)
+    expected = utm_plane(*Transformer.from_crs(ALBERS, UTM, always_xy=True).transform(x, y))
+    assert np.isfinite(elevation).mean() > 0.99
+    error = np.abs(elevation - expected)
+    assert np.nanpercentile(error, 99) < 0.5 and np.nanmax(error) < 1.5
+
+
 # ---------------------------------------------------------------------------- the field
 
 

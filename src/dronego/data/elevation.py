@@ -50,7 +50,9 @@ def mosaic_to_grid(tiles: Sequence[str | os.PathLike[str]], grid: Grid) -> np.nd
     """Mosaic the DEM tiles and resample them onto ``grid`` by averaging (metres, float32).
 
     Tile voids and nodata are ignored by the average; cells with no valid source
-    pixel are NaN. Tiles that do not overlap the grid are skipped.
+    pixel are NaN. Tiles that do not overlap the grid are skipped. Tiles may be in any
+    CRS: those sharing one are mosaicked together; where several CRSs are given, the cells
+    the first CRS's tiles leave NaN are taken from the next CRS's, in the order given.
     """
     out = np.full(grid.shape, np.nan, dtype=np.float32)
     datasets = []
@@ -60,46 +62,61 @@ def mosaic_to_grid(tiles: Sequence[str | os.PathLike[str]], grid: Grid) -> np.nd
                 datasets.append(rasterio.open(raster_path(tile)))
             except rasterio.errors.RasterioIOError as exc:
                 raise InputDataError(f"{tile}: not a readable elevation raster ({exc})") from exc
-        if not datasets:
-            return out
-        crs = datasets[0].crs
-        west, south, east, north = transform_bounds(grid.crs, crs, *grid.bounds, densify_pts=21)
-        pad = 2 * max(abs(datasets[0].res[0]), abs(datasets[0].res[1]))
-        overlapping = [
-            d
-            for d in datasets
-            if d.bounds.left < east
-            and d.bounds.right > west
-            and d.bounds.bottom < north
-            and d.bounds.top > south
-        ]
-        if not overlapping:
-            log.warning("no elevation tile overlaps the grid")
-            return out
-        log.info("mosaicking %d of %d elevation tiles", len(overlapping), len(datasets))
-        nodata = overlapping[0].nodata if overlapping[0].nodata is not None else -32768
-        mosaic, mosaic_transform = rasterio.merge.merge(
-            overlapping,
-            bounds=(west - pad, south - pad, east + pad, north + pad),
-            nodata=nodata,
-            dtype="float32",
-        )
-        source = mosaic[0].astype(np.float32)
-        source[source == nodata] = np.nan
-        reproject(
-            source,
-            out,
-            src_transform=mosaic_transform,
-            src_crs=crs,
-            src_nodata=np.nan,
-            dst_transform=grid.transform,
-            dst_crs=grid.crs,
-            dst_nodata=np.nan,
-            resampling=Resampling.average,
-        )
+        groups: list[list] = []
+        for dataset in datasets:
+            same = [g for g in groups if g[0].crs == dataset.crs]
+            if same:
+                same[0].append(dataset)
+            else:
+                groups.append([dataset])
+        for group in groups:
+            part = _mosaic_one_crs(group, grid)
+            missing = np.isnan(out)
+            out[missing] = part[missing]
     finally:
         for d in datasets:
             d.close()
+    return out
+
+
+def _mosaic_one_crs(datasets: Sequence, grid: Grid) -> np.ndarray:
+    """:func:`mosaic_to_grid` of open datasets that share one CRS."""
+    out = np.full(grid.shape, np.nan, dtype=np.float32)
+    crs = datasets[0].crs
+    west, south, east, north = transform_bounds(grid.crs, crs, *grid.bounds, densify_pts=21)
+    pad = 2 * max(abs(datasets[0].res[0]), abs(datasets[0].res[1]))
+    overlapping = [
+        d
+        for d in datasets
+        if d.bounds.left < east
+        and d.bounds.right > west
+        and d.bounds.bottom < north
+        and d.bounds.top > south
+    ]
+    if not overlapping:
+        log.warning("no elevation tile overlaps the grid")
+        return out
+    log.info("mosaicking %d of %d elevation tiles", len(overlapping), len(datasets))
+    nodata = overlapping[0].nodata if overlapping[0].nodata is not None else -32768
+    mosaic, mosaic_transform = rasterio.merge.merge(
+        overlapping,
+        bounds=(west - pad, south - pad, east + pad, north + pad),
+        nodata=nodata,
+        dtype="float32",
+    )
+    source = mosaic[0].astype(np.float32)
+    source[source == nodata] = np.nan
+    reproject(
+        source,
+        out,
+        src_transform=mosaic_transform,
+        src_crs=crs,
+        src_nodata=np.nan,
+        dst_transform=grid.transform,
+        dst_crs=grid.crs,
+        dst_nodata=np.nan,
+        resampling=Resampling.average,
+    )
     return out
 
 
