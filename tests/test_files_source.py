@@ -4,17 +4,14 @@ equivalence with the mirror run, and every bad input failing early with the file
 
 from __future__ import annotations
 
-import hashlib
 import json
 from pathlib import Path
 
 import geopandas as gpd
 import numpy as np
-import osmium
 import pytest
 import rasterio
 from pyproj import Transformer
-from rasterio.transform import from_origin
 from scipy.ndimage import binary_erosion
 from shapely.geometry import LineString, MultiLineString, box
 
@@ -31,88 +28,19 @@ from dronego.data.retrieve import dataset_files, read_dataset_layer
 from dronego.data.run import FieldInputs, FieldOutputs, run_field
 from dronego.errors import InputDataError
 
-from helpers import ALBERS, WEIGHTS, field_settings
-
-#: A small region near San Juan (lon/lat W, S, E, N), about 5 x 5.5 km.
-BBOX = (-66.10, 18.40, -66.05, 18.45)
-UTM = "EPSG:32619"
-CLASSES = ["motorway", "trunk", "primary", "secondary"]
-
-
-def write_pbf(path: Path, ways: list[tuple[str, list[tuple[float, float]]]]) -> Path:
-    """An OSM extract (.osm.pbf or .osm by its name) of ``ways``: (highway class, lon/lat
-    points); each way gets its own nodes, way ids from 1, ref ``R<id>``."""
-    writer = osmium.SimpleWriter(str(path))
-    node = 1
-    for way_id, (highway, points) in enumerate(ways, start=1):
-        ids = []
-        for lon, lat in points:
-            writer.add_node(osmium.osm.mutable.Node(id=node, location=(lon, lat)))
-            ids.append(node)
-            node += 1
-        tags = {"highway": highway, "ref": f"R{way_id}"}
-        writer.add_way(osmium.osm.mutable.Way(id=way_id, nodes=ids, tags=tags))
-    writer.close()
-    return path
-
-
-def toy_ways() -> list[tuple[str, list[tuple[float, float]]]]:
-    """Roads of five classes across :data:`BBOX` (two of them not configured)."""
-    return [
-        ("motorway", [(-66.095, 18.425), (-66.055, 18.425)]),
-        ("primary", [(-66.075, 18.405), (-66.075, 18.445)]),
-        ("secondary", [(-66.09, 18.41), (-66.06, 18.44)]),
-        ("residential", [(-66.09, 18.44), (-66.06, 18.41)]),
-        ("footway", [(-66.08, 18.43), (-66.07, 18.43)]),
-    ]
-
-
-def utm_plane(x: np.ndarray, y: np.ndarray) -> np.ndarray:
-    """The toy DEM's elevation (m) at UTM x, y (m): a plane rising east and north."""
-    return 10.0 + 0.01 * (x - 790_000.0) + 0.02 * (y - 2_035_000.0)
-
-
-def write_utm_dem(
-    path: Path,
-    bbox=BBOX,
-    crs: str | None = UTM,
-    res: float = 30.0,
-    nodata: float = -9999.0,
-    hole: bool = True,
-) -> Path:
-    """A float32 GeoTIFF in UTM zone 19 N covering ``bbox`` (with 300 m to spare), values of
-    :func:`utm_plane`, and a 600 x 600 m block of ``nodata`` in its middle when ``hole``."""
-    to_utm = Transformer.from_crs("EPSG:4326", UTM, always_xy=True)
-    xs, ys = to_utm.transform(
-        [bbox[0], bbox[2], bbox[0], bbox[2]], [bbox[1], bbox[1], bbox[3], bbox[3]]
-    )
-    left, right = min(xs) - 300, max(xs) + 300
-    bottom, top = min(ys) - 300, max(ys) + 300
-    width, height = int((right - left) / res), int((top - bottom) / res)
-    cols, rows = np.meshgrid(np.arange(width), np.arange(height))
-    data = utm_plane(left + (cols + 0.5) * res, top - (rows + 0.5) * res).astype(np.float32)
-    if hole:
-        r0, c0 = height // 2, width // 2
-        data[r0 - 10 : r0 + 10, c0 - 10 : c0 + 10] = nodata
-    profile = {
-        "driver": "GTiff",
-        "width": width,
-        "height": height,
-        "count": 1,
-        "dtype": "float32",
-        "transform": from_origin(left, top, res, res),
-        "nodata": nodata,
-    }
-    if crs is not None:
-        profile["crs"] = crs
-    with rasterio.open(path, "w", **profile) as dst:
-        dst.write(data, 1)
-    return path
-
-
-def sha256(path: Path) -> str:
-    return hashlib.sha256(Path(path).read_bytes()).hexdigest()
-
+from helpers import (
+    ALBERS,
+    BBOX,
+    CLASSES,
+    UTM,
+    WEIGHTS,
+    field_settings,
+    sha256,
+    toy_ways,
+    utm_plane,
+    write_pbf,
+    write_utm_dem,
+)
 
 # ---------------------------------------------------------------------------- roads
 
