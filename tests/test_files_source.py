@@ -194,6 +194,22 @@ def test_field_from_files_end_to_end(tmp_path):
     assert (folders["field"] / "field.tif").is_file()
 
 
+def test_report_lists_each_file_with_its_sha256(tmp_path):
+    from dronego.report.provenance import provenance_table
+
+    first = write_utm_dem(tmp_path / "a.tif", bbox=(-66.10, 18.40, -66.075, 18.45), hole=False)
+    second = write_utm_dem(tmp_path / "b.tif", bbox=(-66.075, 18.40, -66.05, 18.45), hole=False)
+    out = tmp_path / "elevation"
+    out.mkdir()
+    record = copy_elevation_files([str(first), str(second)], BBOX, out)
+    (out / "provenance.json").write_text(json.dumps(record))
+    table = provenance_table([out / "provenance.json"])
+    assert table["dataset"].tolist() == ["a.tif", "b.tif"]
+    assert table["sha256"].tolist() == [sha256(first), sha256(second)]
+    assert table["source"].tolist() == [f"files: {first.resolve()}", f"files: {second.resolve()}"]
+    assert table["mode"].tolist() == ["files", "files"] and table["files"].tolist() == [1, 1]
+
+
 # ---------------------------------------------------------------------------- equivalence
 
 

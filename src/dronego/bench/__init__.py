@@ -1,5 +1,5 @@
 """Benchmarks that print figures: ``python -m dronego.bench packing``, ``... walks``,
-``... planner``, ``... campaign`` and ``... missions``.
+``... planner``, ``... campaign``, ``... missions`` and ``... data``.
 
 ``walks``: the walk engine on the Puerto Rico field from base 1 (K = 8, modified model):
 walks and accepted moves per second on 1 thread and on all cores, compile time apart, and
@@ -36,6 +36,10 @@ Both read the run from ``--results`` (default ``<root>/results``) and its config
 ``--config`` (default ``<results>/report/config.yaml``, else ``<root>/config/config.yaml``),
 and write their plans to ``--out`` (default a temporary folder, removed afterwards).
 
+``data``: data.source files (:mod:`dronego.bench.data`): a generated OpenStreetMap extract
+of at least 50 MB read by GDAL's OSM driver (the workflow's reader) and by pyosmium, time and
+peak memory each, and the time from the roads file to the field of the San Juan test region.
+
 ``packing``: every cargo-bay decision of the default config (targets: all under 10 s in
 total) and one container per base (target: each under 60 s). The containers are those of
 ``--results`` (``results/``) when ``make run`` has produced them, else the paper's three
@@ -48,6 +52,7 @@ import argparse
 import sys
 from pathlib import Path
 
+from dronego.bench.data import bench_data
 from dronego.bench.fleet import bench_packing
 from dronego.bench.solvers import bench_campaign, bench_planner
 from dronego.bench.walks import bench_missions, bench_walks
@@ -120,7 +125,17 @@ def main(argv: list[str] | None = None) -> int:
         "--results", type=Path, default=None, help="a run's results folder (<root>/results)"
     )
     missions.add_argument("--walkers", type=int, default=2000, help="walks per K")
+    data = sub.add_parser("data", help="reading a large .osm.pbf; roads file to field")
+    data.add_argument("--root", type=Path, default=ROOT, help="project root")
+    data.add_argument("--ways", type=int, default=900_000, help="ways of the extract")
+    data.add_argument("--nodes-per-way", type=int, default=10, help="nodes of each way")
+    data.add_argument(
+        "--keep", type=Path, default=None, help="folder to keep the extract in (a temporary one)"
+    )
     args = parser.parse_args(argv)
+    if args.command == "data":
+        bench_data(args.root, args.ways, args.nodes_per_way, args.keep)
+        return 0
     results = args.results or args.root / "results"
     if args.command == "packing":
         bench_packing(args.root, results, args.repeat)

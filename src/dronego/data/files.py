@@ -72,7 +72,8 @@ def _existing(path: str | os.PathLike[str], role: str) -> Path:
 
 def file_record(path: str | os.PathLike[str], dest: str | os.PathLike[str]) -> dict[str, Any]:
     """Provenance of one input file: where it came from, where it went, its size (bytes) and
-    sha256; ``dataset`` is its name, so that the report's data-sources table lists it."""
+    sha256; ``dataset`` is its name and ``source`` its path, so that the report's data-sources
+    table lists it on a row of its own."""
     src = Path(path)
     return {
         "origin": str(src.resolve()),
@@ -80,7 +81,7 @@ def file_record(path: str | os.PathLike[str], dest: str | os.PathLike[str]) -> d
         "bytes": src.stat().st_size,
         "sha256": sha256_file(src),
         "dataset": src.name,
-        "source": "files",
+        "source": f"files: {src.resolve()}",
     }
 
 

@@ -19,7 +19,8 @@ OSM_ATTRIBUTION = "© OpenStreetMap contributors, ODbL"
 
 def provenance_table(paths: Sequence[str | os.PathLike[str]]) -> pd.DataFrame:
     """One row per dataset of the retrieve rules' ``provenance.json`` files: role, mode,
-    dataset, source, licence, number of files, size (MB) and when it was retrieved.
+    dataset, source, licence, number of files, size (MB), when it was retrieved, and the
+    sha256 of a row that holds one file (empty for several).
 
     Mirror records carry dataset, source and licence per file; download records only at the
     top (if at all): missing values are taken from the record, else shown as "(not recorded)".
@@ -45,11 +46,26 @@ def provenance_table(paths: Sequence[str | os.PathLike[str]]) -> pd.DataFrame:
                     "files": int(group["path"].notna().sum()) if "path" in group else 0,
                     "MB": group["bytes"].sum() / 1e6 if "bytes" in group else np.nan,
                     "retrieved_at": record.get("retrieved_at", ""),
+                    "sha256": (
+                        str(group["sha256"].iloc[0])
+                        if len(group) == 1 and "sha256" in group and group["sha256"].notna().all()
+                        else ""
+                    ),
                 }
             )
     return pd.DataFrame(
         rows,
-        columns=["role", "mode", "dataset", "source", "licence", "files", "MB", "retrieved_at"],
+        columns=[
+            "role",
+            "mode",
+            "dataset",
+            "source",
+            "licence",
+            "files",
+            "MB",
+            "retrieved_at",
+            "sha256",
+        ],
     )
 
 
