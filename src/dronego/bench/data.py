@@ -7,11 +7,11 @@ eight highway classes in turn, written with pyosmium, nodes first as in a real e
 jitter (up to 0.01 degree) keeps the delta coding from shrinking it: 900 000 ways of 10
 nodes make about 54 MB.
 
-Each timing runs in a fresh process, so that its peak resident memory (``ru_maxrss``; in
-brackets the rise above the process's peak before it) is its own: GDAL's OSM driver through
-pyogrio (the reader of :func:`dronego.data.files.read_osm_roads`, the whole extract), pyosmium
-(a location handler and WKB factory, for comparison), and the workflow's path from the roads
-file to the field on the San Juan test region's grid
+The extract is written, and each timing runs, in a fresh process, so that its peak resident
+memory (``ru_maxrss``; in brackets the rise above the process's peak before it) is its own:
+GDAL's OSM driver through pyogrio (the reader of :func:`dronego.data.files.read_osm_roads`,
+the whole extract), pyosmium (a location handler and WKB factory, for comparison), and the
+workflow's path from the roads file to the field on the San Juan test region's grid
 (:func:`~dronego.data.files.copy_roads_file` with the region's bbox, then
 :func:`~dronego.data.field.build_field` with the mirror's tiles, land and contours).
 """
@@ -162,7 +162,9 @@ def bench_data(root: Path, ways: int, nodes_per_way: int, keep: Path | None) -> 
     folder.mkdir(parents=True, exist_ok=True)
     path = folder / "generated.osm.pbf"
     start = time.perf_counter()
-    write_extract(path, ways, nodes_per_way)
+    # In a child too: Linux keeps a process's peak memory across fork and exec, so a large
+    # peak here would show in every later child's figure.
+    _in_child(write_extract, path, ways, nodes_per_way)
     size = path.stat().st_size / 1e6
     print(
         f"extract: {ways} ways x {nodes_per_way} nodes, {size:.1f} MB, written by pyosmium "
