@@ -317,6 +317,19 @@ def test_mirror_inputs_given_as_files_give_the_same_field(tmp_path, mirror):
         assert abs(np.mean(dz)) < 0.5
 
 
+def test_bench_data_reads_a_generated_extract(capsys, mirror):
+    from dronego.bench import main
+
+    assert main(["data", "--ways", "400", "--nodes-per-way", "3"]) == 0
+    out = capsys.readouterr().out
+    assert "extract: 400 ways x 3 nodes" in out
+    assert (
+        "(read_osm_roads): 400 ways" in out
+        and "pyosmium (locations + WKB factory): 400 ways" in out
+    )
+    assert "roads file to field (San Juan test region, 235 x 253 cells)" in out
+
+
 # ---------------------------------------------------------------------------- bad input
 
 
