@@ -10,7 +10,6 @@ planner and the sortie budget).
 
 from __future__ import annotations
 
-import dataclasses
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
@@ -35,28 +34,24 @@ def pool_settings(
     mfd_km: float | None,
     fleet: Fleet,
     seed: int,
-    speed_kmh: float | None = None,
+    speed_kmh: float,
 ) -> PlannerSettings:
-    """The planner's settings for a base's pool of sorties: the sortie budget (for sorties
-    flown at ``speed_kmh``, the schedule's speed, when given:
-    :func:`~dronego.fleet.reconnaissance.sortie_budget_m`) and ``planner.exact_radius_m``,
-    ``campaign.time_limit_s`` and ``iteration_limit`` (per solve), the seed; no progress
-    checkpoints; the pool's starting loops."""
-    settings = PlannerSettings.from_config(
+    """The planner's settings for a base's pool of sorties: the sortie budget of sorties flown
+    at ``speed_kmh`` (the schedule's speed: :func:`~dronego.fleet.reconnaissance.sortie_budget_m`)
+    and ``planner.exact_radius_m``, ``campaign.time_limit_s`` and ``iteration_limit`` (per
+    solve), the seed; no progress checkpoints; the pool's starting loops."""
+    return PlannerSettings.from_config(
         planner,
         mfd_km,
         fleet,
         seed,
+        budget_m=sortie_budget_m(mfd_km, fleet, planner["reserve_share"], speed_kmh),
         time_limit_s=float(campaign["time_limit_s"]),
         iteration_limit=campaign["iteration_limit"],
         progress_s=(),
         thetas=POOL_THETAS,
         turns=POOL_TURNS,
     )
-    if speed_kmh is None:
-        return settings
-    budget = sortie_budget_m(mfd_km, fleet, planner["reserve_share"], speed_kmh)
-    return dataclasses.replace(settings, budget_m=budget)
 
 
 @dataclass(frozen=True)

@@ -80,7 +80,8 @@ class PlannerSettings:
         """Validated settings from the config's ``planner`` keys, ``walks.mfd_km`` (null: the
         reconnaissance drone's MFD), the fleet and ``seed``.
 
-        The budget is :func:`dronego.fleet.reconnaissance.route_budget_m` (``reserve_share``);
+        The budget is :func:`dronego.fleet.reconnaissance.route_budget_m` (``reserve_share``)
+        unless ``overrides`` gives ``budget_m`` (the campaign's sortie budget);
         ``exact_radius_m`` and ``routes`` are read here; ``time_limit_s``, ``iteration_limit`` and
         ``progress_s`` too unless ``overrides`` gives them (the campaign's pools, a benchmark's
         limit), as it may give ``thetas`` and ``turns``; ``planner`` needs only the keys
@@ -91,8 +92,9 @@ class PlannerSettings:
             "progress_s": lambda value: tuple(float(t) for t in value),
         }
         values = {key: read(planner[key]) for key, read in readers.items() if key not in overrides}
+        if "budget_m" not in overrides:
+            values["budget_m"] = route_budget_m(mfd_km, fleet, planner["reserve_share"])
         settings = cls(
-            budget_m=route_budget_m(mfd_km, fleet, planner["reserve_share"]),
             seed=int(seed),
             exact_radius_m=float(planner["exact_radius_m"]),
             routes=None if planner["routes"] is None else int(planner["routes"]),
