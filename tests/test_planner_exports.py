@@ -418,11 +418,11 @@ def run_export_missions(tmp_path: Path, field: Field, plans: pd.DataFrame, fleet
     return out
 
 
-def test_missions_are_written_for_the_planners_fleet_routes(tmp_path):
-    field = small_map_field()
-    plans = planned_table(field.grid, {1: (5, 5)})
+def planner_fleet_routes(plans: pd.DataFrame) -> pd.DataFrame:
+    """results/plans/fleet_routes.csv of base 1's fleet problem in ``plans`` (two routes), as
+    summarise_plans writes it."""
     fleet = plans[plans["problem"] == "fleet"]
-    fleet_routes = pd.DataFrame(
+    return pd.DataFrame(
         {
             "experiment": "planner",
             "base": 1,
@@ -433,6 +433,12 @@ def test_missions_are_written_for_the_planners_fleet_routes(tmp_path):
             "reach_normalised": np.nan,
         }
     )
+
+
+def test_missions_are_written_for_the_planners_fleet_routes(tmp_path):
+    field = small_map_field()
+    plans = planned_table(field.grid, {1: (5, 5)})
+    fleet_routes = planner_fleet_routes(plans)
     out = run_export_missions(
         tmp_path, field, plans, fleet_routes, params={"experiment": "planner"}
     )
@@ -483,18 +489,7 @@ def test_missions_fence_the_no_fly_zones(tmp_path):
     field.no_fly[:3, :3] = 1
     field.land[:3, :3] = 0
     plans = planned_table(field.grid, {1: (5, 5)})
-    fleet = plans[plans["problem"] == "fleet"]
-    fleet_routes = pd.DataFrame(
-        {
-            "experiment": "planner",
-            "base": 1,
-            "order": fleet["vehicle"].to_numpy(),
-            "walker": fleet["walker"].to_numpy(),
-            "coverage": fleet["coverage"].to_numpy(),
-            "union_NC": [20.0, 32.0],
-            "reach_normalised": np.nan,
-        }
-    )
+    fleet_routes = planner_fleet_routes(plans)
     out = run_export_missions(
         tmp_path,
         field,
