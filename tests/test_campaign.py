@@ -866,3 +866,28 @@ def test_flown_lines_mark_every_cell_they_cross_exactly():
         }
         rows, cols = segment_cells(start, end)
         assert set(zip(rows.tolist(), cols.tolist(), strict=True)) == expected
+
+
+def test_first_day_takes_the_first_window_and_at_most_24_hours():
+    """The first flying day: the sorties that take off in the first window (daylight), or in
+    its first 24 h when it spans the horizon; sorted by take-off."""
+    from dronego.campaign.summary import first_day
+
+    schedule = pd.DataFrame(
+        {
+            "base": [2, 1, 1, 1, 3],
+            "drone": [1, 1, 2, 1, 1],
+            "takeoff_h": [1.0, 0.5, 1.0, 13.5, 23.0],
+        }
+    )
+    daylight = pd.DataFrame({"start_h": [24.0 - 0.15, 0.0], "end_h": [36.7, 12.7]})
+    picked = first_day(schedule, daylight)
+    assert picked[["base", "drone", "takeoff_h"]].values.tolist() == [
+        [1, 1, 0.5],
+        [1, 2, 1.0],
+        [2, 1, 1.0],
+    ]
+    round_the_clock = pd.DataFrame({"start_h": [0.0], "end_h": [72.0]})
+    assert first_day(schedule, round_the_clock)["takeoff_h"].tolist() == [0.5, 1.0, 1.0, 13.5, 23.0]
+    assert first_day(schedule.assign(takeoff_h=schedule["takeoff_h"] + 24), round_the_clock).empty
+    assert first_day(schedule.iloc[:0], daylight).empty

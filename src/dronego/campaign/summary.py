@@ -71,3 +71,18 @@ def campaign_summary(
         reference = summary["scope"].map(planner[column]) if len(planner) else np.nan
         summary[column.replace("hours_to", "hours_ratio")] = summary[column] / reference
     return summary
+
+
+def first_day(schedule: pd.DataFrame, windows: pd.DataFrame) -> pd.DataFrame:
+    """The sorties of a schedule (results/campaign/{source}/schedule.csv) that take off on the
+    campaign's first flying day: within its first flying window (windows.csv, ``start_h`` and
+    ``end_h`` in hours from campaign.start), and within 24 h of that window's start when the
+    window is longer (round the clock, ``campaign.windows: null``). Sorted by take-off, then
+    base and drone; the index is reset. An empty schedule or no window gives no rows."""
+    if schedule.empty or windows.empty:
+        return schedule.iloc[:0].reset_index(drop=True)
+    first = windows.sort_values("start_h", kind="stable").iloc[0]
+    start, end = float(first["start_h"]), float(first["end_h"])
+    end = min(end, start + 24.0)
+    taken = schedule[(schedule["takeoff_h"] >= start - 1e-9) & (schedule["takeoff_h"] < end)]
+    return taken.sort_values(["takeoff_h", "base", "drone"], kind="stable").reset_index(drop=True)
