@@ -691,8 +691,16 @@ def test_notebooks_hold_the_report_sections_in_order():
         nb = nbformat.read(path, as_version=4)
         for cell in nb.cells:
             if cell.cell_type == "markdown":
-                headings += re.findall(r"^## (.+)$", cell.source, flags=re.M)
-    assert headings == list(report.SECTIONS)
+                headings += re.findall(r"^(#{1,2}) (.+)$", cell.source, flags=re.M)
+    assert [text for level, text in headings if level == "##"] == list(report.SECTIONS)
+    # The Answer part first (its sections, in order, before any other), then "Reproducing the
+    # paper" right before "The field".
+    assert NOTEBOOKS[0].name == "00_answer.ipynb"
+    assert headings[0] == ("#", report.PARTS[0])
+    answer = list(report.ANSWER_SECTIONS)
+    assert [text for _, text in headings[1 : 1 + len(answer)]] == answer
+    assert headings[1 + len(answer)] == ("#", report.PARTS[1])
+    assert report.SECTIONS[len(answer)] == "The field"
 
 
 def rule_inputs() -> set[str]:
@@ -908,3 +916,194 @@ def test_windows_and_clock_sentences():
     assert "50 % already at the start and 80 % at 22 Sep 08:56" in report.clock_sentence(
         again, [0.5, 0.8]
     )
+
+
+# --------------------------------------------------------------------------- the Answer part
+
+
+def test_answer_bases_table_lists_each_container():
+    bases = pd.DataFrame(
+        {
+            "base": [2, 1],
+            "lat": [18.33, 18.29],
+            "lon": [-65.66, -66.78],
+            "destinations": ["CMC", "HIMA;HPS"],
+            "delivery_drone": ["B", "F"],
+        }
+    )
+    containers = pd.DataFrame(
+        {
+            "base": [1, 2],
+            "destinations": ["HIMA;HPS", "CMC"],
+            "MED1_per_day": [3.0, 1.0],
+            "MED2_per_day": [1.0, 0.0],
+            "MED1": [40, 12],
+            "MED2": [13, 0],
+            "drone_B": [2, 4],
+            "supporting_days": [13.0, 12.0],
+        }
+    )
+    fleet = pd.DataFrame(
+        {
+            "base": [1, 1, 2],
+            "drone": ["F", "B", "B"],
+            "role": ["delivery", "reconnaissance", "delivery+reconnaissance"],
+            "count": [2, 2, 4],
+        }
+    )
+    table = report.answer_bases_table(bases, containers, fleet)
+    assert list(table["base"]) == [1, 2]
+    first = table.iloc[0]
+    assert first["destinations"] == "HIMA, HPS" and first["delivery drone"] == "F"
+    assert first["drones in the container"] == "2 F (delivery), 2 B (reconnaissance)"
+    assert first["medical packages"] == "40 MED1, 13 MED2"
+    assert first["supporting days"] == 13
+    assert table.iloc[1]["drones in the container"] == "4 B (delivery+reconnaissance)"
+    assert table.iloc[1]["medical packages"] == "12 MED1, 0 MED2"
+
+
+def campaign_schedule() -> pd.DataFrame:
+    """A schedule.csv of four sorties: three on the first day (one window, 06:00 to 18:00),
+    one the next morning."""
+    return pd.DataFrame(
+        {
+            "source": "planner",
+            "base": [1, 2, 1, 1],
+            "drone": [1, 1, 2, 1],
+            "drone_model": ["B", "B", "B", "B"],
+            "sortie": [1, 1, 1, 2],
+            "takeoff_h": [0.0, 0.0, 0.5, 24.0],
+            "landing_h": [0.6, 0.7, 1.2, 24.6],
+            "takeoff_local": [
+                "2017-09-21T06:00:00-04:00",
+                "2017-09-21T06:00:00-04:00",
+                "2017-09-21T06:30:00-04:00",
+                "2017-09-22T06:00:00-04:00",
+            ],
+            "landing_local": [
+                "2017-09-21T06:36:00-04:00",
+                "2017-09-21T06:42:00-04:00",
+                "2017-09-21T07:12:00-04:00",
+                "2017-09-22T06:36:00-04:00",
+            ],
+            "flight_km": [40.0, 45.5, 50.0, 40.0],
+            "new_coverage": [30.0, 20.0, 10.0, 5.0],
+            "cum_share_reach": [0.30, 0.50, 0.60, 0.65],
+            "plan": [
+                "base_1_drone_1_sortie_01.plan",
+                "base_2_drone_1_sortie_01.plan",
+                "base_1_drone_2_sortie_01.plan",
+                "base_1_drone_1_sortie_02.plan",
+            ],
+        }
+    )
+
+
+def test_first_day_table_sentence_and_plan_files():
+    from dronego.campaign.summary import first_day
+
+    schedule = campaign_schedule()
+    windows = pd.DataFrame({"start_h": [0.0, 24.0], "end_h": [12.0, 36.0]})
+    day = first_day(schedule, windows)
+    table = report.first_day_table(day)
+    assert len(table) == 3
+    assert list(table["base"]) == [1, 2, 1] and list(table["drone"]) == ["B #1", "B #1", "B #2"]
+    assert list(table["take-off (local)"]) == ["21 Sep 06:00", "21 Sep 06:00", "21 Sep 06:30"]
+    assert list(table["landing (local)"]) == ["21 Sep 06:36", "21 Sep 06:42", "21 Sep 07:12"]
+    assert list(table["reach filmed after landing (%)"]) == pytest.approx([30, 50, 60])
+    assert list(table["flight km"]) == [40.0, 45.5, 50.0]
+    assert table["plan"].iloc[1] == "base_2_drone_1_sortie_01.plan"
+    text = report.first_day_sentence(day, schedule, "planner")
+    assert "**3 sorties** (of 4 in the whole campaign) from bases 1, 2" in text
+    assert "from 21 Sep 06:00 to 21 Sep 07:12 local time" in text
+    assert "60.0 % of the road importance" in text
+    assert "no sortie" in report.first_day_sentence(day.iloc[:0], schedule, "planner")
+    files = report.plan_files_table(day, "results/campaign/planner/missions")
+    assert list(zip(files["base"], files["drone"], files["sorties"], strict=True)) == [
+        (1, "B #1", 1),
+        (1, "B #2", 1),
+        (2, "B #1", 1),
+    ]
+    assert files["first day's plans"].iloc[0] == "base_1_drone_1_sortie_01.plan"
+    text = report.files_text([1, 2], "m", "s.kml", "s.geojson")
+    assert "`s.kml` (KML) and `s.geojson` (GeoJSON)" in text
+    assert "`results/briefings/base_2.pdf`, `results/briefings/base_2.zip`" in text
+
+
+def test_target_hours_table_is_the_summary_of_one_source():
+    nan = float("nan")
+    summary = pd.DataFrame(
+        {
+            "source": ["walk", "planner", "planner", "planner", "planner"],
+            "scope": ["all", "base 2", "island", "all", "base 1"],
+            "hours_to_50": [9.0, 3.456, 1.0, 2.004, 0.0],
+            "hours_to_95": [nan, nan, 2.0, 30.5, 12.25],
+            "clock_to_50": [
+                "2017-09-21T15:00:00-04:00",
+                "2017-09-21T09:27:21-04:00",
+                "2017-09-21T07:00:00-04:00",
+                "2017-09-21T08:00:14-04:00",
+                "2017-09-21T06:00:00-04:00",
+            ],
+            "clock_to_95": [
+                None,
+                None,
+                "2017-09-21T08:00:00-04:00",
+                "2017-09-22T12:30:00-04:00",
+                "2017-09-21T18:15:00-04:00",
+            ],
+        }
+    )
+    table = report.target_hours_table(summary, [0.5, 0.95], "planner")
+    assert list(table["scope"]) == ["all bases", "base 1", "base 2"]
+    assert list(table["50 %: hours"]) == ["2.00", "0.00", "3.46"]
+    assert list(table["50 %: local time"]) == ["21 Sep 08:00", "21 Sep 06:00", "21 Sep 09:27"]
+    assert list(table["95 %: hours"]) == ["30.50", "12.25", "not reached"]
+    assert list(table["95 %: local time"]) == ["22 Sep 12:30", "21 Sep 18:15", ""]
+    walk = report.target_hours_table(summary, [0.5], "walk")
+    assert list(walk["50 %: hours"]) == ["9.00"]
+
+
+def test_operation_warnings_only_where_they_apply():
+    assignment = pd.DataFrame(
+        {
+            "destination": ["HPA", "HPS", "CMC"],
+            "base": [1, 3, 2],
+            "delivery_drone": ["B", "F", "B"],
+            "margin_round_trip_km": [3.7, 0.07, -4.3],
+            "tight": [False, True, False],
+            "status": [
+                "reachable",
+                "reachable (tight: 0.07 km margin)",
+                "out of reach by 4.30 km with drone B (round_trip)",
+            ],
+        }
+    )
+    plans = pd.DataFrame(
+        {
+            "plan": ["a.plan", "b.plan", "c.plan", "d.plan"],
+            "items": [100, 501, 500, 20],
+            "airborne_min": [40.0, 10.0, 39.0, 40.5],
+        }
+    )
+    containers = pd.DataFrame({"base": [1, 2], "unplaced_drones": [None, "H;H"]})
+    no_fly = {"zones": [{"label": "airport", "cells": 40}], "road_cells": 12}
+    no_fly["road_importance_share"] = 0.034
+    found = report.operation_warnings(
+        assignment, no_fly, plans, 500, 40.0, "round_trip", containers
+    )
+    text = report.warnings_text(found)
+    assert "**Unreachable destinations:** CMC (base 2): out of reach by 4.30 km" in text
+    assert "HPS from base 3 with drone F (0.07 km to spare" in text and "HPA from" not in text
+    assert "base 2: H, H" in text and "base 1" not in text.split("container:**")[1]
+    assert "**No-fly zones:** 1 (airport), 12 road cells taken out (3.4 % of" in text
+    # at the limit is within it: 500 items and 40 min pass; 501 items and 40.5 min do not
+    assert "**Flight plans over limits:** 2 of 4" in text
+    assert "b.plan (501 items, 10.0 min), d.plan (20 items, 40.5 min)" in text
+    assert text.count("\n- ") == 4 and text.startswith("- ")
+    calm = assignment.iloc[:1]
+    none = report.operation_warnings(
+        calm, {"zones": []}, plans.iloc[[0, 2]], 500, 40.0, "round_trip", containers.iloc[:1]
+    )
+    assert none == []
+    assert report.warnings_text(none).startswith("**Warnings: none.**")

@@ -7,9 +7,19 @@
 # 04_planner, section "Planner vs walk", and the planner's routes of the interactive map; the
 # campaign's (campaign.smk) those of 05_campaign, section "Campaign", and the campaigns'
 # sorties of the map, per source (REPORT_PER_SOURCE, as {source: path}); every export's
-# flight plans (missions folders) those of 05_campaign, section "Flight plans".
+# flight plans (missions folders) those of 05_campaign, section "Flight plans". The Answer part
+# (00_answer) reads the bases, containers and fleet, the field's summary, the campaign's
+# summary and its first source's (the planner's) schedule, windows, missions, KML and GeoJSON;
+# it names the briefings (results/briefings, another rule's) without depending on them.
 
-REPORT_NOTEBOOKS = ["01_field_and_fleet", "02_routes", "03_analyses", "04_planner", "05_campaign"]
+REPORT_NOTEBOOKS = [
+    "00_answer",
+    "01_field_and_fleet",
+    "02_routes",
+    "03_analyses",
+    "04_planner",
+    "05_campaign",
+]
 
 # The report's per-experiment inputs, defined once: notebook parameter -> the rule output it
 # collects for every experiment that runs. render_report takes each as the named input of the
@@ -30,6 +40,7 @@ REPORT_PER_EXPERIMENT = {
 REPORT_PER_SOURCE = {
     "campaign_schedule_csv": rules.plan_campaign.output.schedule,
     "campaign_sorties_geojson": rules.plan_campaign.output.geojson,
+    "campaign_sorties_kml": rules.plan_campaign.output.kml,
     "campaign_windows_csv": rules.plan_campaign.output.windows,
     "campaign_missions_dir": rules.plan_campaign.output.missions,
 }
@@ -82,6 +93,9 @@ rule render_report:
         ),
         campaign_sorties_geojson=expand(
             REPORT_PER_SOURCE["campaign_sorties_geojson"], source=CAMPAIGN_SOURCES
+        ),
+        campaign_sorties_kml=expand(
+            REPORT_PER_SOURCE["campaign_sorties_kml"], source=CAMPAIGN_SOURCES
         ),
         campaign_windows_csv=expand(
             REPORT_PER_SOURCE["campaign_windows_csv"], source=CAMPAIGN_SOURCES

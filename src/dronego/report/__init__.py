@@ -1,7 +1,7 @@
 """The report (docs/report.md): the paper's reference numbers (:mod:`.paper`), the tables and
-computed sentences of the notebooks, one module per notebook (:mod:`.field_and_fleet`,
-:mod:`.routes`, :mod:`.analyses`, :mod:`.planner`, :mod:`.campaign`, :mod:`.missions`; the
-display helpers they share in :mod:`.display`),
+computed sentences of the notebooks, one module per notebook (:mod:`.answer`,
+:mod:`.field_and_fleet`, :mod:`.routes`, :mod:`.analyses`, :mod:`.planner`, :mod:`.campaign`,
+:mod:`.missions`; the display helpers they share in :mod:`.display`),
 data sources (:mod:`.provenance`), figures (:mod:`.images`), the offline interactive map
 (:mod:`.map`) and the rendering into one HTML file (:mod:`.render`). The notebooks use these
 names as ``report.<name>``."""
@@ -15,6 +15,17 @@ from dronego.report.analyses import (
     linear,
     our_headlines,
     p_value,
+)
+from dronego.report.answer import (
+    answer_bases_table,
+    files_text,
+    first_day_sentence,
+    first_day_table,
+    operation_warnings,
+    plan_files_table,
+    plans_over_limits,
+    target_hours_table,
+    warnings_text,
 )
 from dronego.report.campaign import (
     campaign_sentence,
@@ -67,6 +78,8 @@ from dronego.report.provenance import (
     provenance_table,
 )
 from dronego.report.render import (
+    ANSWER_SECTIONS,
+    PARTS,
     SECTIONS,
     render_notebooks,
 )
@@ -75,11 +88,14 @@ from dronego.report.routes import (
 )
 
 __all__ = [
+    "ANSWER_SECTIONS",
     "OSM_ATTRIBUTION",
     "PAPER_BEST_CCR",
     "PAPER_HEADLINES",
     "PAPER_RANGES",
+    "PARTS",
     "SECTIONS",
+    "answer_bases_table",
     "campaign_sentence",
     "campaign_table",
     "clock_sentence",
@@ -87,6 +103,9 @@ __all__ = [
     "field_background",
     "field_key_figures",
     "figure_html",
+    "files_text",
+    "first_day_sentence",
+    "first_day_table",
     "flight_plan_sentence",
     "flight_plan_table",
     "headline_table",
@@ -98,14 +117,17 @@ __all__ = [
     "learning_table",
     "linear",
     "manifest_table",
+    "operation_warnings",
     "our_headlines",
     "p_value",
     "pair_comparison",
     "paper_experiment",
+    "plan_files_table",
     "plan_summary",
     "planned_chosen_routes",
     "planner_sentence",
     "planner_table",
+    "plans_over_limits",
     "progress_sentence",
     "provenance_table",
     "range_comparison",
@@ -116,6 +138,8 @@ __all__ = [
     "say",
     "show_image",
     "table",
+    "target_hours_table",
     "value_span",
+    "warnings_text",
     "windows_sentence",
 ]

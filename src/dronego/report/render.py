@@ -18,8 +18,24 @@ from dronego.files import atomic_path
 
 log = logging.getLogger("dronego.report.render")
 
-#: The section headings of the report, in order (one markdown heading each in the notebooks).
+#: The report's two parts, in order (level-1 headings of notebooks/00_answer.ipynb): the
+#: Answer (its sections :data:`ANSWER_SECTIONS`) first, then the paper's replication and the
+#: rest of the report, whose first section is "The field".
+PARTS: tuple[str, ...] = ("Answer", "Reproducing the paper")
+
+#: The sections of the Answer part, in order.
+ANSWER_SECTIONS: tuple[str, ...] = (
+    "Bases and containers",
+    "First day's reconnaissance",
+    "Time to film the roads",
+    "Warnings",
+    "Files to load",
+)
+
+#: The section headings of the report, in order (one level-2 markdown heading each in the
+#: notebooks): the Answer's, then those of "Reproducing the paper".
 SECTIONS: tuple[str, ...] = (
+    *ANSWER_SECTIONS,
     "The field",
     "Drone ranges under load",
     "Cargo-bay packings",
