@@ -6,7 +6,8 @@ downloads one. Tests that need it are skipped where either is missing. The netwo
 three independent ways, each of which alone blocks every http(s) request, loopback included:
 no host name (IP literals included) resolves, every request goes through a proxy on a closed
 port, and DevTools' offline emulation (it leaves file:// and data: URLs working).
-``check_report_in_browser`` opens a report from file:// and checks that it works."""
+``check_report_in_browser`` opens a report from file:// and checks that it works, and that it
+opens on its Answer part (``check_answer``)."""
 
 from __future__ import annotations
 
@@ -19,6 +20,7 @@ from contextlib import contextmanager
 from pathlib import Path
 
 import numpy as np
+import pandas as pd
 import pytest
 from PIL import Image
 from selenium import webdriver
@@ -143,15 +145,79 @@ def wait_for(driver: WebDriver, script: str, message: str, *args) -> None:
         raise AssertionError(f"{message} (after {TIMEOUT_S} s)") from None
 
 
-def check_report_in_browser(html_path: Path, screenshot_path: Path) -> None:
+# The report's headings in page order: [level, text], the "¶" anchors dropped.
+HEADINGS_JS = """return Array.from(document.querySelectorAll('h1, h2'))
+    .map(h => [Number(h.tagName[1]), h.textContent.replace('\u00b6', '').trim()]);"""
+# The Answer's table of hours: its header cells and the text of each body row's cells.
+HOURS_TABLE_JS = """const t = Array.from(document.querySelectorAll('table'))
+    .find(t => t.caption && t.caption.textContent.startsWith('Hours and local times'));
+if (!t) return null;
+return {caption: t.caption.textContent,
+        header: Array.from(t.querySelectorAll('thead th')).map(c => c.textContent.trim()),
+        rows: Array.from(t.querySelectorAll('tbody tr'))
+            .map(r => Array.from(r.querySelectorAll('td')).map(c => c.textContent.trim()))};"""
+
+
+def expected_hours(summary: pd.DataFrame, source: str) -> tuple[list[str], list[list[str]]]:
+    """The Answer's table of hours as summary.csv gives it for ``source``: header cells and
+    rows (all bases first, then each base; hours to 2 decimals or "not reached", local clock
+    time as "21 Sep 12:17")."""
+    targets = [c.removeprefix("hours_to_") for c in summary.columns if c.startswith("hours_to_")]
+    header = ["scope"] + [f"{t} %: {what}" for t in targets for what in ("hours", "local time")]
+    rows = []
+    mine = summary[(summary["source"] == source) & (summary["scope"] != "island")]
+    for r in sorted(mine.to_dict("records"), key=lambda r: (r["scope"] != "all", r["scope"])):
+        row = ["all bases" if r["scope"] == "all" else r["scope"]]
+        for t in targets:
+            hours, clock = r[f"hours_to_{t}"], r[f"clock_to_{t}"]
+            row.append("not reached" if pd.isna(hours) else f"{hours:.2f}")
+            moment = pd.Timestamp(clock) if isinstance(clock, str) else None
+            row.append("" if moment is None else f"{moment.day} {moment:%b %H:%M}")
+        rows.append(row)
+    return header, rows
+
+
+def check_answer(
+    driver: WebDriver, summary_csv: Path, parts: tuple[str, ...], answer: tuple[str, ...]
+) -> None:
+    """The open report starts with the Answer part (the level-1 heading ``parts[0]`` first
+    after the title, its sections ``answer`` the first level-2 headings, then ``parts[1]``
+    before any other section), and its table of hours shows summary.csv's planner rows."""
+    headings = [tuple(h) for h in driver.execute_script(HEADINGS_JS)]
+    assert headings[0][0] == 1 and headings[0][1].startswith("DroneGo report"), headings[:2]
+    assert headings[1] == (1, parts[0]), f"the report opens on {headings[1]}, not the Answer"
+    following = [text for _, text in headings[2 : 2 + len(answer)]]
+    assert following == list(answer), following
+    assert headings[2 + len(answer)] == (1, parts[1]), headings[2 + len(answer)]
+    table = driver.execute_script(HOURS_TABLE_JS)
+    assert table is not None, "no table of hours in the Answer"
+    summary = pd.read_csv(summary_csv)
+    source = "planner" if "planner" in set(summary["source"]) else summary["source"].iloc[0]
+    assert source in table["caption"], table["caption"]
+    header, rows = expected_hours(summary, source)
+    assert table["header"] == header
+    assert table["rows"] == rows
+
+
+def check_report_in_browser(
+    html_path: Path,
+    screenshot_path: Path,
+    summary_csv: Path | None = None,
+    parts: tuple[str, ...] = (),
+    answer: tuple[str, ...] = (),
+) -> None:
     """Opens the report ``html_path`` from file:// in headless Chromium with the network off and
-    checks that it loads with no request over the network and no error, that the interactive
-    map is drawn (its screenshot, saved to ``screenshot_path``, is not blank) and that a real
-    click on another entry of the map's experiment menu shows that entry's traces."""
+    checks that it loads with no request over the network and no error, that it opens on its
+    Answer part whose table of hours matches ``summary_csv`` (:func:`check_answer`, when
+    given), that the interactive map is drawn (its screenshot, saved to ``screenshot_path``, is
+    not blank) and that a real click on another entry of the map's experiment menu shows that
+    entry's traces."""
     with offline_chromium() as driver:
         driver.get(Path(html_path).resolve().as_uri())
         wait_for(driver, "return document.readyState === 'complete'", "the page did not load")
         assert driver.title.startswith("DroneGo report"), f"title {driver.title!r}"
+        if summary_csv is not None:
+            check_answer(driver, summary_csv, parts, answer)
 
         # Self-contained: no script from elsewhere, nothing requested over the network.
         sources = driver.execute_script(

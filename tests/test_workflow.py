@@ -774,7 +774,8 @@ def test_report_outputs(shared_run):
     # The campaign section's sentence and the campaigns' entries of the interactive map.
     assert "The planner's campaign" in text and "The walk's campaign" in text
     assert '"campaign: planner"' in html and '"campaign: walk"' in html
-    for name in ("01_field_and_fleet", "02_routes", "03_analyses", "04_planner", "05_campaign"):
+    names = ("00_answer", "01_field_and_fleet", "02_routes", "03_analyses", "04_planner")
+    for name in (*names, "05_campaign"):
         executed = nbformat.read(folder / f"{name}.ipynb", as_version=4)
         assert executed.metadata.papermill.parameters["root"] == str(shared_run)
         assert any(c.get("outputs") for c in executed.cells if c.cell_type == "code")
@@ -786,5 +787,14 @@ def test_report_opens_in_a_browser_offline(shared_run, tmp_path):
     """The report in headless Chromium from file:// with the network off (tests/browser.py):
     nothing requested over the network and no console error, the interactive map drawn (its
     screenshot, map.png in tmp_path, not blank), and a real click on another entry of its
-    experiment menu shows that entry's traces."""
-    check_report_in_browser(shared_run / "results/report/report.html", tmp_path / "map.png")
+    experiment menu shows that entry's traces; the report opens on its Answer part, whose table
+    of hours is results/campaign/summary.csv's."""
+    from dronego.report.render import ANSWER_SECTIONS, PARTS
+
+    check_report_in_browser(
+        shared_run / "results/report/report.html",
+        tmp_path / "map.png",
+        shared_run / "results/campaign/summary.csv",
+        PARTS,
+        ANSWER_SECTIONS,
+    )
