@@ -695,7 +695,7 @@ def test_notebooks_hold_the_report_sections_in_order():
     assert [text for level, text in headings if level == "##"] == list(report.SECTIONS)
     # The Answer part first (its sections, in order, before any other), then "Reproducing the
     # paper" right before "The field".
-    assert NOTEBOOKS[0].name == "00_answer.ipynb"
+    assert NOTEBOOKS[0].name == "01_field_and_fleet.ipynb"
     assert headings[0] == ("#", report.PARTS[0])
     answer = list(report.ANSWER_SECTIONS)
     assert [text for _, text in headings[1 : 1 + len(answer)]] == answer

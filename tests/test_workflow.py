@@ -774,8 +774,7 @@ def test_report_outputs(shared_run):
     # The campaign section's sentence and the campaigns' entries of the interactive map.
     assert "The planner's campaign" in text and "The walk's campaign" in text
     assert '"campaign: planner"' in html and '"campaign: walk"' in html
-    names = ("00_answer", "01_field_and_fleet", "02_routes", "03_analyses", "04_planner")
-    for name in (*names, "05_campaign"):
+    for name in ("01_field_and_fleet", "02_routes", "03_analyses", "04_planner", "05_campaign"):
         executed = nbformat.read(folder / f"{name}.ipynb", as_version=4)
         assert executed.metadata.papermill.parameters["root"] == str(shared_run)
         assert any(c.get("outputs") for c in executed.cells if c.cell_type == "code")

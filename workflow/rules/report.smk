@@ -8,18 +8,11 @@
 # campaign's (campaign.smk) those of 05_campaign, section "Campaign", and the campaigns'
 # sorties of the map, per source (REPORT_PER_SOURCE, as {source: path}); every export's
 # flight plans (missions folders) those of 05_campaign, section "Flight plans". The Answer part
-# (00_answer) reads the bases, containers and fleet, the field's summary, the campaign's
+# (the first cells of 01_field_and_fleet) reads the bases, containers and fleet, the field's summary, the campaign's
 # summary and its first source's (the planner's) schedule, windows, missions, KML and GeoJSON;
 # it names the briefings (results/briefings, another rule's) without depending on them.
 
-REPORT_NOTEBOOKS = [
-    "00_answer",
-    "01_field_and_fleet",
-    "02_routes",
-    "03_analyses",
-    "04_planner",
-    "05_campaign",
-]
+REPORT_NOTEBOOKS = ["01_field_and_fleet", "02_routes", "03_analyses", "04_planner", "05_campaign"]
 
 # The report's per-experiment inputs, defined once: notebook parameter -> the rule output it
 # collects for every experiment that runs. render_report takes each as the named input of the

@@ -1,7 +1,7 @@
 """The report (docs/report.md): the paper's reference numbers (:mod:`.paper`), the tables and
-computed sentences of the notebooks, one module per notebook (:mod:`.answer`,
-:mod:`.field_and_fleet`, :mod:`.routes`, :mod:`.analyses`, :mod:`.planner`, :mod:`.campaign`,
-:mod:`.missions`; the display helpers they share in :mod:`.display`),
+computed sentences of the notebooks, one module per notebook (:mod:`.answer` and
+:mod:`.field_and_fleet` for the first, :mod:`.routes`, :mod:`.analyses`, :mod:`.planner`,
+:mod:`.campaign`, :mod:`.missions`; the display helpers they share in :mod:`.display`),
 data sources (:mod:`.provenance`), figures (:mod:`.images`), the offline interactive map
 (:mod:`.map`) and the rendering into one HTML file (:mod:`.render`). The notebooks use these
 names as ``report.<name>``."""

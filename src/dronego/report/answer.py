@@ -1,4 +1,5 @@
-"""Tables and computed sentences of the report's "Answer" part (notebooks/00_answer.ipynb): what
+"""Tables and computed sentences of the report's "Answer" part (the first cells of
+notebooks/01_field_and_fleet.ipynb, so that it costs no kernel start of its own): what
 to fly, from where and when, read from the run's results (bases, containers, fleet, the
 campaign's first day, summary.csv and the flight plans), before the paper's replication."""
 

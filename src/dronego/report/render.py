@@ -18,7 +18,8 @@ from dronego.files import atomic_path
 
 log = logging.getLogger("dronego.report.render")
 
-#: The report's two parts, in order (level-1 headings of notebooks/00_answer.ipynb): the
+#: The report's two parts, in order (level-1 headings of the first cells of
+#: notebooks/01_field_and_fleet.ipynb, before its own title): the
 #: Answer (its sections :data:`ANSWER_SECTIONS`) first, then the paper's replication and the
 #: rest of the report, whose first section is "The field".
 PARTS: tuple[str, ...] = ("Answer", "Reproducing the paper")
