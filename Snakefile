@@ -25,6 +25,7 @@ include: "workflow/rules/walks.smk"
 include: "workflow/rules/analysis.smk"
 include: "workflow/rules/planner.smk"
 include: "workflow/rules/campaign.smk"
+include: "workflow/rules/briefing.smk"
 include: "workflow/rules/learning.smk"
 include: "workflow/rules/report.smk"
 
@@ -47,5 +48,6 @@ rule all:
         rules.export_planned_missions.output,
         expand(rules.plan_campaign.output, source=CAMPAIGN_SOURCES),
         rules.summarise_campaigns.output,
+        briefing_targets,
         rules.render_report.output,
         rules.compare_learning.output,

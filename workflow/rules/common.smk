@@ -191,6 +191,13 @@ def campaign_filmed(wildcards):
     return [str(p) for p in filmed_paths(config["campaign"]["filmed"])]
 
 
+def briefing_targets(wildcards):
+    """The flight briefings of every base (PDF and zip; rule write_briefing)."""
+    return expand(
+        [rules.write_briefing.output.pdf, rules.write_briefing.output.bundle], base=base_ids()
+    )
+
+
 def per_experiment(name):
     """The report input ``name`` of REPORT_PER_EXPERIMENT (report.smk): that rule output of
     every experiment that runs, in walks.run order."""

@@ -1,0 +1,154 @@
+"""A base's flight briefing with explicit paths (:func:`run_briefing`, rule write_briefings):
+the PDF (:mod:`dronego.briefing.pdf`, page 1 :mod:`dronego.briefing.map`, tables
+:mod:`dronego.briefing.tables`) and the zip beside it (:mod:`dronego.briefing.bundle`)."""
+
+from __future__ import annotations
+
+import logging
+import textwrap
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from dronego.briefing.bundle import base_kml, write_bundle
+from dronego.briefing.map import map_page, reach_box
+from dronego.briefing.pdf import A4_LANDSCAPE_IN, Section, write_briefing_pdf
+from dronego.briefing.tables import (
+    base_sorties,
+    base_title,
+    clock_text,
+    container_table,
+    reach_table,
+    sortie_table,
+)
+from dronego.campaign.summary import first_day
+from dronego.data.destinations import read_destinations
+from dronego.data.field import read_field
+from dronego.files import StrPath
+
+log = logging.getLogger(__name__)
+
+
+@dataclass(frozen=True)
+class BriefingInputs:
+    """What a briefing reads: the field GeoTIFF, results/bases/bases.csv and
+    base_destinations.csv, the config's destinations CSV, results/fleet/fleet.csv,
+    results/containers/containers.csv, and a campaign's schedule.csv, windows.csv,
+    sorties.parquet (routes), sorties.kml and missions folder (results/campaign/{source}/)."""
+
+    field: StrPath
+    bases: StrPath
+    assignment: StrPath
+    destinations: StrPath
+    fleet: StrPath
+    containers: StrPath
+    schedule: StrPath
+    windows: StrPath
+    sorties: StrPath
+    kml: StrPath
+    missions: StrPath
+
+
+def run_briefing(
+    base: int,
+    inputs: BriefingInputs,
+    pdf_path: StrPath,
+    zip_path: StrPath,
+    source: str = "planner",
+) -> dict:
+    """Write the briefing of ``base`` to ``pdf_path`` and its zip to ``zip_path`` from the
+    campaign of ``source`` (its files in ``inputs``): the PDF
+    lists and maps the sorties of the campaign's first flying day
+    (:func:`~dronego.campaign.summary.first_day`); the zip holds the plans of every sortie
+    of the base in the schedule (every day), their KML and the PDF. Returns facts for the
+    log: pages, sorties on the first day and in all, seconds."""
+    began = time.perf_counter()
+    # matplotlib's PDF backend subsets fonts with fontTools, which logs every glyph at INFO
+    logging.getLogger("fontTools").setLevel(logging.WARNING)
+    field = read_field(inputs.field)
+    bases = pd.read_csv(inputs.bases)
+    assignment = pd.read_csv(inputs.assignment)
+    destinations = read_destinations(inputs.destinations)
+    schedule = pd.read_csv(inputs.schedule)
+    windows = pd.read_csv(inputs.windows)
+    routes = pd.read_parquet(inputs.sorties, columns=["plan", "route"]).set_index("plan")["route"]
+    everything = base_sorties(schedule, base)
+    day = base_sorties(first_day(schedule, windows), base)
+    row = bases.set_index("base").loc[int(base)]
+    here = pd.Series({"base": int(base), "x": float(row["x"]), "y": float(row["y"])}, dtype=object)
+    mine = destinations[
+        destinations["id"].isin(assignment.loc[assignment["base"] == base, "destination"])
+    ].copy()
+    mine["x"], mine["y"] = field.grid.lonlat_to_xy(mine["lon"].to_numpy(), mine["lat"].to_numpy())
+    points = np.vstack([[float(here["x"]), float(here["y"])], mine[["x", "y"]].to_numpy()])
+    box = reach_box(field, [np.asarray(routes[p]) for p in everything["plan"]], points)
+    title = base_title(bases, base)
+    if len(windows):
+        first = windows.sort_values("start_h").iloc[0]
+        when = f"{clock_text(first['start_local'])} to {clock_text(first['end_local'])}"
+    else:
+        when = "no flying window"
+    drones = day["drone"].nunique() if len(day) else 0
+    subtitle = textwrap.fill(
+        f"{source.capitalize()} campaign. First flying day ({when}): {len(day)} sorties by "
+        f"{drones} reconnaissance drones; "
+        f"the campaign flies {len(everything)} from this base (all in the zip). "
+        f"Destinations: {', '.join(mine['id']) or 'none'}.",
+        150,
+    )
+    first_page = map_page(
+        field,
+        box,
+        here,
+        mine,
+        day,
+        [np.asarray(routes[p]) for p in day["plan"]],
+        title,
+        subtitle,
+        A4_LANDSCAPE_IN,
+    )
+    containers = pd.read_csv(inputs.containers)
+    fleet = pd.read_csv(inputs.fleet)
+    sections = [
+        Section(
+            f"{title}: sorties of the first flying day ({len(day)})",
+            sortie_table(day),
+            "Times are local. new importance: road importance no earlier sortie films; reach "
+            "filmed: share of the road importance within reach of all bases filmed once it "
+            "has landed. Plans: plans/ in the zip.",
+        ),
+        Section("Container contents", container_table(containers, fleet, base)),
+        Section(
+            "Delivery drone's reach to each destination",
+            reach_table(assignment, destinations, base),
+            "margin: the drone's round-trip reach less twice the distance (km).",
+        ),
+    ]
+    pages = write_briefing_pdf(
+        pdf_path, first_page, sections, footer=f"DroneGo flight briefing, {title}"
+    )
+    kml = base_kml(
+        Path(inputs.kml).read_text(encoding="utf-8"),
+        list(everything["plan"]),
+        f"DroneGo {source} campaign, base {int(base)}",
+    )
+    names = write_bundle(
+        zip_path,
+        inputs.missions,
+        list(everything["plan"]),
+        f"base_{int(base)}.kml",
+        kml,
+        pdf_path,
+    )
+    facts = {
+        "pages": pages,
+        "first_day_sorties": len(day),
+        "sorties": len(everything),
+        "zip_entries": len(names),
+        "seconds": time.perf_counter() - began,
+    }
+    log.info("base %d: %s", base, ", ".join(f"{k} {v}" for k, v in facts.items()))
+    return facts
