@@ -33,7 +33,8 @@ class Section:
 
 def layout(sections: Sequence[Section], rows_per_page: int = ROWS_PER_PAGE) -> list[list[tuple]]:
     """The table pages: each a list of (heading, rows of the table, note) blocks, filled top
-    to bottom; a block takes its rows plus 3 (heading, column names, gap) and 1 for its note.
+    to bottom; a block takes its rows (an empty table: one, "none") plus 3 (heading, column
+    names, gap) and 1 for its note.
     A section starts on the page of the one before when it fits there whole; otherwise on
     a new page, and when it is longer than a page it starts where at least two of its rows
     fit and goes on over the next pages ("(continued)"). An empty table is a block too."""
@@ -53,7 +54,7 @@ def layout(sections: Sequence[Section], rows_per_page: int = ROWS_PER_PAGE) -> l
             note = section.note if last else ""
             heading = section.heading if first else f"{section.heading} (continued)"
             pages[-1].append((heading, chunk, note))
-            used += len(chunk) + 3 + (1 if note else 0)
+            used += max(len(chunk), 1) + 3 + (1 if note else 0)
             start, first = start + len(chunk), False
     return [p for p in pages if p]
 
@@ -67,13 +68,13 @@ def table_page(blocks: Sequence[tuple], page_in: tuple[float, float], footer: st
     for heading, chunk, note in blocks:
         fig.text(0.05, y, heading, fontsize=12, weight="bold", va="top")
         y -= step
-        height = step * (len(chunk) + 1)
+        height = step * (max(len(chunk), 1) + 1)
         if len(chunk.columns):
             ax = fig.add_axes((0.05, y - height, 0.9, height))
             ax.axis("off")
-            cells = chunk.to_numpy().tolist() or [[""] * len(chunk.columns)]
+            cells = chunk.to_numpy().tolist() or [["none"] + [""] * (len(chunk.columns) - 1)]
             table = ax.table(
-                cellText=cells if len(chunk) else None,
+                cellText=cells,
                 colLabels=list(chunk.columns),
                 bbox=(0, 0, 1, 1),
                 cellLoc="left",

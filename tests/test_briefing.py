@@ -1,0 +1,279 @@
+"""The per-base flight briefings (issue 23): a toy campaign of two bases over two flying days,
+written by the campaign's own writers; each base's PDF is read back with pypdf (not the code
+that wrote it) and its zip with zipfile."""
+
+from __future__ import annotations
+
+import json
+import zipfile
+from zoneinfo import ZoneInfo
+
+import numpy as np
+import pandas as pd
+import pypdf
+import pytest
+from pyproj import CRS, Transformer
+
+from dronego.briefing.pdf import ROWS_PER_PAGE, Section, layout
+from dronego.briefing.run import BriefingInputs, run_briefing
+from dronego.campaign.daylight import Clock, parse_start
+from dronego.campaign.exports import campaign_records, schedule_table, write_campaign_routes
+from dronego.campaign.pools import planner_pool
+from dronego.campaign.reach import campaign_scopes
+from dronego.campaign.run import windows_table
+from dronego.campaign.schedule import CampaignSettings, coverage_curve, schedule_campaign
+from dronego.data.field import write_field
+from dronego.errors import InputDataError
+from dronego.export.flight import MissionSettings
+from dronego.export.missions import PlanBuilder, kml_document
+from dronego.files import write_json
+from dronego.planner.plan import PlannerSettings, prepare
+
+from helpers import square_loop, toy_field
+
+#: Four road loops in the corners of a 30 x 30 toy; base 1 reaches the two northern ones,
+#: base 2 the two southern ones (sorties of at most BUDGET m).
+LOOPS = {
+    **square_loop(2, 2, 6, 2.0),
+    **square_loop(2, 22, 6, 1.0),
+    **square_loop(22, 2, 6, 1.5),
+    **square_loop(22, 22, 6, 1.2),
+}
+BASES = {1: (10, 14), 2: (20, 14)}
+BUDGET = 4200.0
+#: One sortie fits each flying window (6 minutes): one on each day for each base's drone.
+WINDOWS = ((0.0, 0.1), (24.0, 24.1))
+
+
+def lonlat(grid, x, y):
+    back = Transformer.from_crs(CRS.from_user_input(grid.crs), "EPSG:4326", always_xy=True)
+    return back.transform(x, y)
+
+
+def write_toy_campaign(folder):
+    """The files a briefing reads, made by the campaign's own functions on the toy."""
+    field = toy_field(30, LOOPS)
+    grid = field.grid
+    write_field(field, folder / "field.tif")
+    clock = Clock(parse_start("2017-09-21T06:00", ZoneInfo("America/Puerto_Rico")))
+    settings = CampaignSettings(24.1, 30.0, 79.0, WINDOWS, clock)
+    planner = PlannerSettings(
+        budget_m=BUDGET, time_limit_s=30, iteration_limit=300, seed=3, progress_s=()
+    )
+    pools = {
+        b: planner_pool(prepare(field, origin, planner), 2, planner, field.land.size)[0]
+        for b, origin in BASES.items()
+    }
+    importance = field.importance.ravel().astype(float)
+    schedule, routes = schedule_campaign(pools, {1: 1, 2: 1}, importance, 30, settings)
+    curve = coverage_curve(schedule, routes, importance, 30, campaign_scopes(field, BASES, BUDGET))
+    table = schedule_table(schedule, curve, "planner", "B")
+    plans, _, placemarks, _ = campaign_records(
+        PlanBuilder(field, MissionSettings()), table, routes, 20.0
+    )
+    table.to_csv(folder / "schedule.csv", index=False)
+    windows_table(settings).to_csv(folder / "windows.csv", index=False)
+    write_campaign_routes(table, routes, folder / "sorties.parquet")
+    (folder / "sorties.kml").write_text(kml_document("DroneGo planner campaign", placemarks))
+    for name, plan in plans.items():
+        write_json(folder / "missions" / name, plan)
+    rows = []
+    for b, (r, c) in BASES.items():
+        x = grid.transform.c + (c + 0.5) * grid.cell_size
+        y = grid.transform.f - (r + 0.5) * grid.cell_size
+        lon, lat = lonlat(grid, x, y)
+        rows.append({"base": b, "lat": lat, "lon": lon, "x": x, "y": y, "row": r, "col": c})
+    pd.DataFrame(rows).to_csv(folder / "bases.csv", index=False)
+    points = {"NORTH": (600.0, 2500.0), "SOUTH": (1500.0, 500.0)}
+    destinations = []
+    for name, (x, y) in points.items():
+        lon, lat = lonlat(grid, x, y)
+        destinations.append(
+            {
+                "id": name,
+                "name": f"{name.title()} clinic",
+                "lat": lat,
+                "lon": lon,
+                "MED1": 1,
+                "MED2": 0,
+                "MED3": 2,
+            }
+        )
+    pd.DataFrame(destinations).to_csv(folder / "destinations.csv", index=False)
+    pd.DataFrame(
+        {
+            "destination": ["NORTH", "SOUTH"],
+            "base": [1, 2],
+            "distance_km": [1.2, 1.6],
+            "delivery_drone": ["B", "F"],
+            "margin_round_trip_km": [15.6, 0.4],
+            "status": ["reachable", "reachable (tight: 0.40 km margin)"],
+        }
+    ).to_csv(folder / "base_destinations.csv", index=False)
+    pd.DataFrame(
+        {
+            "base": [1, 1, 2],
+            "drone": ["B", "H", "F"],
+            "role": ["delivery+reconnaissance", "tethered", "delivery"],
+            "count": [2, 1, 3],
+        }
+    ).to_csv(folder / "fleet.csv", index=False)
+    pd.DataFrame(
+        {
+            "base": [1, 2],
+            "MED1_per_day": [1.0, 0.0],
+            "MED1": [300, 0],
+            "unplaced_drones": ["", ""],
+            "fill_ratio": [0.9, 0.5],
+            "supporting_days": [300, 0],
+        }
+    ).to_csv(folder / "containers.csv", index=False)
+    return table
+
+
+def inputs_in(folder):
+    return BriefingInputs(
+        field=folder / "field.tif",
+        bases=folder / "bases.csv",
+        assignment=folder / "base_destinations.csv",
+        destinations=folder / "destinations.csv",
+        fleet=folder / "fleet.csv",
+        containers=folder / "containers.csv",
+        schedule=folder / "schedule.csv",
+        windows=folder / "windows.csv",
+        sorties=folder / "sorties.parquet",
+        kml=folder / "sorties.kml",
+        missions=folder / "missions",
+    )
+
+
+@pytest.fixture(scope="module")
+def briefings(tmp_path_factory):
+    """The toy campaign's files and each base's briefing: {base: (pdf, zip)}."""
+    folder = tmp_path_factory.mktemp("briefing")
+    table = write_toy_campaign(folder)
+    out = {}
+    for base in BASES:
+        pdf, bundle = folder / f"base_{base}.pdf", folder / f"base_{base}.zip"
+        run_briefing(base, inputs_in(folder), pdf, bundle)
+        out[base] = (pdf, bundle)
+    return folder, table, out
+
+
+def test_the_toy_campaign_flies_each_base_on_both_days(briefings):
+    _, table, _ = briefings
+    # what the briefing tests below rely on: every base flies on day 1 and on day 2
+    for base in BASES:
+        own = table[table["base"] == base]
+        assert (own["takeoff_h"] < 1).sum() >= 1 and (own["takeoff_h"] >= 24).sum() >= 1
+
+
+def test_the_pdf_names_the_base_and_lists_the_first_days_sorties_on_page_2(briefings):
+    _, table, out = briefings
+    for base, (pdf, _) in out.items():
+        reader = pypdf.PdfReader(pdf)
+        assert len(reader.pages) == 2  # the map, then every (short) table on page 2
+        assert reader.pages[0].mediabox.width > reader.pages[0].mediabox.height  # landscape
+        first = reader.pages[0].extract_text()
+        assert f"Base {base} —" in first
+        page2 = reader.pages[1].extract_text()
+        own = table[table["base"] == base]
+        day1 = own.loc[own["takeoff_h"] < 24, "plan"].tolist()
+        later = own.loc[own["takeoff_h"] >= 24, "plan"].tolist()
+        assert page2.count(".plan") == len(day1) > 0
+        assert all(p in page2 for p in day1) and not any(p in page2 for p in later)
+        others = table.loc[table["base"] != base, "plan"]
+        assert not any(p in page2 for p in others)
+        # the container and the reach tables follow on the same page
+        assert "Container contents" in page2 and "reach to each destination" in page2
+
+
+def test_the_zip_holds_every_plan_of_the_base_its_kml_and_the_pdf(briefings):
+    folder, table, out = briefings
+    for base, (pdf, bundle) in out.items():
+        plans = table.loc[table["base"] == base, "plan"].tolist()
+        with zipfile.ZipFile(bundle) as archive:
+            names = set(archive.namelist())
+            assert names == {f"plans/{p}" for p in plans} | {f"base_{base}.kml", pdf.name}
+            for p in plans:
+                assert json.loads(archive.read(f"plans/{p}")) == json.loads(
+                    (folder / "missions" / p).read_text()
+                )
+            kml = archive.read(f"base_{base}.kml").decode()
+            assert archive.read(pdf.name) == pdf.read_bytes()
+        assert kml.count("<Placemark>") == len(plans)
+        for p in plans:
+            assert f"<name>{p.removesuffix('.plan')}</name>" in kml
+        # the placemarks as the campaign's KML has them, coordinates and all
+        campaign = (folder / "sorties.kml").read_text()
+        for mark in kml.split("<Placemark>")[1:]:
+            assert "<Placemark>" + mark.split("</Placemark>")[0] in campaign
+
+
+def test_a_plan_missing_from_the_missions_folder_is_an_error_naming_it(briefings, tmp_path):
+    folder, table, _ = briefings
+    missions = tmp_path / "missions"
+    missions.mkdir()
+    plans = table.loc[table["base"] == 1, "plan"].tolist()
+    for p in plans[1:]:
+        (missions / p).write_bytes((folder / "missions" / p).read_bytes())
+    inputs = inputs_in(folder)
+    inputs = BriefingInputs(**{**inputs.__dict__, "missions": missions})
+    with pytest.raises(InputDataError, match=plans[0]):
+        run_briefing(1, inputs, tmp_path / "base_1.pdf", tmp_path / "base_1.zip")
+    assert not (tmp_path / "base_1.zip").exists()
+
+
+def test_long_tables_go_on_over_pages_and_the_first_starts_page_2():
+    sorties = pd.DataFrame({"plan": [f"p{i}" for i in range(75)]})
+    short = pd.DataFrame({"item": ["a", "b", "c"]})
+    pages = layout([Section("sorties", sorties, "note"), Section("container", short)])
+    assert pages[0][0][0] == "sorties"
+    rows = [
+        r
+        for page in pages
+        for heading, chunk, _ in page
+        if heading.startswith("sorties")
+        for r in chunk["plan"]
+    ]
+    assert rows == sorties["plan"].tolist()
+    for page in pages:
+        used = sum(max(len(chunk), 1) + 3 + bool(note) for _, chunk, note in page)
+        assert used <= ROWS_PER_PAGE
+    # a short table is not split: it goes whole on the next page when it does not fit
+    container = [
+        (i, len(c)) for i, page in enumerate(pages) for h, c, _ in page if h.startswith("container")
+    ]
+    assert len(container) == 1 and container[0][1] == 3
+    assert [h for page in pages for h, _, _ in page].count("sorties (continued)") == len(
+        [p for p in pages if any(h.startswith("sorties") for h, _, _ in p)]
+    ) - 1
+
+
+def test_the_sortie_rows_keep_the_schedules_times_and_order(briefings):
+    from dronego.briefing.tables import base_sorties, sortie_table
+
+    _, table, _ = briefings
+    rows = sortie_table(base_sorties(table, 1))
+    own = table[table["base"] == 1].sort_values("takeoff_h")
+    assert rows["plan file"].tolist() == own["plan"].tolist()
+    assert rows["order"].tolist() == [str(i) for i in range(1, len(own) + 1)]
+    first = pd.Timestamp(own["takeoff_local"].iloc[0])
+    assert rows["take-off"].iloc[0] == first.strftime("%d %b %H:%M") == "21 Sep 06:00"
+    assert np.allclose(rows["length km"].astype(float), own["length_km"].round(1))
+
+
+def test_a_base_with_no_sortie_on_the_first_day_still_gets_its_briefing(briefings, tmp_path):
+    folder, table, _ = briefings
+    # a first window in which nothing takes off: an empty sortie table, every plan zipped
+    pd.DataFrame({"start_h": [0.5], "end_h": [0.6], "start_local": [""], "end_local": [""]}).to_csv(
+        tmp_path / "windows.csv", index=False
+    )
+    inputs = BriefingInputs(**{**inputs_in(folder).__dict__, "windows": tmp_path / "windows.csv"})
+    facts = run_briefing(1, inputs, tmp_path / "base_1.pdf", tmp_path / "base_1.zip")
+    assert facts["first_day_sorties"] == 0
+    page2 = pypdf.PdfReader(tmp_path / "base_1.pdf").pages[1].extract_text()
+    assert ".plan" not in page2 and "none" in page2
+    with zipfile.ZipFile(tmp_path / "base_1.zip") as archive:
+        zipped = {n for n in archive.namelist() if n.startswith("plans/")}
+    assert zipped == {f"plans/{p}" for p in table.loc[table["base"] == 1, "plan"]}
