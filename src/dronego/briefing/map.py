@@ -166,7 +166,7 @@ def map_page(
     """Page 1 as a figure of ``page_in`` inches: ``title`` and ``subtitle`` over the map of
     :func:`draw_reach_map`, its legend (sorties, no-fly zones, destinations) on the right."""
     fig = plt.figure(figsize=page_in)
-    ax = fig.add_axes((0.06, 0.08, 0.6, 0.8))
+    ax = fig.add_axes((0.06, 0.07, 0.6, 0.78))
     draw_reach_map(ax, field, box, base, destinations, sorties, routes)
     fig.text(0.04, 0.95, title, fontsize=16, weight="bold", va="top")
     fig.text(0.04, 0.91, subtitle, fontsize=10, va="top")

@@ -97,7 +97,7 @@ def run_briefing(
         f"{drones} reconnaissance drones; "
         f"the campaign flies {len(everything)} from this base (all in the zip). "
         f"Destinations: {', '.join(mine['id']) or 'none'}.",
-        150,
+        140,
     )
     first_page = map_page(
         field,
