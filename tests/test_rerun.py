@@ -52,8 +52,8 @@ def test_nothing_reruns_without_a_change(finished_run, tmp_path):
             },
         ),
         # The flight height of the missions: their exports, and the campaigns' flight plans
-        # (written by plan_campaign, whose sorties' GeoJSON the report's map reads); no walk,
-        # no planning job.
+        # (written by plan_campaign, whose sorties' GeoJSON the report's map reads, and the
+        # briefings that zip the planner's); no walk, no planning job.
         (
             {"missions": {"height_m": 80}},
             {
@@ -61,18 +61,20 @@ def test_nothing_reruns_without_a_change(finished_run, tmp_path):
                 "export_planned_missions": 1,
                 "plan_campaign": 2,
                 "summarise_campaigns": 1,
+                "write_briefing": "bases",
                 "render_report": 1,
                 "all": 1,
             },
         ),
-        # The campaign planner's solver time: the planner's candidate sorties and the planner's
-        # campaign, not the walk's campaign nor the planner's own plans.
+        # The campaign planner's solver time: the planner's candidate sorties, the planner's
+        # campaign and its briefings, not the walk's campaign nor the planner's own plans.
         (
             {"campaign": {"time_limit_s": 20}},
             {
                 "plan_sorties": "bases",
                 "plan_campaign": 1,
                 "summarise_campaigns": 1,
+                "write_briefing": "bases",
                 "render_report": 1,
                 "all": 1,
             },

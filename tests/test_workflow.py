@@ -61,6 +61,7 @@ RULES = [
     "plan_sorties",
     "plan_campaign",
     "summarise_campaigns",
+    "write_briefing",
     "render_report",
 ]
 EXPERIMENTS = ["preliminary", "modified", "k4", "k12"]
@@ -742,6 +743,36 @@ def test_campaign_summary_and_flight_plans(shared_run):
                 np.asarray(row.route),
                 50.0,
             )
+
+
+def test_briefings_of_every_base(shared_run):
+    """Each base's flight briefing (issue 23), read back with pypdf: the base named on page 1,
+    its first-day sorties on page 2; its zip holds every plan the schedule names for it, its
+    KML with one placemark each and the PDF."""
+    import zipfile
+
+    import pypdf
+
+    from dronego.briefing.pdf import ROWS_PER_PAGE
+    from dronego.campaign.summary import first_day
+
+    folder = shared_run / "results/campaign/planner"
+    schedule = pd.read_csv(folder / "schedule.csv")
+    day = first_day(schedule, pd.read_csv(folder / "windows.csv"))
+    for base in pd.read_csv(shared_run / "results/bases/bases.csv")["base"]:
+        pdf = shared_run / f"results/briefings/base_{base}.pdf"
+        reader = pypdf.PdfReader(pdf)
+        assert len(reader.pages) >= 2
+        assert f"Base {base} —" in reader.pages[0].extract_text()
+        on_day = day.loc[day["base"] == base, "plan"].tolist()
+        page2 = reader.pages[1].extract_text()
+        assert page2.count(".plan") == min(len(on_day), ROWS_PER_PAGE - 3)
+        plans = schedule.loc[schedule["base"] == base, "plan"].tolist()
+        with zipfile.ZipFile(shared_run / f"results/briefings/base_{base}.zip") as archive:
+            names = set(archive.namelist())
+            kml = archive.read(f"base_{base}.kml").decode()
+        assert names == {f"plans/{p}" for p in plans} | {f"base_{base}.kml", pdf.name}
+        assert kml.count("<Placemark>") == len(plans)
 
 
 def test_report_outputs(shared_run):
