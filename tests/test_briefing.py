@@ -53,6 +53,9 @@ def lonlat(grid, x, y):
 def write_toy_campaign(folder):
     """The files a briefing reads, made by the campaign's own functions on the toy."""
     field = toy_field(30, LOOPS)
+    # a no-fly zone west of the bases, away from the loops and the routes to them
+    field.land[14:17, 3:6] = 0
+    field.no_fly[14:17, 3:6] = 1
     grid = field.grid
     write_field(field, folder / "field.tif")
     clock = Clock(parse_start("2017-09-21T06:00", ZoneInfo("America/Puerto_Rico")))
@@ -176,6 +179,7 @@ def test_the_pdf_names_the_base_and_lists_the_first_days_sorties_on_page_2(brief
         assert reader.pages[0].mediabox.width > reader.pages[0].mediabox.height  # landscape
         first = reader.pages[0].extract_text()
         assert f"Base {base} —" in first
+        assert "no-fly zone" in first.splitlines()  # the map's legend entry of the zone
         page2 = reader.pages[1].extract_text()
         own = table[table["base"] == base]
         day1 = own.loc[own["takeoff_h"] < 24, "plan"].tolist()
