@@ -281,3 +281,55 @@ def test_a_base_with_no_sortie_on_the_first_day_still_gets_its_briefing(briefing
     with zipfile.ZipFile(tmp_path / "base_1.zip") as archive:
         zipped = {n for n in archive.namelist() if n.startswith("plans/")}
     assert zipped == {f"plans/{p}" for p in table.loc[table["base"] == 1, "plan"]}
+
+
+def test_the_map_is_zoomed_to_the_bases_reach_for_the_campaigns_sortie_budget(briefings, tmp_path):
+    from dronego.routes.reach import reach_cells
+
+    folder, _, _ = briefings
+    field = toy_field(30, LOOPS)
+    # sorties of 8 km reach all four loops from base 1: its map must hold them all, though
+    # its sorties film only the two northern loops
+    facts = run_briefing(
+        1, inputs_in(folder), tmp_path / "a.pdf", tmp_path / "a.zip", budget_m=8000.0
+    )
+    xmin, ymin, xmax, ymax = facts["box_m"]
+    rows, cols = np.divmod(reach_cells(field, BASES[1], 8000.0), 30)
+    t = field.grid.transform
+    x, y = t.c + (cols + 0.5) * t.a, t.f + (rows + 0.5) * t.e
+    assert len(x) == len(LOOPS)
+    assert (xmin <= x).all() and (x <= xmax).all() and (ymin <= y).all() and (y <= ymax).all()
+    # without the budget the map holds only what its sorties film (and the base, its
+    # destinations): not the southern loops
+    alone = run_briefing(1, inputs_in(folder), tmp_path / "b.pdf", tmp_path / "b.zip")["box_m"]
+    assert alone[1] > y.min()
+
+
+def test_the_briefings_budget_is_the_campaigns():
+    """The budget the map's reach is judged by is the campaign's (plan_campaign's), the
+    speed cap included (drone B's 79 km/h is above the default cap of 20 m/s)."""
+    import yaml
+
+    from dronego.briefing.run import briefing_budget_m
+    from dronego.campaign.inputs import CampaignRunSettings
+    from dronego.fleet.tables import read_fleet_folder
+
+    from helpers import ROOT
+
+    config = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
+    fleet = read_fleet_folder(ROOT / "config" / "fleet")
+    mfd_km, share = config["walks"]["mfd_km"], config["planner"]["reserve_share"]
+    budgets = []
+    for cap in (config["missions"]["max_speed_ms"], 5.0):
+        missions = {**config["missions"], "max_speed_ms": cap}
+        expected = CampaignRunSettings.from_config(
+            config["campaign"],
+            config["planner"],
+            mfd_km,
+            fleet,
+            missions,
+            bbox=config["region"]["bbox"],
+        ).budget_m
+        budgets.append(briefing_budget_m(fleet, mfd_km, share, cap))
+        assert budgets[-1] == pytest.approx(expected)
+    assert budgets[1] < budgets[0]

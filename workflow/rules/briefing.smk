@@ -13,6 +13,7 @@ def briefing_campaign(name):
 
 rule write_briefing:
     input:
+        unpack(fleet_inputs),
         field=rules.build_field.output.field,
         bases=rules.cluster_bases.output.bases,
         assignment=rules.cluster_bases.output.assignment,
@@ -37,6 +38,10 @@ rule write_briefing:
         runtime=5,
     params:
         source=BRIEFING_SOURCE,
+        # the sortie budget, by which the map is zoomed to the base's reach
+        mfd_km=config["walks"]["mfd_km"],
+        reserve_share=config["planner"]["reserve_share"],
+        max_speed_ms=config["missions"]["max_speed_ms"],
     message:
         "Writing the flight briefing of base {wildcards.base} ({params.source} campaign)"
     script:

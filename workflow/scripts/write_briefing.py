@@ -1,13 +1,15 @@
 """Write a base's flight briefing (issue 23): results/briefings/base_{n}.pdf and the zip
 beside it (:func:`dronego.briefing.run.run_briefing`)."""
 
-from dronego.briefing.run import BriefingInputs, run_briefing
+from dronego.briefing.run import BriefingInputs, briefing_budget_m, run_briefing
+from dronego.fleet.tables import read_fleet
 from dronego.logs import setup_logging
 
 
 def main(snakemake) -> None:
     setup_logging(snakemake.log[0])
-    i = snakemake.input
+    i, params = snakemake.input, snakemake.params
+    fleet = read_fleet(i.drones, i.bays, i.packages, i.container)
     inputs = BriefingInputs(
         field=i.field,
         bases=i.bases,
@@ -26,7 +28,8 @@ def main(snakemake) -> None:
         inputs,
         snakemake.output.pdf,
         snakemake.output.bundle,
-        source=snakemake.params.source,
+        source=params.source,
+        budget_m=briefing_budget_m(fleet, params.mfd_km, params.reserve_share, params.max_speed_ms),
     )
 
 

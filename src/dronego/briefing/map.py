@@ -44,9 +44,10 @@ def reach_box(
     field: Field, routes: Sequence[np.ndarray], points_m: np.ndarray
 ) -> tuple[float, float, float, float]:
     """(xmin, ymin, xmax, ymax) in m of the grid CRS of a map of a base's reach: the cells of
-    ``routes`` (all the base's sorties of the campaign: what it films within the horizon)
-    and ``points_m`` ((n, 2) x, y in m: the base and its destinations), widened as
-    :func:`~dronego.plots.routes.zoom_box` does."""
+    ``routes`` (flat indices: the road cells within reach of the base,
+    :func:`dronego.routes.reach.reach_cells`, and its sorties) and ``points_m`` ((n, 2) x, y
+    in m: the base and its destinations), widened as :func:`~dronego.plots.routes.zoom_box`
+    does."""
     xy = [1000.0 * route_xy(field, r) for r in routes if len(r)]
     every = np.vstack([*xy, np.asarray(points_m, float).reshape(-1, 2)])
     shape = gpd.GeoSeries([MultiPoint(every)], crs=field.grid.crs)

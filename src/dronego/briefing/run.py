@@ -27,7 +27,12 @@ from dronego.briefing.tables import (
 from dronego.campaign.summary import first_day
 from dronego.data.destinations import read_destinations
 from dronego.data.field import read_field
+from dronego.export.flight import MissionSettings
 from dronego.files import StrPath
+from dronego.fleet.reconnaissance import base_origin, sortie_budget_m
+from dronego.fleet.selection import reconnaissance_drone
+from dronego.fleet.tables import Fleet
+from dronego.routes.reach import reach_cells
 
 log = logging.getLogger(__name__)
 
@@ -52,19 +57,34 @@ class BriefingInputs:
     missions: StrPath
 
 
+def briefing_budget_m(
+    fleet: Fleet, mfd_km: float | None, reserve_share: float, max_speed_ms: float
+) -> float:
+    """The longest campaign sortie (m), by which the campaign judges a base's reach: the
+    reconnaissance drone's :func:`~dronego.fleet.reconnaissance.sortie_budget_m` at its plans'
+    speed (its own, at most ``max_speed_ms``, config ``missions.max_speed_ms``)."""
+    drone = fleet.drones.loc[reconnaissance_drone(fleet)]
+    speed_kmh = MissionSettings(max_speed_ms=float(max_speed_ms)).speed_ms(drone["speed_kmh"])
+    return sortie_budget_m(mfd_km, fleet, reserve_share, 3.6 * speed_kmh)
+
+
 def run_briefing(
     base: int,
     inputs: BriefingInputs,
     pdf_path: StrPath,
     zip_path: StrPath,
     source: str = "planner",
+    budget_m: float | None = None,
 ) -> dict:
     """Write the briefing of ``base`` to ``pdf_path`` and its zip to ``zip_path`` from the
     campaign of ``source`` (its files in ``inputs``): the PDF
     lists and maps the sorties of the campaign's first flying day
     (:func:`~dronego.campaign.summary.first_day`); the zip holds the plans of every sortie
     of the base in the schedule (every day), their KML and the PDF. Returns facts for the
-    log: pages, sorties on the first day and in all, seconds."""
+    log: pages, sorties on the first day and in all, the map's box (m, grid CRS), seconds.
+    The map shows the road cells within reach of the base for sorties of ``budget_m`` metres
+    (:func:`briefing_budget_m`; None: only what its sorties film), its sorties, the base and
+    its destinations."""
     began = time.perf_counter()
     # matplotlib's PDF backend subsets fonts with fontTools, which logs every glyph at INFO
     logging.getLogger("fontTools").setLevel(logging.WARNING)
@@ -84,7 +104,10 @@ def run_briefing(
     ].copy()
     mine["x"], mine["y"] = field.grid.lonlat_to_xy(mine["lon"].to_numpy(), mine["lat"].to_numpy())
     points = np.vstack([[float(here["x"]), float(here["y"])], mine[["x", "y"]].to_numpy()])
-    box = reach_box(field, [np.asarray(routes[p]) for p in everything["plan"]], points)
+    cells = [np.asarray(routes[p]) for p in everything["plan"]]
+    if budget_m is not None:
+        cells.append(reach_cells(field, base_origin(bases, base), budget_m))
+    box = reach_box(field, cells, points)
     title = base_title(bases, base)
     if len(windows):
         first = windows.sort_values("start_h").iloc[0]
@@ -148,6 +171,7 @@ def run_briefing(
         "first_day_sorties": len(day),
         "sorties": len(everything),
         "zip_entries": len(names),
+        "box_m": box,
         "seconds": time.perf_counter() - began,
     }
     log.info("base %d: %s", base, ", ".join(f"{k} {v}" for k, v in facts.items()))
