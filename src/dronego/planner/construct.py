@@ -94,12 +94,23 @@ def insertion_routes(
     return routes
 
 
+@njit(cache=True)
+def _step_weights(data, indices, importance, theta, top):
+    """data * (1 - theta * importance[indices] / top), element by element in the order of
+    operations of the NumPy expression (the same floats), in one pass and without temporaries."""
+    out = np.empty(data.shape[0])
+    for e in range(data.shape[0]):
+        out[e] = data[e] * (1.0 - theta * importance[indices[e]] / top)
+    return out
+
+
 def _road_weighted(graph: LandGraph, importance: np.ndarray, theta: float) -> sp.csr_matrix:
     """The land graph with each step into a cell of importance w costing its length times
     (1 - theta * w / w_max): shortest paths of this graph follow the important roads."""
     g = graph.graph
     top = float(importance.max()) if importance.size and importance.max() > 0 else 1.0
-    weights = g.data * (1.0 - theta * importance[g.indices] / top)
+    importance = np.ascontiguousarray(importance, dtype=np.float64)
+    weights = _step_weights(g.data, g.indices, importance, float(theta), top)
     return sp.csr_matrix((weights, g.indices, g.indptr), shape=g.shape)
 
 
@@ -283,11 +294,15 @@ def turn_loop(
             continue
         left = importance.copy()
         left[out] = 0.0
+        # The way out reversed costs its length (its cells' importance is gone), so the
+        # search needs to go no farther (with a slack for the sum's rounding): the same way
+        # back as a search to the whole limit, in a fraction of the time.
+        limit = min(budget_m - out_length, out_length * (1 + 1e-9) + 1e-6)
         _, back_tree = dijkstra(
             _road_weighted(graph, left, tree.theta),
             indices=int(turn),
             return_predecessors=True,
-            limit=budget_m - out_length,
+            limit=limit,
         )
         if back_tree[base] < 0:
             continue
