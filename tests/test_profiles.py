@@ -55,7 +55,13 @@ def test_groups_name_small_rules_of_the_workflow():
     assert set(groups) <= set(bodies), set(groups) - set(bodies)
     assert not set(groups) & local_rules()
     # The shards and the heavy rules stay jobs of their own.
-    heavy = {"simulate_walks", "plan_routes", "plan_sorties", "learn_experience"}
+    heavy = {
+        "simulate_walks",
+        "compute_distances",
+        "plan_routes",
+        "plan_sorties",
+        "learn_experience",
+    }
     assert not heavy & set(groups)
 
 

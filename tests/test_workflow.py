@@ -54,6 +54,7 @@ RULES = [
     "export_missions",
     "learn_experience",
     "compare_learning",
+    "compute_distances",
     "plan_routes",
     "summarise_plans",
     "export_planned_routes",

@@ -43,8 +43,8 @@ slurm-init-seconds-before-status-checks: 40
 # (export_planned_routes, export_planned_missions) both follow summarise_plans: with
 # export_planned_missions a job of its own, Snakemake 9.27 once submitted the report group
 # while it had not run (render_report reads its folder of plans), and the group failed
-# waiting for it. The walk shards and the heavy rules (build_field, plan_routes,
-# plan_sorties, learn_experience) stay jobs of their own. Submitting the shards as one SLURM
+# waiting for it. The walk shards and the heavy rules (build_field, compute_distances,
+# plan_routes, plan_sorties, learn_experience) stay jobs of their own. Submitting the shards as one SLURM
 # array job (slurm-array-jobs: simulate_walks, plugin 2.8.0) was tried and not kept: each task
 # still starts its own Snakemake, and the test config's cluster run took 329 s against 317 s
 # without (one run each, load average 1.5; 4.0 against 3.7 s per Snakemake job beyond the

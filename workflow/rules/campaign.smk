@@ -10,6 +10,7 @@ rule plan_sorties:
         field=rules.build_field.output.field,
         bases=rules.cluster_bases.output.bases,
         fleet=rules.select_fleet.output.fleet,
+        distances=rules.compute_distances.output.distances,
         filmed=campaign_filmed,
     output:
         pool="results/campaign/planner/pool/{base}.parquet",

@@ -3,12 +3,39 @@
 # field, in the walk's route format, so every consumer treats planned and walked routes alike.
 
 
+# A base's client distances, computed once at the route budget (the largest: a campaign sortie
+# is never longer) and read by plan_routes and plan_sorties.
+rule compute_distances:
+    input:
+        unpack(fleet_inputs),
+        field=rules.build_field.output.field,
+        bases=rules.cluster_bases.output.bases,
+    output:
+        distances="results/plans/distances/{base}.npz",
+    log:
+        "logs/compute_distances/{base}.log",
+    benchmark:
+        "benchmarks/compute_distances/{base}.tsv"
+    threads: 1
+    resources:
+        mem_mb=3000,
+        runtime=lambda wildcards, attempt: 10 * attempt,
+    params:
+        mfd_km=config["walks"]["mfd_km"],
+        planner={key: config["planner"][key] for key in ("reserve_share", "exact_radius_m")},
+    message:
+        "Computing the client distances of base {wildcards.base}"
+    script:
+        "../scripts/compute_distances.py"
+
+
 rule plan_routes:
     input:
         unpack(fleet_inputs),
         field=rules.build_field.output.field,
         bases=rules.cluster_bases.output.bases,
         fleet=rules.select_fleet.output.fleet,
+        distances=rules.compute_distances.output.distances,
     output:
         plans="results/plans/{base}.parquet",
         progress="results/plans/{base}_progress.csv",

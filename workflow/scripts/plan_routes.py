@@ -19,6 +19,7 @@ def main(snakemake) -> None:
         PlannerSettings.from_config(params.planner, params.mfd_km, fleet, params.seed),
         snakemake.output.plans,
         snakemake.output.progress,
+        distances_path=inputs.distances,
     )
 
 

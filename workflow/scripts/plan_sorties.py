@@ -30,6 +30,7 @@ def main(snakemake) -> None:
         settings,
         snakemake.output.pool,
         filmed=list(inputs.filmed),
+        distances_path=inputs.distances,
     )
 
 

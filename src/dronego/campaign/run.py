@@ -31,6 +31,7 @@ from dronego.export.flight import flight_track
 from dronego.export.missions import PlanBuilder, kml_document
 from dronego.files import StrPath, atomic_path, write_geojson, write_json
 from dronego.fleet.reconnaissance import base_drones, base_origin
+from dronego.planner.distances import read_distances
 from dronego.planner.plan import prepare
 from dronego.planner.tables import write_plans
 from dronego.routes.tables import read_walks
@@ -46,13 +47,16 @@ def run_sorties(
     settings: SortieSettings,
     pool_path: StrPath,
     filmed: Sequence[StrPath] = (),
+    distances_path: StrPath | None = None,
 ) -> tuple[pd.DataFrame, Pool, PoolFacts]:
     """Plan the candidate sorties of ``base``: as many as its reconnaissance drones can fly
     within the flying windows of the horizon, by ``settings.method``, on the road importance
     not filmed yet (the cells under the routes of ``filmed``, campaign.filmed, count as
     filmed); write them to ``pool_path`` (Parquet, the walk shards' format). Inputs: the
-    field GeoTIFF, results/bases/bases.csv and results/fleet/fleet.csv. Returns the pool's
-    table, the pool and how it was made."""
+    field GeoTIFF, results/bases/bases.csv, results/fleet/fleet.csv and the base's distances
+    (results/plans/distances/{base}.npz of rule compute_distances, at the route budget: the
+    sorties' clients are a subset; None: computed here). Returns the pool's table, the pool
+    and how it was made."""
     schedule, planner = settings.schedule, settings.planner
     drones = base_drones(pd.read_csv(fleet_path), base, planner.routes)
     sorties = drones * schedule.sorties_per_drone(planner.budget_m)
@@ -66,7 +70,12 @@ def run_sorties(
             float(field.importance[before].sum()),
         )
         field = replace(field, importance=np.where(before, 0, field.importance))
-    prepared = prepare(field, base_origin(pd.read_csv(bases_path), base), planner)
+    origin = base_origin(pd.read_csv(bases_path), base)
+    distances = None
+    if distances_path is not None:
+        distances = read_distances(distances_path)
+        distances.check(base, origin, planner.budget_m, planner.exact_radius_m)
+    prepared = prepare(field, origin, planner, distances)
     log.info(
         "base %d: %d drones, %d sorties of at most %.0f m in the %d flying windows of %g h; "
         "%d road cells within reach; distances in %.1f s; planning them (%s, %g s)",

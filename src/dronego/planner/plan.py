@@ -29,15 +29,15 @@ from dronego.errors import ConfigError
 from dronego.fleet.reconnaissance import route_budget_m
 from dronego.fleet.tables import Fleet
 from dronego.planner.construct import branch_loop, insertion_routes, road_tree, turn_loop
+from dronego.planner.distances import DISTANCE_SCALE, BaseDistances, reach_nodes, select_clients
 from dronego.routes.graph import LandGraph, client_distances, land_graph, shortest_paths
 
 log = logging.getLogger(__name__)
 
 #: Distances go to the solver in decimetres (rounded up, so a route the solver accepts is never
-#: longer than the budget when flown) and prizes in 1e-5 importance units: one unit of
-#: importance outweighs 10 km of flight, so the solver maximises importance within the budget
-#: and uses length only to break ties.
-DISTANCE_SCALE = 10.0
+#: longer than the budget when flown: :data:`~dronego.planner.distances.DISTANCE_SCALE`) and
+#: prizes in 1e-5 importance units: one unit of importance outweighs 10 km of flight, so the
+#: solver maximises importance within the budget and uses length only to break ties.
 PRIZE_SCALE = 100_000.0
 
 
@@ -155,7 +155,10 @@ class PlannedSet:
     chose to visit; ``start_coverage``: the set coverage of the starting solution;
     ``progress``: (solver time s, set coverage, claimed) of the best solution at the start
     (0 s), at each checkpoint before the solver stopped and when it stopped;
-    ``iterations`` and ``wall_s``: the solver's.
+    ``iterations`` and ``wall_s``: the solver's. Times (s) of its phases: ``start_s``, the
+    starting solution (built, flown and measured); ``solve_s``, the solver (its
+    ``wall_s``) with its set-up (the granular neighbourhood at a base's first solve);
+    ``measure_s``, flying and measuring the best solution and the progress checkpoints.
     """
 
     routes: list[np.ndarray]
@@ -169,20 +172,34 @@ class PlannedSet:
     progress: list[tuple[float, float, float]] = field(default_factory=list)
     visits: list[list[int]] = field(default_factory=list)
     time_limit_s: float = float("nan")
+    start_s: float = float("nan")
+    solve_s: float = float("nan")
+    measure_s: float = float("nan")
 
 
-def prepare(field_: Field, origin: tuple[int, int], settings: PlannerSettings) -> Prepared:
+def prepare(
+    field_: Field,
+    origin: tuple[int, int],
+    settings: PlannerSettings,
+    distances: BaseDistances | None = None,
+) -> Prepared:
     """The land graph around ``origin`` (row, col), the road cells within reach (over-land
-    round trip within the budget) as clients, and their distances."""
+    round trip within the budget) as clients, and their distances: computed here, or taken
+    from ``distances`` (rule compute_distances, :mod:`dronego.planner.distances`; its
+    budget may be larger than the settings', whose clients are then a subset), in which case
+    the land graph is that of the distances' budget."""
     settings.validate()
     start = time.perf_counter()
-    graph = land_graph(field_, origin, settings.budget_m)
-    reach = 2 * graph.from_base <= settings.budget_m
-    clients = np.flatnonzero((graph.importance > 0) & reach)
-    clients = clients[clients != graph.base]
-    nodes = np.concatenate([[graph.base], clients]).astype(np.int64)
-    metres = client_distances(graph, nodes, settings.exact_radius_m, field_.grid.cell_size)
-    distance = np.ceil(metres * DISTANCE_SCALE).astype(np.int64)
+    if distances is None:
+        graph = land_graph(field_, origin, settings.budget_m)
+        nodes = reach_nodes(graph, settings.budget_m)
+        metres = client_distances(graph, nodes, settings.exact_radius_m, field_.grid.cell_size)
+        distance = np.ceil(metres * DISTANCE_SCALE).astype(np.int64)
+    else:
+        distances.check(distances.base, origin, settings.budget_m, settings.exact_radius_m)
+        graph = land_graph(field_, origin, distances.budget_m)
+        nodes = reach_nodes(graph, settings.budget_m)
+        distance = select_clients(distances, graph, nodes)
     prize = np.rint(graph.importance[nodes] * PRIZE_SCALE).astype(np.int64)
     prize[0] = 0
     return Prepared(
@@ -371,18 +388,65 @@ def _solve(
     return ils.run(stop, False, False, params.display_interval)
 
 
-class _Recorder(pyvrp.IteratedLocalSearchCallbacks):
-    """Keeps every new best solution with its solver time."""
+#: The longest the solver's log stays silent (s of solver time) while a new best solution
+#: has been found since its last progress line.
+PROGRESS_LOG_S = 10.0
 
-    def __init__(self) -> None:
+
+class _Recorder(pyvrp.IteratedLocalSearchCallbacks):
+    """Keeps every new best solution with its solver time, and logs the solver's progress: the
+    best solution's claimed coverage (its prize, in importance) when a new best was found
+    since the last line and a progress checkpoint (``checkpoints``, s) has passed or
+    :data:`PROGRESS_LOG_S` seconds have, and the end."""
+
+    def __init__(self, label: str = "", checkpoints: Sequence[float] = ()) -> None:
         self.start = time.perf_counter()
         self.best: list[tuple[float, pyvrp.Solution]] = []
+        self.label = label
+        self._checkpoints = sorted(set(float(t) for t in checkpoints if t > 0))
+        self._next = 0
+        self._logged_s = 0.0
+        self._logged = 0
+        self._iterations = 0
 
     def on_start(self, ils) -> None:
         self.start = time.perf_counter()
+        self._logged_s = 0.0
 
     def on_best(self, best: pyvrp.Solution) -> None:
         self.best.append((time.perf_counter() - self.start, best))
+
+    def on_iteration(self, curr, cand, best, cost_evaluator) -> None:
+        self._iterations += 1
+        if len(self.best) == self._logged:
+            return
+        now = time.perf_counter() - self.start
+        passed = False
+        while self._next < len(self._checkpoints) and self._checkpoints[self._next] <= now:
+            self._next, passed = self._next + 1, True
+        if passed or now - self._logged_s >= PROGRESS_LOG_S:
+            self._log(now, self.best[-1][1])
+
+    def on_end(self, result) -> None:
+        log.info(
+            "%ssolver done: %d iterations in %.1f s, best claims %.1f",
+            self.label,
+            result.num_iterations,
+            result.runtime,
+            result.best.prizes() / PRIZE_SCALE,
+        )
+
+    def _log(self, now: float, best: pyvrp.Solution) -> None:
+        self._logged, self._logged_s = len(self.best), now
+        log.info(
+            "%ssolver at %.1f s (%d iterations): best claims %.1f, %d routes, %d visits",
+            self.label,
+            now,
+            self._iterations,
+            best.prizes() / PRIZE_SCALE,
+            best.num_routes(),
+            best.num_clients(),
+        )
 
 
 def plan_routes(
@@ -396,36 +460,57 @@ def plan_routes(
     route) and road-following loops for the rest."""
     if routes < 1:
         raise ConfigError(f"config key planner.routes: {routes} routes is not >= 1")
+    label = f"{routes} route{'s' if routes > 1 else ''}: "
+    began = time.perf_counter()
     data = _problem_data(prepared, routes)
     start_visits = [v for v in starting_visits(prepared, routes, settings, given) if v]
     importance = prepared.graph.importance
     *_, start_coverage = _measure(prepared, start_visits)
+    start_claim = float(importance[prepared.nodes[[v for r in start_visits for v in r]]].sum())
+    start_s = time.perf_counter() - began
+    log.info(
+        "%sstart built in %.1f s: coverage %.1f (claims %.1f), %d visits",
+        label,
+        start_s,
+        start_coverage,
+        start_claim,
+        sum(len(v) for v in start_visits),
+    )
     initial = pyvrp.Solution(data, [pyvrp.Route(data, [v - 1 for v in r], 0) for r in start_visits])
+    # the measured start is the initial solution's unless that is the empty one
+    measured: tuple[object, float, float] = (initial, start_coverage, start_claim)
     if not initial.is_feasible():
         initial = pyvrp.Solution(data, [])
+        measured = (None, math.nan, math.nan)
     if settings.iteration_limit is not None:
         stop = MaxIterations(settings.iteration_limit)
     else:
         stop = MaxRuntime(settings.time_limit_s)
-    recorder = _Recorder()
+    began = time.perf_counter()
+    recorder = _Recorder(label, settings.progress_s)
     params = pyvrp.SolveParams(ils=pyvrp.IteratedLocalSearchParams(callbacks=recorder))
     if prepared.neighbours is None:
         prepared.neighbours = compute_neighbours(data, params.neighbourhood)
     result = _solve(data, stop, settings.seed, params, initial, prepared.neighbours)
+    solve_s = time.perf_counter() - began
+    began = time.perf_counter()
     best = result.best if result.best.is_feasible() else initial
     flown, lengths, own, union = _measure(prepared, _visits(best))
     claimed = float(importance[prepared.nodes[[v for r in _visits(best) for v in r]]].sum())
-    start_claim = float(importance[prepared.nodes[[v for r in start_visits for v in r]]].sum())
     progress = [(0.0, start_coverage, start_claim)]
+    # a checkpoint whose best solution is the one measured before is not flown again
     for checkpoint in sorted(set(settings.progress_s)):
         if not 0 < checkpoint < result.runtime:
             continue
         found = [s for t, s in recorder.best if t <= checkpoint] or [initial]
-        visits = _visits(found[-1])
-        *_, cover = _measure(prepared, visits)
-        chosen = [v for r in visits for v in r]
-        progress.append((float(checkpoint), cover, float(importance[prepared.nodes[chosen]].sum())))
+        if found[-1] is not measured[0]:
+            visits = _visits(found[-1])
+            *_, cover = _measure(prepared, visits)
+            chosen = [v for r in visits for v in r]
+            measured = (found[-1], cover, float(importance[prepared.nodes[chosen]].sum()))
+        progress.append((float(checkpoint), measured[1], measured[2]))
     progress.append((float(result.runtime), union, claimed))
+    measure_s = time.perf_counter() - began
     cells = [prepared.graph.cells[p] for p in flown]
     order = np.argsort([-c for c in own], kind="stable")
     return PlannedSet(
@@ -440,6 +525,9 @@ def plan_routes(
         progress=progress,
         visits=_visits(best),
         time_limit_s=settings.time_limit_s,
+        start_s=start_s,
+        solve_s=solve_s,
+        measure_s=measure_s,
     )
 
 

@@ -28,6 +28,13 @@ SOLVER_COLUMNS = (
     "seed",
 )
 
+#: Where a base's planning time went (s; docs/outputs.md): reading the inputs (field, tables,
+#: distances), computing the distances (rule compute_distances), and per problem its
+#: starting solution, its solver (with set-up), flying and measuring its best solution and
+#: progress checkpoints, and its bounds. prepare_s (:data:`SOLVER_COLUMNS`) is the land graph
+#: and the problem's distances taken from the shared ones.
+PHASE_COLUMNS = ("read_s", "distances_s", "start_s", "solve_s", "measure_s", "bound_s")
+
 #: The walk shard columns a planned route fills, then the planner's own.
 PLAN_COLUMNS = [
     *WALK_COLUMNS,
@@ -43,6 +50,7 @@ PLAN_COLUMNS = [
     "bound_model",
     "gap",
     *SOLVER_COLUMNS,
+    *PHASE_COLUMNS,
 ]
 
 
@@ -51,14 +59,16 @@ def plans_table(
     problems: Mapping[str, PlannedSet],
     bounds: Mapping[str, tuple[float, float]],
     facts: Mapping[str, float | int],
+    bound_s: Mapping[str, float] | None = None,
 ) -> tuple[pd.DataFrame, list[np.ndarray]]:
     """One row per planned route of every problem (``single``, ``fleet``) of a base, with the
     walk shards' columns (outcome ``planned``; walker: the route's number within the base)
     and the problem's: its routes, set coverage, start and claimed coverage, ``bounds``
     (tight bound, docs/model.md bound) and gap, and the run ``facts`` (clients, prepare_s,
-    iteration_limit (-1: none), seed); the solver's iterations, wall and time limit (s) are
-    each problem's. Returns the table and the routes (flat
-    cell indices) in its row order."""
+    iteration_limit (-1: none), seed, read_s, distances_s); the solver's iterations, wall and
+    time limit (s) and the times of the phases (:data:`PHASE_COLUMNS`: start_s, solve_s,
+    measure_s, and ``bound_s``, s per problem; NaN where not given) are each problem's.
+    Returns the table and the routes (flat cell indices) in its row order."""
     rows, routes = [], []
     for problem, planned in problems.items():
         bound, bound_model = bounds[problem]
@@ -89,6 +99,10 @@ def plans_table(
                     "iterations": planned.iterations,
                     "wall_s": planned.wall_s,
                     "time_limit_s": planned.time_limit_s,
+                    "start_s": planned.start_s,
+                    "solve_s": planned.solve_s,
+                    "measure_s": planned.measure_s,
+                    "bound_s": np.nan if bound_s is None else float(bound_s[problem]),
                     **facts,
                 }
             )
