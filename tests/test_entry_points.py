@@ -13,10 +13,10 @@ import shapely
 from dronego.campaign.inputs import CampaignRunSettings, SortieSettings
 from dronego.campaign.run import CampaignOutputs, run_campaign, run_sorties
 from dronego.data.field import write_field
-from dronego.errors import ConfigError
+from dronego.errors import ConfigError, InputDataError
 from dronego.export.flight import MissionSettings
 from dronego.planner.plan import PlannerSettings
-from dronego.planner.run import run_planner
+from dronego.planner.run import run_distances, run_planner
 from dronego.routes.geometry import route_cells
 
 from helpers import MISSIONS, small_field
@@ -289,3 +289,58 @@ def test_a_campaign_sortie_fits_the_flight_time_at_the_plans_speed(fleet):
         assert longest <= 40.0 * (1 - reserve) + 1e-9
         own = PlannerSettings.from_config({**PLANNER, "reserve_share": reserve}, None, fleet, 3)
         assert own.budget_m == pytest.approx(52_666.67 * (1 - reserve), abs=0.01)
+
+
+def test_run_planner_and_run_sorties_read_the_distances_of_run_distances(project, fleet, tmp_path):
+    field, paths = project
+    settings = PlannerSettings.from_config(PLANNER, MFD_KM, fleet, 3)
+    distances = tmp_path / "distances" / "1.npz"
+    run_distances(
+        1, paths["field"], paths["bases"], settings.budget_m, settings.exact_radius_m, distances
+    )
+    inputs = (1, paths["field"], paths["bases"], paths["fleet"], settings)
+    direct = run_planner(*inputs, tmp_path / "a.parquet", tmp_path / "a.csv")
+    shared = run_planner(
+        *inputs, tmp_path / "b.parquet", tmp_path / "b.csv", distances_path=distances
+    )
+    same = ["problem", "vehicle", "distance_m", "coverage", "set_coverage", "claimed", "bound"]
+    pd.testing.assert_frame_equal(direct[same], shared[same])
+    a, b = pd.read_parquet(tmp_path / "a.parquet"), pd.read_parquet(tmp_path / "b.parquet")
+    assert [list(r) for r in a["route"]] == [list(r) for r in b["route"]]
+    assert (shared["distances_s"] > 0).all() and (shared["start_s"] > 0).all()
+    sorties = SortieSettings.from_config(
+        _keys(CAMPAIGN, "hours turnaround_min method time_limit_s iteration_limit"),
+        _keys(PLANNER, "routes reserve_share exact_radius_m"),
+        MFD_KM,
+        fleet,
+        3,
+        missions={"max_speed_ms": 0.8},
+    )
+    budget = sorties.planner.budget_m
+    assert budget < settings.budget_m  # flown slower: a subset of the clients
+    table, pool, _ = run_sorties(
+        1,
+        paths["field"],
+        paths["bases"],
+        paths["fleet"],
+        sorties,
+        tmp_path / "pool.parquet",
+        distances_path=distances,
+    )
+    assert len(pool.routes) > 0 and (table["distance_m"] <= budget + 1e-6).all()
+    base_cell = 15 * field.grid.width + 16
+    assert all(r[0] == base_cell and r[-1] == base_cell for r in pool.routes)
+    with pytest.raises(InputDataError, match="not of base 2"):
+        run_sorties(
+            2,
+            paths["field"],
+            paths["bases"],
+            paths["fleet"],
+            sorties,
+            tmp_path / "p2.parquet",
+            distances_path=distances,
+        )
+    with pytest.raises(InputDataError, match="not of base 2"):
+        run_planner(
+            2, *inputs[1:], tmp_path / "c.parquet", tmp_path / "c.csv", distances_path=distances
+        )
