@@ -5,6 +5,7 @@ progress in the log."""
 from __future__ import annotations
 
 import logging
+import subprocess
 from dataclasses import replace
 
 import numpy as np
@@ -15,7 +16,7 @@ from dronego.planner.distances import base_distances, read_distances, write_dist
 from dronego.planner.plan import PlannerSettings, plan_routes, prepare
 from dronego.routes.graph import bounded_distances
 
-from helpers import toy_field
+from helpers import job_counts, toy_field, workflow_command
 from validators import check_route
 
 SIZE = 48
@@ -149,3 +150,17 @@ def test_the_log_follows_the_solver(caplog, monkeypatch):
     done = [m for m in lines if "solver done: 400 iterations" in m]
     assert len(done) == 1, lines
     assert f"best claims {planned.claimed:.1f}" in done[0]
+
+
+@pytest.mark.parametrize(
+    "target", ["results/plans/1.parquet", "results/campaign/planner/pool/1.parquet"]
+)
+def test_plan_routes_and_plan_sorties_read_the_distances_of_their_base(target, tmp_path):
+    # a dry run of config/test.yaml for one base's plans (or pool): the distances are a job of
+    # their own, one for that base, which the planning job waits for
+    command = workflow_command(tmp_path, extra=("--dry-run", target))
+    result = subprocess.run(command, capture_output=True, text=True, timeout=300, check=False)
+    assert result.returncode == 0, result.stderr[-3000:]
+    counts = job_counts(result.stdout + result.stderr)
+    assert counts["compute_distances"] == 1, counts
+    assert counts.get("plan_routes", 0) + counts.get("plan_sorties", 0) == 1, counts
