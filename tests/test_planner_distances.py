@@ -164,3 +164,13 @@ def test_plan_routes_and_plan_sorties_read_the_distances_of_their_base(target, t
     counts = job_counts(result.stdout + result.stderr)
     assert counts["compute_distances"] == 1, counts
     assert counts.get("plan_routes", 0) + counts.get("plan_sorties", 0) == 1, counts
+
+
+def test_the_log_says_the_best_claim_at_each_checkpoint(caplog, monkeypatch):
+    monkeypatch.setattr("dronego.planner.plan.PROGRESS_LOG_S", 1e9)
+    s = replace(settings(), iteration_limit=100, progress_s=(1e-9,))
+    prepared = prepare(hilly_field(), BASE, s)
+    with caplog.at_level(logging.INFO, logger="dronego.planner.plan"):
+        plan_routes(prepared, 1, s)
+    lines = [r.getMessage() for r in caplog.records if " solver at " in r.getMessage()]
+    assert len(lines) == 1 and "(1 iterations)" in lines[0], lines

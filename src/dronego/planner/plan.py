@@ -388,16 +388,14 @@ def _solve(
     return ils.run(stop, False, False, params.display_interval)
 
 
-#: The longest the solver's log stays silent (s of solver time) while a new best solution
-#: has been found since its last progress line.
+#: The longest the solver's log stays silent (s of solver time).
 PROGRESS_LOG_S = 10.0
 
 
 class _Recorder(pyvrp.IteratedLocalSearchCallbacks):
     """Keeps every new best solution with its solver time, and logs the solver's progress: the
-    best solution's claimed coverage (its prize, in importance) when a new best was found
-    since the last line and a progress checkpoint (``checkpoints``, s) has passed or
-    :data:`PROGRESS_LOG_S` seconds have, and the end."""
+    best solution's claimed coverage (its prize, in importance) at each progress checkpoint
+    (``checkpoints``, s) and :data:`PROGRESS_LOG_S` seconds after the last line, and the end."""
 
     def __init__(self, label: str = "", checkpoints: Sequence[float] = ()) -> None:
         self.start = time.perf_counter()
@@ -406,7 +404,6 @@ class _Recorder(pyvrp.IteratedLocalSearchCallbacks):
         self._checkpoints = sorted(set(float(t) for t in checkpoints if t > 0))
         self._next = 0
         self._logged_s = 0.0
-        self._logged = 0
         self._iterations = 0
 
     def on_start(self, ils) -> None:
@@ -418,14 +415,12 @@ class _Recorder(pyvrp.IteratedLocalSearchCallbacks):
 
     def on_iteration(self, curr, cand, best, cost_evaluator) -> None:
         self._iterations += 1
-        if len(self.best) == self._logged:
-            return
         now = time.perf_counter() - self.start
         passed = False
         while self._next < len(self._checkpoints) and self._checkpoints[self._next] <= now:
             self._next, passed = self._next + 1, True
         if passed or now - self._logged_s >= PROGRESS_LOG_S:
-            self._log(now, self.best[-1][1])
+            self._log(now, best)
 
     def on_end(self, result) -> None:
         log.info(
@@ -437,7 +432,7 @@ class _Recorder(pyvrp.IteratedLocalSearchCallbacks):
         )
 
     def _log(self, now: float, best: pyvrp.Solution) -> None:
-        self._logged, self._logged_s = len(self.best), now
+        self._logged_s = now
         log.info(
             "%ssolver at %.1f s (%d iterations): best claims %.1f, %d routes, %d visits",
             self.label,
