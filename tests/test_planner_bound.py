@@ -15,7 +15,17 @@ from scipy.optimize import linprog
 
 from dronego.data.field import Field
 from dronego.data.grid import grid_for_bounds
-from dronego.planner.bound import chain_lp, gap, model_bound, nested_bound, nested_constraints
+from dronego.planner.bound import (
+    chain_lp,
+    gap,
+    half_bound,
+    half_constraints,
+    half_step_m,
+    model_bound,
+    nested_bound,
+    nested_constraints,
+    upper_bound,
+)
 from dronego.planner.plan import PlannerSettings, plan_base, plan_routes, prepare
 from dronego.planner.tables import plans_table
 from dronego.routes.graph import land_graph
@@ -148,15 +158,23 @@ def bounds(field, origin, budget, routes):
     graph = land_graph(field, origin, budget)
     return (
         nested_bound(graph, budget, routes),
+        half_bound(graph, budget, routes),
+        upper_bound(graph, budget, routes),
         model_bound(graph, budget, field.grid.cell_size, routes),
     )
 
 
 def check_order(field, origin, budget, routes):
+    """The exhaustive optimum is at most every bound; the nested and half-step bounds are at
+    most the cell-count bound and the planner's bound is their least. Returns (optimum,
+    nested, model)."""
     best = optimum(field, origin, budget, routes)
-    nested, model = bounds(field, origin, budget, routes)
+    nested, half, upper, model = bounds(field, origin, budget, routes)
     assert best <= nested + TOL, (best, nested)
+    assert best <= half + TOL, (best, half)
     assert nested <= model + TOL, (nested, model)
+    assert half <= model + TOL, (half, model)
+    assert upper == min(nested, half)
     return best, nested, model
 
 
@@ -291,6 +309,72 @@ def test_capacity_takes_the_least_slack_of_the_whole_set():
     )
 
 
+def test_half_step_charges():
+    """On flat 100 m cells: 100 m inside a straight road, 150 m at its dead ends (out to the
+    road neighbour and back, or on over a plain cell), 141.4 m inside a diagonal road, 170.7
+    m at its ends (half a diagonal road step and a whole plain one), 200 m for a lone road
+    cell (in and out over plain cells); never below the entering step."""
+    importance = np.zeros((7, 9))
+    importance[1, 1:6] = 1.0  # straight road
+    importance[[3, 4, 5], [6, 7, 8]] = 1.0  # diagonal road
+    importance[5, 1] = 1.0  # lone road cell
+    field = toy_field(importance)
+    graph = land_graph(field, (0, 0), 5000.0)
+    nodes, entry, *_ = nested_constraints(graph, 5000.0, 1)
+    cost, longest = half_step_m(graph, nodes)
+    diagonal = 100 * math.sqrt(2)
+    expected = {
+        (1, 1): 150.0,
+        (1, 2): 100.0,
+        (1, 3): 100.0,
+        (1, 4): 100.0,
+        (1, 5): 150.0,
+        (3, 6): diagonal / 2 + 100.0,
+        (4, 7): diagonal,
+        (5, 8): diagonal / 2 + 100.0,
+        (5, 1): 200.0,
+    }
+    got = {divmod(int(graph.cells[n]), 9): float(a) for n, a in zip(nodes, cost, strict=True)}
+    assert got == pytest.approx(expected)
+    assert np.all(cost >= entry) and np.all(longest == pytest.approx(diagonal))
+
+
+@pytest.mark.parametrize(
+    ("budget", "best", "nested", "half"), [(1000.0, 3, 5.34, 4.41), (1200.0, 4, 7.0, 5.41)]
+)
+def test_half_step_bound_tighter_for_lone_road_cells(budget, best, nested, half):
+    """Seven lone road cells two columns apart (flat, base at the west edge, importance 0):
+    every one costs a route two 100 m steps over plain cells, not one entering step, so the
+    half-step bound allows about one cell fewer per 200 m than the nested bound; both stay
+    above the exhaustive optimum."""
+    importance = np.zeros((5, 7))
+    for rc in [(0, 2), (2, 2), (4, 2), (0, 4), (2, 4), (4, 4), (2, 6)]:
+        importance[rc] = 1.0
+    field = toy_field(importance)
+    got = check_order(field, (2, 0), budget, 1)
+    graph = land_graph(field, (2, 0), budget)
+    assert got[:2] == (best, pytest.approx(nested, abs=0.01))
+    assert half_bound(graph, budget, 1) == pytest.approx(half, abs=0.01)
+    assert upper_bound(graph, budget, 1) == pytest.approx(half, abs=0.01)
+
+
+def test_half_step_charge_of_a_pier_end():
+    """A one-cell-wide strip of land, a road all along, base at its west end, B = 1000 m: the
+    best route flies to the east end (5 steps) and back, coverage 6. The end cell's only
+    neighbour is the road cell before it, entered twice: a = 50 + 100 m. The first road cell
+    pays a whole step to the base (no candidate) and half of one to its east: 150 m."""
+    land = np.zeros((3, 6), np.uint8)
+    land[1, :] = 1
+    field = toy_field(np.ones((3, 6)), land=land)
+    best, _, _ = check_order(field, (1, 0), 1000.0, 1)
+    assert best == 6.0
+    graph = land_graph(field, (1, 0), 1000.0)
+    nodes, *_ = nested_constraints(graph, 1000.0, 1)
+    cost, _ = half_step_m(graph, nodes)
+    assert cost == pytest.approx([150.0, 100.0, 100.0, 100.0, 150.0])
+    assert half_bound(graph, 1000.0, 1) == pytest.approx(6.0)
+
+
 def test_model_bound_counts_cells():
     """Flat 5 x 5, base in the middle (importance 0), B = 400 m: k = 4 steps, so 3 cells
     besides the base per route. Within 200 m: the 8 neighbours (importance 1) and the 4 cells
@@ -362,16 +446,20 @@ def test_chain_lp_matches_lp_solver(instance):
 
 @pytest.mark.parametrize("seed", range(6))
 @pytest.mark.parametrize("routes", [1, 2])
-def test_nested_bound_solves_its_lp(seed, routes):
+@pytest.mark.parametrize(
+    ("constraints", "bound"), [(nested_constraints, nested_bound), (half_constraints, half_bound)]
+)
+def test_nested_bound_solves_its_lp(seed, routes, constraints, bound):
     """The greedy with the Lagrange multiplier of the cell count reaches the optimum of the
-    whole LP (chain and cell count) that an LP solver finds."""
+    whole LP (chain and cell count) that an LP solver finds, for the nested and the half-step
+    bound's LP."""
     rng = np.random.default_rng(seed)
     importance = rng.choice([0.0, 0.5, 1.0, 2.0, 4.0], size=(15, 15), p=[0.3, 0.2, 0.2, 0.2, 0.1])
     elevation = rng.integers(0, 4, size=(15, 15)) * 30.0
     field = toy_field(importance, elevation)
     budget = float(rng.uniform(500, 1400))
     graph = land_graph(field, (7, 7), budget)
-    nodes, weight, level, capacity, count = nested_constraints(graph, budget, routes)
+    nodes, weight, level, capacity, count = constraints(graph, budget, routes)
     value = graph.importance[nodes].astype(float)
     rows = [np.where(level >= t, weight, 0.0) for t in range(len(capacity))]
     rows.append(np.ones(len(nodes)))
@@ -380,7 +468,7 @@ def test_nested_bound_solves_its_lp(seed, routes):
     )
     assert solved.status == 0
     base = float(graph.importance[graph.base])
-    assert nested_bound(graph, budget, routes) == pytest.approx(base - solved.fun, abs=1e-6)
+    assert bound(graph, budget, routes) == pytest.approx(base - solved.fun, abs=1e-6)
 
 
 # ---------------------------------------------------------------------------- random fields

@@ -63,6 +63,34 @@ bound, so the search needs no exactness: lambda = 0 is the chain LP alone, and l
 N-th largest candidate importance gives at most the N largest importances, so
 :func:`nested_bound` <= :func:`model_bound` whenever ``cell_m`` is at most the shortest step.
 
+Half-step bound (:func:`half_bound`). A road cell is not entered for free from where the
+route was: the step out of it counts too. Charge every step of the (cyclic) walk to the first
+visits of candidates at its two ends: half to each if both ends are first visits, all to the
+one if only one is, nothing if neither is (the base's visits, visits of other cells and
+repeated visits are no first visits). No step is charged more than its length, so the
+charges of one route total at most B. The first visit of c at position t (1 <= t <= m - 1)
+gets the charges of steps t and t + 1 (edges (v_{t-1}, c) and (c, v_{t+1}); for m = 2 both
+are edges to the base), at least a(c) = the least of w(u, c) f(u) + w(c, v) f(v) over two
+distinct neighbours u != v of c and of w(u, c) (f(u) + 1) over one neighbour u, where f(u)
+= 1/2 if u is a candidate and 1 otherwise: if v_{t-1} != v_{t+1}, a neighbour that is no
+candidate is no first visit, so its step is charged to c in full; if v_{t-1} = v_{t+1} = u,
+the two visits of u are distinct positions (for m = 2 the base's), at most one of them is
+u's first visit, so c gets at least w(u, c) / 2 + w(u, c), or 2 w(u, c) when u is no
+candidate. a(c) >= e(c) since both terms are sums of halves of edges at c; on flat 100 m
+cells it is 100 m inside a straight road (two road neighbours at 100 m), 141 m along a
+diagonal road, 150 m at a dead end and 200 m for a lone road cell.
+
+The threshold argument of the nested bound holds with these charges and a leak of two steps:
+with i, j as there, every first visit of a candidate of F_d lies at a position in i..j, so
+its charged steps are among i..j + 1; step i is charged to F_d only if v_i is in F_d (v_{i-1}
+is not), step j + 1 only if v_j is. With P = w_1 + ... + w_i >= max(D(v_i), w_i) and the
+suffix S after step j >= D(v_j) >= d, the charges of F_d are at most w_i + w_{j+1} + B - P -
+S <= B - 2 max(0, d - W_d), W_d the longest edge at a candidate of F_d (w_i - P <= min(0,
+w_i - d), and likewise w_{j+1} - S). With these capacities (times n for n routes, as
+there), the weights a(c) and the cell count, the LP is the nested bound's with other numbers,
+solved by the same greedy and multiplier; both are valid, and :func:`upper_bound`, the
+planner's bound, is the lesser.
+
 Lengths that decide integers or reachability (k, 2 D(c) <= B) take a relative slack of 1e-9, so
 that rounding in a route's summed length cannot exclude a feasible route; the capacities are
 continuous in B and take none.
@@ -287,9 +315,18 @@ def nested_bound(graph: LandGraph, budget_m: float, routes: int) -> float:
         return 0.0
     base = _base_importance(graph)
     nodes, weight, level, capacity, count = nested_constraints(graph, budget_m, routes)
-    if len(nodes) == 0 or count == 0:
-        return base
-    value = graph.importance[nodes].astype(np.float64)
+    return base + _chain_count_lp(graph.importance[nodes], weight, level, capacity, count)
+
+
+def _chain_count_lp(
+    value: np.ndarray, weight: np.ndarray, level: np.ndarray, capacity: np.ndarray, count: int
+) -> float:
+    """An upper bound of the LP of :func:`chain_lp` with the cell count sum_c x_c <= ``count``
+    added (its optimum up to the bisection's resolution, never below it): the chain greedy
+    under the Lagrange multiplier of the cell count, the least over the multipliers tried."""
+    if len(value) == 0 or count == 0:
+        return 0.0
+    value = value.astype(np.float64)
 
     def phi(lam: float) -> tuple[float, float]:
         total, used = _greedy(np.maximum(value - lam, 0.0), weight, level, capacity)
@@ -297,7 +334,7 @@ def nested_bound(graph: LandGraph, budget_m: float, routes: int) -> float:
 
     best, used = phi(0.0)
     if used <= count:  # the cell count is slack: the chain LP is the full LP
-        return base + best
+        return best
     lam_n = float(np.sort(value)[-count]) if count < len(value) else 0.0
     bound_n, used_n = phi(lam_n)
     best = min(best, bound_n)
@@ -310,7 +347,93 @@ def nested_bound(graph: LandGraph, budget_m: float, routes: int) -> float:
             lo = mid
         else:
             hi = mid
-    return base + best
+    return best
+
+
+# ---------------------------------------------------------------------------- half-step bound
+
+
+@njit(cache=True)
+def _half_steps(indptr, indices, data, nodes, candidate):
+    """a(c) and the longest edge at c (m) for each of ``nodes``; see :func:`half_step_m`."""
+    cost = np.empty(len(nodes))
+    longest = np.empty(len(nodes))
+    for k in range(len(nodes)):
+        c = nodes[k]
+        first = np.inf  # the two least w(u, c) f(u) over the neighbours u
+        second = np.inf
+        same = np.inf  # the least w(u, c) (f(u) + 1): out to u and back, u entered twice
+        top = 0.0
+        for i in range(indptr[c], indptr[c + 1]):
+            w = data[i]
+            f = 0.5 if candidate[indices[i]] else 1.0
+            if w * f < first:
+                second = first
+                first = w * f
+            elif w * f < second:
+                second = w * f
+            same = min(same, w * (f + 1.0))
+            top = max(top, w)
+        cost[k] = min(first + second, same)
+        longest[k] = top
+    return cost, longest
+
+
+def half_step_m(graph: LandGraph, nodes: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The half-step charge a(c) (m) of each of ``nodes``, the candidates, and the longest
+    edge (m) at each: a(c) is the least of w(u, c) f(u) + w(c, v) f(v) over two distinct
+    neighbours u, v and of w(u, c) (f(u) + 1) over one, with f = 1/2 on the candidates and 1
+    elsewhere (module docstring). At least ``entry_m``: on flat 100 m cells, 100 m inside a
+    straight road, 141 m along a diagonal one, 150 m at a dead end, 200 m for a lone road
+    cell."""
+    nodes = np.asarray(nodes, dtype=np.int64)
+    candidate = np.zeros(len(graph.importance), dtype=np.bool_)
+    candidate[nodes] = True
+    csr = graph.graph
+    return _half_steps(
+        csr.indptr.astype(np.int64),
+        csr.indices.astype(np.int64),
+        csr.data.astype(np.float64),
+        nodes,
+        candidate,
+    )
+
+
+def half_constraints(
+    graph: LandGraph, budget_m: float, routes: int
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, int]:
+    """The half-step bound's LP: (candidate nodes, weights a(c) in m, levels, capacities in m,
+    cell count N), as :func:`nested_constraints` with the weights of :func:`half_step_m` and
+    capacity t = n (B - 2 max(0, d_t - W_t)) for the candidates of level >= t, d_t the t-th
+    smallest distinct from_base value, W_t the longest edge at a candidate of level >= t."""
+    nodes, _, level, _, count = nested_constraints(graph, budget_m, routes)
+    cost, longest = half_step_m(graph, nodes)
+    thresholds = np.unique(graph.from_base[nodes].astype(np.float64))
+    top = np.zeros(len(thresholds))
+    np.maximum.at(top, level, longest)
+    top = np.maximum.accumulate(top[::-1])[::-1]  # over the levels >= t
+    capacity = routes * np.maximum(budget_m - 2.0 * np.maximum(thresholds - top, 0.0), 0.0)
+    return nodes, cost, level, capacity, count
+
+
+def half_bound(graph: LandGraph, budget_m: float, routes: int) -> float:
+    """Half-step bound of the coverage of ``routes`` routes of at most ``budget_m`` metres
+    (importance units): the base's importance plus the optimum of the nested bound's LP with
+    the half-step charges a(c) >= e(c) as weights and the capacities of
+    :func:`half_constraints` (module docstring). Never above :func:`model_bound`."""
+    _check(budget_m, routes)
+    if routes == 0:
+        return 0.0
+    nodes, weight, level, capacity, count = half_constraints(graph, budget_m, routes)
+    value = graph.importance[nodes]
+    return _base_importance(graph) + _chain_count_lp(value, weight, level, capacity, count)
+
+
+def upper_bound(graph: LandGraph, budget_m: float, routes: int) -> float:
+    """The planner's bound of the coverage of ``routes`` routes of at most ``budget_m`` metres
+    (importance units), the one its gap is computed from: the least of :func:`nested_bound`
+    and :func:`half_bound`, both valid."""
+    return min(nested_bound(graph, budget_m, routes), half_bound(graph, budget_m, routes))
 
 
 def gap(coverage: float, bound: float) -> float:
