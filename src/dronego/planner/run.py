@@ -11,7 +11,7 @@ import pandas as pd
 from dronego.data.field import read_field
 from dronego.files import StrPath, atomic_path
 from dronego.fleet.reconnaissance import base_drones, base_origin
-from dronego.planner.bound import model_bound, nested_bound
+from dronego.planner.bound import half_bound, model_bound, nested_bound
 from dronego.planner.plan import PlannerSettings, plan_base, prepare
 from dronego.planner.tables import plans_table, progress_table, write_plans
 
@@ -47,19 +47,25 @@ def run_planner(
     bounds = {}
     for problem, planned in problems.items():
         n = 1 if problem == "single" else fleet_routes
+        nested = nested_bound(prepared.graph, budget_m, n)
+        half = half_bound(prepared.graph, budget_m, n)
+        # The planner's bound is upper_bound's least of the two, computed once here.
         bounds[problem] = (
-            nested_bound(prepared.graph, budget_m, n),
+            min(nested, half),
             model_bound(prepared.graph, budget_m, prepared.cell_m, n),
         )
         log.info(
             "%s (%d routes): coverage %.1f (start %.1f, solver claimed %.1f), bound %.1f "
-            "(model bound %.1f), %d iterations in %.1f s, lengths %s m",
+            "(nested %.1f, half-step %.1f, model bound %.1f), %d iterations in %.1f s, "
+            "lengths %s m",
             problem,
             len(planned.routes),
             planned.set_coverage,
             planned.start_coverage,
             planned.claimed,
             bounds[problem][0],
+            nested,
+            half,
             bounds[problem][1],
             planned.iterations,
             planned.wall_s,
