@@ -8,12 +8,13 @@ import itertools
 import math
 
 import numpy as np
+import pandas as pd
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from scipy.optimize import linprog
 
-from dronego.data.field import Field
+from dronego.data.field import Field, write_field
 from dronego.data.grid import grid_for_bounds
 from dronego.planner.bound import (
     chain_lp,
@@ -27,6 +28,7 @@ from dronego.planner.bound import (
     upper_bound,
 )
 from dronego.planner.plan import PlannerSettings, plan_base, plan_routes, prepare
+from dronego.planner.run import run_planner
 from dronego.planner.tables import plans_table
 from dronego.routes.graph import land_graph
 
@@ -577,3 +579,40 @@ def test_a_budget_shorter_than_two_steps_flies_nothing_and_films_the_base():
     assert planned.set_coverage == pytest.approx(2.0)
     assert nested_bound(prepared.graph, 150.0, 1) == pytest.approx(planned.set_coverage)
     assert gap(planned.set_coverage, model_bound(prepared.graph, 150.0, CELL, 1)) == 0.0
+
+
+# ---------------------------------------------------------------------------- the planner's bound
+
+
+def test_run_planner_reports_the_least_bound(fleet, tmp_path):
+    """Parallel diagonal roads 4 columns apart: every road cell costs a route a 141 m step,
+    not the 100 m of its cheapest entering step, so the half-step bound is well below the
+    nested bound; the plans' bound is the least of the two and the gap is computed from it."""
+    rows, cols = np.mgrid[0:25, 0:25]
+    importance = ((rows - cols) % 4 == 0).astype(float)
+    field = toy_field(importance)
+    write_field(field, tmp_path / "field.tif")
+    pd.DataFrame({"base": [1], "row": [12], "col": [12]}).to_csv(
+        tmp_path / "bases.csv", index=False
+    )
+    pd.DataFrame({"base": [1], "drone": ["B"], "count": [2], "role": ["reconnaissance"]}).to_csv(
+        tmp_path / "fleet.csv", index=False
+    )
+    settings = PlannerSettings(budget_m=2000.0, time_limit_s=5.0, iteration_limit=30)
+    table = run_planner(
+        1,
+        tmp_path / "field.tif",
+        tmp_path / "bases.csv",
+        tmp_path / "fleet.csv",
+        settings,
+        tmp_path / "plans.parquet",
+        tmp_path / "progress.csv",
+    )
+    graph = land_graph(field, (12, 12), 2000.0)
+    for problem, routes in (("single", 1), ("fleet", 2)):
+        row = table[table["problem"] == problem].iloc[0]
+        nested, half = nested_bound(graph, 2000.0, routes), half_bound(graph, 2000.0, routes)
+        assert half < nested - 1.0
+        assert row["bound"] == pytest.approx(half)
+        assert row["set_coverage"] <= row["bound"] + TOL
+        assert row["gap"] == pytest.approx(gap(row["set_coverage"], half))
