@@ -49,7 +49,7 @@ def run_planner(
         n = 1 if problem == "single" else fleet_routes
         nested = nested_bound(prepared.graph, budget_m, n)
         half = half_bound(prepared.graph, budget_m, n)
-        # The planner's bound is upper_bound's least of the two, computed once here.
+        # the planner's bound, upper_bound's value, without computing both twice
         bounds[problem] = (
             min(nested, half),
             model_bound(prepared.graph, budget_m, prepared.cell_m, n),
