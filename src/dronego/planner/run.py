@@ -13,7 +13,7 @@ import pandas as pd
 from dronego.data.field import read_field
 from dronego.files import StrPath, atomic_path
 from dronego.fleet.reconnaissance import base_drones, base_origin
-from dronego.planner.bound import model_bound, nested_bound
+from dronego.planner.bound import half_bound, model_bound, nested_bound
 from dronego.planner.distances import base_distances, read_distances, write_distances
 from dronego.planner.plan import PlannerSettings, plan_base, prepare
 from dronego.planner.tables import plans_table, progress_table, write_plans
@@ -89,32 +89,41 @@ def run_planner(
         prepared.prepare_s,
     )
     # the bounds come first, so the log tells what the solver's progress is measured against
-    bounds, bound_s = {}, {}
+    bounds, bound_s, parts = {}, {}, {}
     for problem, n in (("single", 1), ("fleet", fleet_routes)):
         started = time.perf_counter()
-        bounds[problem] = (
+        parts[problem] = (
             nested_bound(prepared.graph, budget_m, n),
+            half_bound(prepared.graph, budget_m, n),
+        )
+        # the planner's bound, upper_bound's value, without computing both twice
+        bounds[problem] = (
+            min(parts[problem]),
             model_bound(prepared.graph, budget_m, prepared.cell_m, n),
         )
         bound_s[problem] = time.perf_counter() - started
         log.info(
-            "%s (%d routes): bound %.1f (model bound %.1f) in %.1f s",
+            "%s (%d routes): bound %.1f (nested %.1f, half-step %.1f, model bound %.1f) in %.1f s",
             problem,
             n,
-            *bounds[problem],
+            bounds[problem][0],
+            *parts[problem],
+            bounds[problem][1],
             bound_s[problem],
         )
     problems = plan_base(prepared, fleet_routes, settings)
     for problem, planned in problems.items():
         log.info(
             "%s (%d routes): coverage %.1f (start %.1f, solver claimed %.1f), bound %.1f "
-            "(model bound %.1f), %d iterations in %.1f s, lengths %s m",
+            "(nested %.1f, half-step %.1f, model bound %.1f), %d iterations in %.1f s, "
+            "lengths %s m",
             problem,
             len(planned.routes),
             planned.set_coverage,
             planned.start_coverage,
             planned.claimed,
             bounds[problem][0],
+            *parts[problem],
             bounds[problem][1],
             planned.iterations,
             planned.wall_s,
