@@ -54,6 +54,7 @@ from pathlib import Path
 
 from dronego.bench.data import bench_data
 from dronego.bench.fleet import bench_packing
+from dronego.bench.scale import CASES, bench_planner_scale
 from dronego.bench.solvers import bench_campaign, bench_planner
 from dronego.bench.walks import bench_missions, bench_walks
 
@@ -108,6 +109,55 @@ def main(argv: list[str] | None = None) -> int:
     planner.add_argument(
         "--iteration-limit", type=int, default=None, help="solver iterations per problem"
     )
+    planner.add_argument(
+        "--runs", type=int, default=1, help="repetitions; figures as median [min, max]"
+    )
+    scale = sub.add_parser(
+        "planner-scale", help="the planner at twice the MFD and on 50 m cells: size, memory"
+    )
+    scale.add_argument("--root", type=Path, default=ROOT, help="project root")
+    scale.add_argument(
+        "--results", type=Path, default=None, help="the run's results folder (<root>/results)"
+    )
+    scale.add_argument(
+        "--config",
+        type=Path,
+        default=None,
+        help="the run's config (<results>/report/config.yaml, else <root>/config/config.yaml)",
+    )
+    scale.add_argument(
+        "--out",
+        type=Path,
+        default=None,
+        help="where the fine fields are built and kept (<root>/resources/bench)",
+    )
+    scale.add_argument(
+        "--bases", type=int, nargs="+", default=None, help="bases to count (all of the run's)"
+    )
+    scale.add_argument(
+        "--run-bases",
+        type=int,
+        nargs="*",
+        default=[2],
+        help="bases whose cases are built and planned when they fit the cap (2)",
+    )
+    scale.add_argument("--cell-size", type=float, default=50.0, help="the fine field's cell (m)")
+    scale.add_argument(
+        "--time-limit", type=float, default=None, help="solver seconds per base (config)"
+    )
+    scale.add_argument(
+        "--iteration-limit", type=int, default=None, help="solver iterations per problem"
+    )
+    scale.add_argument(
+        "--cases",
+        nargs="+",
+        choices=CASES,
+        default=list(CASES),
+        help="today's problem, twice the MFD, the fine field",
+    )
+    scale.add_argument(
+        "--memory-cap", type=float, default=6.0, help="address-space cap of a case (GiB)"
+    )
     campaign = sub.add_parser(
         "campaign", help="the campaign's candidate sorties: joint vs sequential"
     )
@@ -155,6 +205,21 @@ def main(argv: list[str] | None = None) -> int:
             args.out,
             args.time_limit,
             args.iteration_limit,
+            args.runs,
+        )
+    elif args.command == "planner-scale":
+        bench_planner_scale(
+            args.root,
+            results,
+            args.config,
+            args.out or args.root / "resources" / "bench",
+            args.bases,
+            args.run_bases,
+            args.cell_size,
+            args.time_limit,
+            args.iteration_limit,
+            args.memory_cap,
+            tuple(args.cases),
         )
     elif args.command == "missions":
         bench_missions(args.root, results, args.walkers)

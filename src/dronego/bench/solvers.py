@@ -11,6 +11,15 @@ from dronego.bench.runs import needed_files, out_folder, run_config
 from dronego.fleet.tables import read_fleet_folder
 
 
+def _solver_seconds(table: pd.DataFrame) -> float:
+    """Solver seconds of a base's plans table: the sum of its problems' ``wall_s``, once when
+    the fleet is the single route (one route per base: one solve, two rows)."""
+    first = table.groupby("problem", sort=False).first()
+    if "fleet" in first.index and int(first.loc["fleet", "routes"]) == 1:
+        return float(first.loc["single", "wall_s"])
+    return float(first["wall_s"].sum())
+
+
 def bench_planner(
     root: Path,
     results: Path,
@@ -18,9 +27,23 @@ def bench_planner(
     out: Path | None,
     time_limit_s: float | None,
     iteration_limit: int | None,
+    runs: int = 1,
 ) -> None:
     """Plan every base of the run in ``results`` with :func:`dronego.planner.run.run_planner`
-    (plans written to ``out``, default a temporary folder) and compare with the run's walk."""
+    ``runs`` times (plans written to ``out``, default a temporary folder) and print per base
+    and problem the coverage against the best known (:data:`dronego.bench.figures.BEST_KNOWN`),
+    the bound and gap, and the base's overhead share (its wall time outside the solver over
+    the solver's), each as median [min, max] over the runs; with the run's walk when its
+    results hold one."""
+    import time
+
+    from dronego.bench.figures import (
+        against_best,
+        best_known,
+        format_spread,
+        machine_load,
+        overhead_share,
+    )
     from dronego.planner.plan import PlannerSettings
     from dronego.planner.run import run_planner
 
@@ -31,13 +54,24 @@ def bench_planner(
         "field": results / "field/field.tif",
         "bases": results / "bases/bases.csv",
         "fleet": results / "fleet/fleet.csv",
-        "walk summary": results / f"walks/{experiment}/summary.csv",
-        "walk fleet routes": results / f"combine/{experiment}/fleet_routes.csv",
     }
-    needed_files(needed, "the planner benchmark compares with a run's walks")
+    needed_files(needed, "the planner benchmark")
+    walk_files = {
+        "summary": results / f"walks/{experiment}/summary.csv",
+        "sets": results / f"combine/{experiment}/fleet_routes.csv",
+    }
+    has_walk = all(path.is_file() for path in walk_files.values())
     bases = pd.read_csv(needed["bases"])
-    walk_best = pd.read_csv(needed["walk summary"]).set_index("base")["best_coverage_feasible"]
-    walk_sets = pd.read_csv(needed["walk fleet routes"])
+    walk: dict[tuple[int, str], float] = {}
+    if has_walk:
+        best = pd.read_csv(walk_files["summary"]).set_index("base")["best_coverage_feasible"]
+        sets = pd.read_csv(walk_files["sets"])
+        for base in bases["base"]:
+            walk_set = sets[sets["base"] == base].sort_values("order")
+            walk[(int(base), "single")] = float(best.get(base, float("nan")))
+            walk[(int(base), "fleet")] = (
+                float(walk_set["union_NC"].iloc[-1]) if len(walk_set) else float("nan")
+            )
     fleet = read_fleet_folder(root / "config" / "fleet")
     overrides = {}
     if time_limit_s is not None:
@@ -54,51 +88,82 @@ def bench_planner(
     )
     print(
         f"planner on {len(bases)} bases of {results} (routes <= {settings.budget_m / 1000:.2f} "
-        f"km, solver {stop}) against the walk of experiment {experiment} "
-        "(its best feasible single route; its greedy fleet set)"
+        f"km, solver {stop}), {runs} run(s); {machine_load()}"
     )
-    header = (
-        f"{'base':>4} {'problem':>7} {'n':>2} {'clients':>7} {'prep s':>6} {'start':>7} "
-        f"{'coverage':>8} {'claimed':>8} {'bound':>7} {'gap':>5} {'iters':>7} {'solve s':>7} "
-        f"{'walk':>7} {'ratio':>6}"
-    )
-    print(header)
-    ratios: dict[str, list[float]] = {"single": [], "fleet": []}
-    with out_folder(out) as folder:
-        for base in bases["base"]:
-            base = int(base)
-            table = run_planner(
-                base,
-                needed["field"],
-                needed["bases"],
-                needed["fleet"],
-                settings,
-                Path(folder) / f"{base}.parquet",
-                Path(folder) / f"{base}_progress.csv",
-            )
-            walk_set = walk_sets[walk_sets["base"] == base].sort_values("order")
-            walk = {
-                "single": float(walk_best.get(base, float("nan"))),
-                "fleet": float(walk_set["union_NC"].iloc[-1]) if len(walk_set) else float("nan"),
-            }
-            for problem in table["problem"].unique():
-                row = table[table["problem"] == problem].iloc[0]
-                ratio = row["set_coverage"] / walk[problem] if walk[problem] > 0 else float("nan")
-                ratios[problem].append(ratio)
-                print(
-                    f"{base:>4} {problem:>7} {row['routes']:>2} {row['clients']:>7} "
-                    f"{row['prepare_s']:>6.1f} {row['start_coverage']:>7.1f} "
-                    f"{row['set_coverage']:>8.1f} {row['claimed']:>8.1f} {row['bound']:>7.1f} "
-                    f"{row['gap']:>5.2f} {row['iterations']:>7} "
-                    f"{row['wall_s']:>7.1f} {walk[problem]:>7.1f} {ratio:>6.2f}"
-                )
-    single_ok = all(r >= 5 for r in ratios["single"])
-    fleet_mean = sum(ratios["fleet"]) / len(ratios["fleet"]) if ratios["fleet"] else float("nan")
     print(
-        f"single route: min ratio {min(ratios['single']):.2f} (target >= 5 at every base: "
-        f"{'met' if single_ok else 'NOT met'}); fleet set: mean ratio {fleet_mean:.2f} "
-        f"(target >= 7: {'met' if fleet_mean >= 7 else 'NOT met'})"
+        "best known: issue 22's measurements at the Puerto Rico default run's bases "
+        "(dronego.bench.figures.BEST_KNOWN); overhead: (run_planner's wall time - solver "
+        "time) / solver time"
+        + (f"; walk: experiment {experiment}" if has_walk else "; no walk in these results")
     )
+    # figures[(base, problem)][name] = one value per run
+    figures: dict[tuple[int, str], dict[str, list[float]]] = {}
+    with out_folder(out) as folder:
+        for run in range(runs):
+            for base in bases["base"]:
+                base = int(base)
+                start = time.perf_counter()
+                table = run_planner(
+                    base,
+                    needed["field"],
+                    needed["bases"],
+                    needed["fleet"],
+                    settings,
+                    Path(folder) / f"{base}.parquet",
+                    Path(folder) / f"{base}_progress.csv",
+                )
+                wall_s = time.perf_counter() - start
+                solver_s = _solver_seconds(table)
+                for problem, rows in table.groupby("problem", sort=False):
+                    row = rows.iloc[0]
+                    known = best_known(problem, base)
+                    values = {
+                        "routes": float(row["routes"]),
+                        "clients": float(row["clients"]),
+                        "start": float(row["start_coverage"]),
+                        "coverage": float(row["set_coverage"]),
+                        "best": known,
+                        "vs best": against_best(float(row["set_coverage"]), known),
+                        "bound": float(row["bound"]),
+                        "gap": float(row["gap"]),
+                        "best gap": 1 - known / float(row["bound"]),
+                        "iterations": float(row["iterations"]),
+                        "solve s": float(row["wall_s"]),
+                        "prep s": float(row["prepare_s"]),
+                        "wall s": wall_s,
+                        "overhead": overhead_share(wall_s, [solver_s]),
+                    }
+                    if has_walk:
+                        values["walk"] = walk[(base, problem)]
+                    figure = figures.setdefault((base, problem), {})
+                    for name, value in values.items():
+                        figure.setdefault(name, []).append(value)
+            print(f"(run {run + 1} of {runs} done; {machine_load()})")
+    columns = [
+        ("coverage", 1),
+        ("vs best", 3),
+        ("bound", 1),
+        ("gap", 3),
+        ("iterations", 0),
+        ("solve s", 1),
+        ("prep s", 1),
+        ("wall s", 1),
+        ("overhead", 2),
+    ]
+    print(
+        f"{'base':>4} {'problem':>7} {'n':>2} {'clients':>7} {'best':>7} {'best gap':>8}  "
+        + "  ".join(name for name, _ in columns)
+        + ("  walk" if has_walk else "")
+    )
+    for (base, problem), figure in figures.items():
+        cells = [f"{name} {format_spread(figure[name], digits)}" for name, digits in columns]
+        print(
+            f"{base:>4} {problem:>7} {int(figure['routes'][0]):>2} {int(figure['clients'][0]):>7} "
+            f"{figure['best'][0]:>7.1f} {figure['best gap'][0]:>8.3f}  "
+            + "  ".join(cells)
+            + (f"  walk {figure['walk'][0]:.1f}" if has_walk else "")
+        )
+    print("(each figure: median [min, max] over the runs; vs best: coverage / best known)")
 
 
 def bench_campaign(
