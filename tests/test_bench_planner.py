@@ -52,6 +52,7 @@ def test_overhead_share_is_the_time_outside_the_solver_over_the_solvers():
 def test_spread_over_runs_is_min_median_max_without_nans():
     assert spread([3.0, 1.0, 2.0]) == (1.0, 2.0, 3.0)
     assert spread([4.0, 1.0, math.nan, 2.0, 3.0]) == (1.0, 2.5, 4.0)
+    assert spread([10.0, 1.0, 2.0]) == (1.0, 2.0, 10.0)  # the median, not the mean
     assert all(math.isnan(v) for v in spread([math.nan]))
     assert format_spread([2.0, 1.0, 3.0]) == "2.0 [1.0, 3.0]"
     assert format_spread([0.25], 2) == "0.25"
@@ -78,8 +79,9 @@ def test_count_clients_is_the_number_of_clients_prepare_gives_the_solver():
         assert count_clients(field, origin, budget_m) == prepare(field, origin, settings).clients
 
 
-def test_a_base_bbox_holds_every_point_within_its_radius():
-    lon, lat, radius = -66.785, 18.2985, 26_333.5
+@pytest.mark.parametrize("lat", [18.2985, 60.0, -45.0])
+def test_a_base_bbox_holds_every_point_within_its_radius(lat):
+    lon, radius = -66.785, 26_333.5
     west, south, east, north = base_bbox(lon, lat, radius)
     metres_per_degree = math.pi * 6_371_000.0 / 180.0
     for bearing in np.linspace(0.0, 2 * math.pi, 72, endpoint=False):
