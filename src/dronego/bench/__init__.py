@@ -1,5 +1,5 @@
 """Benchmarks that print figures: ``python -m dronego.bench packing``, ``... walks``,
-``... planner``, ``... campaign``, ``... missions`` and ``... data``.
+``... planner``, ``... planner-scale``, ``... campaign``, ``... missions`` and ``... data``.
 
 ``walks``: the walk engine on the Puerto Rico field from base 1 (K = 8, modified model):
 walks and accepted moves per second on 1 thread and on all cores, compile time apart, and
@@ -10,11 +10,26 @@ second per core, at least 500 times the reference per core.
 ``planner``: the planner (docs/model.md section 9) on every base of a ``make run``'s results
 by the workflow's entry point :func:`dronego.planner.run.run_planner`, with the run's config
 (or ``--time-limit``, the solver seconds of a base, shared by its problems as in the workflow;
-``--iteration-limit``): per base and problem the coverage (measured on the field), the
-solver's claimed coverage, the tight bound and gap, the preparation and solver times, against
-the walk's best feasible single route and greedy fleet set of the same run (experiment
-``planner.compare_experiment``). Targets: at least 5x the walk's best single route at every
-base, at least 7x the walk's fleet set on average over the bases.
+``--iteration-limit``), ``--runs`` times: per base and problem the coverage against the
+best-known value (:data:`dronego.bench.figures.BEST_KNOWN`, issue 22's measurements at the
+Puerto Rico bases), the nested bound, the gap of the plan and of the best known, the solver's
+iterations and seconds, the distances' seconds, the base's wall time and its overhead share
+(wall time of ``run_planner``, measured from outside, less the solver's seconds, over the
+solver's seconds; issue 22's target: at most 0.25 on an idle machine), each as median
+[min, max] over the runs, with the machine's load average and cores; and the walk's best
+feasible single route and greedy fleet set (experiment ``planner.compare_experiment``) when
+the results hold them.
+
+``planner-scale``: the planner on larger problems (:mod:`dronego.bench.scale`): per base
+today's problem, twice the MFD (the route budget doubled: four times the area in reach) and
+the default MFD on a field of ``--cell-size`` (50) m cells built from the mirror around the
+base (kept in ``--out``, default ``<root>/resources/bench``). Per case the clients and the
+estimated peak memory of the dense client matrices (32 bytes per client pair,
+:data:`dronego.bench.figures.STAGE_BYTES`); the cases of ``--run-bases`` (default base 2) whose
+estimate fits ``--memory-cap`` (6 GiB) less 1 GiB are planned in a child process capped at
+that address space: seconds of the distances, the rest of planning (starts, flying, the
+neighbourhood), the solver and the bound, peak resident memory, and each problem's coverage
+(start, bound, gap).
 
 ``campaign``: the two ways to plan the planner's candidate sorties of a base for the campaign
 (docs/model.md section 10), ``joint`` and ``sequential``, on every base of a ``make run``'s
@@ -100,7 +115,9 @@ def main(argv: list[str] | None = None) -> int:
         "--reference-walkers", type=int, default=200, help="walkers for the plain-Python reference"
     )
     walks.add_argument("--repeat", type=int, default=3, help="repetitions of each engine timing")
-    planner = sub.add_parser("planner", help="planned routes of every base vs the walk")
+    planner = sub.add_parser(
+        "planner", help="planned routes of every base vs the best known, bound, overhead"
+    )
     planner.add_argument("--root", type=Path, default=ROOT, help="project root")
     _run_options(planner)
     planner.add_argument(

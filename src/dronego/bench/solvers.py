@@ -138,6 +138,13 @@ def bench_planner(
                     figure = figures.setdefault((base, problem), {})
                     for name, value in values.items():
                         figure.setdefault(name, []).append(value)
+                    print(
+                        f"  run {run + 1} base {base} {problem}: coverage {values['coverage']:.1f}"
+                        f" (vs best {values['vs best']:.3f}), bound {values['bound']:.1f}, "
+                        f"{values['iterations']:.0f} iterations in {values['solve s']:.1f} s, "
+                        f"base wall {wall_s:.1f} s, overhead {values['overhead']:.2f}",
+                        flush=True,
+                    )
             print(f"(run {run + 1} of {runs} done; {machine_load()})")
     columns = [
         ("coverage", 1),
