@@ -28,7 +28,8 @@ from dronego.bench.figures import (
 
 GIB = 2**30
 #: Memory (bytes) a case needs beside its dense matrices: the interpreter, numba, the field,
-#: the land graph and lattice (about 0.5 GiB measured for today's bases), with room to spare.
+#: the land graph and lattice (0.40 to 0.57 GiB measured: the peak resident memory less the
+#: dense estimate, at 1 338 to 6 675 clients), with room to spare.
 OVERHEAD_BYTES = 1 * GIB
 
 
