@@ -194,3 +194,25 @@ def test_the_planner_scale_benchmark_counts_estimates_and_plans_the_cases(
     assert today[4] == str(36 + 28 - 1)
     # the figures of a planned case: times, peak memory, single and fleet coverage
     assert "failed" not in out and len(today) > 10
+
+
+def test_the_planner_benchmark_sets_the_plans_beside_the_runs_walk(capsys, root, toy_run):
+    from dronego.bench import main
+
+    (toy_run / "walks" / "modified").mkdir(parents=True)
+    (toy_run / "combine" / "modified").mkdir(parents=True)
+    pd.DataFrame({"base": [1], "best_coverage_feasible": [4.0]}).to_csv(
+        toy_run / "walks" / "modified" / "summary.csv", index=False
+    )
+    pd.DataFrame({"base": [1, 1], "order": [2, 1], "union_NC": [8.0, 5.0]}).to_csv(
+        toy_run / "combine" / "modified" / "fleet_routes.csv", index=False
+    )
+    main(["planner", "--root", str(root), "--results", str(toy_run), "--iteration-limit", "20"])
+    out = capsys.readouterr().out
+    rows = {line.split()[1]: line.split() for line in out.splitlines() if line[:4] == "   1"}
+    for problem, walk in (("single", 4.0), ("fleet", 8.0)):  # the set's last union
+        row = rows[problem]
+        coverage = float(row[row.index("coverage") + 1])
+        assert float(row[row.index("walk") + 1]) == walk
+        assert float(row[row.index("ratio") + 1]) == pytest.approx(coverage / walk, abs=0.01)
+    assert "against the walk: single route min ratio" in out

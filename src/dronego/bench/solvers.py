@@ -35,6 +35,7 @@ def bench_planner(
     the bound and gap, and the base's overhead share (its wall time outside the solver over
     the solver's), each as median [min, max] over the runs; with the run's walk when its
     results hold one."""
+    import statistics
     import time
 
     from dronego.bench.figures import (
@@ -135,6 +136,11 @@ def bench_planner(
                     }
                     if has_walk:
                         values["walk"] = walk[(base, problem)]
+                        values["walk ratio"] = (
+                            values["coverage"] / values["walk"]
+                            if values["walk"] > 0
+                            else float("nan")
+                        )
                     figure = figures.setdefault((base, problem), {})
                     for name, value in values.items():
                         figure.setdefault(name, []).append(value)
@@ -168,9 +174,24 @@ def bench_planner(
             f"{base:>4} {problem:>7} {int(figure['routes'][0]):>2} {int(figure['clients'][0]):>7} "
             f"{figure['best'][0]:>7.1f} {figure['best gap'][0]:>8.3f}  "
             + "  ".join(cells)
-            + (f"  walk {figure['walk'][0]:.1f}" if has_walk else "")
+            + (
+                f"  walk {figure['walk'][0]:.1f}  ratio {format_spread(figure['walk ratio'], 2)}"
+                if has_walk
+                else ""
+            )
         )
     print("(each figure: median [min, max] over the runs; vs best: coverage / best known)")
+    if has_walk:
+        single = [min(f["walk ratio"]) for (_, p), f in figures.items() if p == "single"]
+        fleet = [
+            statistics.median(f["walk ratio"]) for (_, p), f in figures.items() if p == "fleet"
+        ]
+        fleet_mean = sum(fleet) / len(fleet) if fleet else float("nan")
+        print(
+            f"against the walk: single route min ratio {min(single):.2f} (target >= 5 at every "
+            f"base: {'met' if min(single) >= 5 else 'NOT met'}); fleet set mean ratio "
+            f"{fleet_mean:.2f} (target >= 7: {'met' if fleet_mean >= 7 else 'NOT met'})"
+        )
 
 
 def bench_campaign(
