@@ -17,8 +17,9 @@ iterations and seconds, the distances' seconds, the base's wall time and its ove
 (wall time of ``run_planner``, measured from outside, less the solver's seconds, over the
 solver's seconds; issue 22's target: at most 0.25 on an idle machine), each as median
 [min, max] over the runs, with the machine's load average and cores; and the walk's best
-feasible single route and greedy fleet set (experiment ``planner.compare_experiment``) when
-the results hold them.
+feasible single route and greedy fleet set (experiment ``planner.compare_experiment``) and the
+ratios to them when the results hold them (targets: at least 5x the walk's best single route
+at every base, at least 7x its fleet set on average).
 
 ``planner-scale``: the planner on larger problems (:mod:`dronego.bench.scale`): per base
 today's problem, twice the MFD (the route budget doubled: four times the area in reach) and
