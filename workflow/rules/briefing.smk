@@ -3,14 +3,6 @@
 # drone's reach) and a zip for its team with the base's QGroundControl plans of every day, its
 # KML and the PDF. They read the first campaign source's outputs (the planner's when it runs).
 
-BRIEFING_SOURCE = CAMPAIGN_SOURCES[0]
-
-
-def briefing_campaign(name):
-    """The output ``name`` of plan_campaign for the briefings' source."""
-    return expand(getattr(rules.plan_campaign.output, name), source=BRIEFING_SOURCE)[0]
-
-
 rule write_briefing:
     input:
         unpack(fleet_inputs),

@@ -30,6 +30,8 @@ EXPERIMENTS = list(EXPERIMENT_SETTINGS)
 # The campaign sources that run (campaign.source: one name or a list), planner first, and the
 # walk experiment the walk source flies.
 CAMPAIGN_SOURCES = campaign_sources(config)
+# The campaign source the per-base briefings read (briefing.smk): the planner's when it runs.
+BRIEFING_SOURCE = CAMPAIGN_SOURCES[0]
 CAMPAIGN_WALKS = config["campaign"]["walk_experiment"]
 
 
@@ -189,6 +191,11 @@ def campaign_filmed(wildcards):
     """The files of campaign.filmed (routes already flown; a folder: its .plan files), so
     that a change re-plans the campaign; [] when it is null."""
     return [str(p) for p in filmed_paths(config["campaign"]["filmed"])]
+
+
+def briefing_campaign(name):
+    """The output ``name`` of plan_campaign for the briefings' source (rule write_briefing)."""
+    return expand(getattr(rules.plan_campaign.output, name), source=BRIEFING_SOURCE)[0]
 
 
 def briefing_targets(wildcards):
