@@ -23,51 +23,91 @@ from dronego.routes.graph import LandGraph, shortest_path
 
 
 @njit(cache=True)
+def _best_position(distance, route, size, c):
+    """The first position p minimising the added length of ``c`` between route[p] and
+    route[p + 1], and that length."""
+    best_p = -1
+    best_delta = 0
+    for p in range(size - 1):
+        i = route[p]
+        j = route[p + 1]
+        delta = distance[i, c] + distance[c, j] - distance[i, j]
+        if best_p < 0 or delta < best_delta:
+            best_p = p
+            best_delta = delta
+    return best_p, best_delta
+
+
+@njit(cache=True)
 def _insertion_route(distance, prize, budget, free, start):
-    """One route (client location indices, base 0 excluded) by cheapest insertion."""
+    """One route (client location indices, base 0 excluded) by cheapest insertion. Each free
+    client keeps its cheapest position (the first of least added length) and the node before
+    it, so an insertion updates it from the two new edges and recomputes it only where its
+    edge was the one split."""
     n = distance.shape[0]
     route = np.zeros(n + 1, dtype=np.int64)  # route[0] = route[size - 1] = 0: the base
+    position = np.zeros(n, dtype=np.int64)  # of each node in the route (the base at 0)
     size = 2
     length = 0
     for c in start:
         route[size - 1] = c
         route[size] = 0
+        position[c] = size - 1
         length += distance[route[size - 2], c] + distance[c, 0] - distance[route[size - 2], 0]
         size += 1
         free[c] = False
+    after = np.full(n, -1, dtype=np.int64)  # the node after which a client is cheapest
+    added = np.zeros(n, dtype=np.int64)
+    for c in range(1, n):
+        if free[c] and prize[c] > 0:
+            p, delta = _best_position(distance, route, size, c)
+            after[c] = route[p]
+            added[c] = delta
     while True:
         best_ratio = -1.0
         best_c = -1
-        best_p = -1
-        best_delta = 0
         for c in range(1, n):
             if not free[c] or prize[c] <= 0:
                 continue
-            c_best = -1
-            c_delta = 0
-            for p in range(size - 1):
-                i = route[p]
-                j = route[p + 1]
-                delta = distance[i, c] + distance[c, j] - distance[i, j]
-                if c_best < 0 or delta < c_delta:
-                    c_best = p
-                    c_delta = delta
-            if length + c_delta > budget:
+            if length + added[c] > budget:
                 continue
-            ratio = prize[c] / max(c_delta, 1)
+            ratio = prize[c] / max(added[c], 1)
             if ratio > best_ratio:
                 best_ratio = ratio
                 best_c = c
-                best_p = c_best
-                best_delta = c_delta
         if best_c < 0:
             break
+        u = after[best_c]
+        best_p = position[u]
+        w = route[best_p + 1]
         for q in range(size, best_p + 1, -1):
             route[q] = route[q - 1]
+            position[route[q]] = q
         route[best_p + 1] = best_c
+        position[best_c] = best_p + 1
+        position[0] = 0
         size += 1
-        length += best_delta
+        length += added[best_c]
         free[best_c] = False
+        for c in range(1, n):
+            if not free[c] or prize[c] <= 0:
+                continue
+            if after[c] == u:
+                p, delta = _best_position(distance, route, size, c)
+                after[c] = route[p]
+                added[c] = delta
+                continue
+            # The old cheapest edge still exists; the two new ones are (u, x) and (x, w).
+            old_p = position[after[c]]
+            d1 = distance[u, c] + distance[c, best_c] - distance[u, best_c]
+            d2 = distance[best_c, c] + distance[c, w] - distance[best_c, w]
+            if d1 < added[c] or (d1 == added[c] and best_p < old_p):
+                after[c] = u
+                added[c] = d1
+                old_p = best_p
+            if d2 < added[c] or (d2 == added[c] and best_p + 1 < old_p):
+                after[c] = best_c
+                added[c] = d2
     return route[1 : size - 1].copy()
 
 
