@@ -7,11 +7,20 @@ recomputed here from the field: the importance of its distinct cells.
 
 from __future__ import annotations
 
+import itertools
+import math
+
 import numpy as np
 import pytest
 
 from dronego.errors import ConfigError
-from dronego.planner.plan import PlannerSettings, plan_routes, prepare
+from dronego.planner.plan import (
+    DISTANCE_SCALE,
+    PlannerSettings,
+    plan_routes,
+    prepare,
+    starting_visits,
+)
 
 from helpers import square_loop, toy_field
 from validators import check_route
@@ -131,3 +140,47 @@ def test_a_base_at_sea_is_an_error():
     field = toy_field(10, square_loop(2, 2, 4, 1.0), sea=[(5, 5)])
     with pytest.raises(Exception, match="row 5, column 5"):
         prepare(field, (5, 5), PlannerSettings(budget_m=2000.0))
+
+
+def brute_force_best(prepared, budget):
+    """The most prize any single route can collect on the solver's matrix within ``budget``
+    (its units): Held-Karp over every subset of the clients."""
+    n = prepared.clients
+    d, prize = prepared.distance, prepared.prize
+    inf = np.iinfo(np.int64).max // 4
+    # length[mask][j]: shortest path base -> the clients of mask, ending at client j + 1.
+    length = np.full((1 << n, n), inf, dtype=np.int64)
+    for j in range(n):
+        length[1 << j, j] = d[0, j + 1]
+    best = 0
+    for mask in range(1, 1 << n):
+        for j in range(n):
+            here = length[mask, j]
+            if here >= inf:
+                continue
+            if here + d[j + 1, 0] <= budget:
+                members = [k for k in range(n) if mask >> k & 1]
+                best = max(best, int(prize[[k + 1 for k in members]].sum()))
+            for k in range(n):
+                if not mask >> k & 1:
+                    step = here + d[j + 1, k + 1]
+                    if step < length[mask | 1 << k, k]:
+                        length[mask | 1 << k, k] = step
+    return best
+
+
+@pytest.mark.parametrize("case", range(12))
+def test_the_start_collects_the_most_a_route_can_on_a_toy_field(case):
+    """Nine scattered road cells of random importance; the budget fits about half of them."""
+    rng = np.random.default_rng(case)
+    cells = rng.choice(np.arange(1, 144), size=9, replace=False)
+    roads = {(int(c) // 12, int(c) % 12): float(rng.integers(1, 6)) for c in cells}
+    field = toy_field(12, roads)
+    s = settings(2600.0)
+    prepared = prepare(field, (0, 0), s)
+    budget = math.floor(2600.0 * DISTANCE_SCALE)
+    (visits,) = starting_visits(prepared, 1, s)
+    assert len(set(visits)) == len(visits)
+    stops = [0, *visits, 0]
+    assert sum(prepared.distance[a, b] for a, b in itertools.pairwise(stops)) <= budget
+    assert prepared.prize[visits].sum() == brute_force_best(prepared, budget)

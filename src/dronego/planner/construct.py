@@ -116,15 +116,19 @@ def insertion_routes(
     prize: np.ndarray,
     budget: int,
     starts: list[np.ndarray],
+    taken: np.ndarray | None = None,
 ) -> list[np.ndarray]:
     """One route per ``starts`` entry (client location indices in visiting order, possibly
     empty), extended by cheapest insertion on an integer distance matrix (location 0 is the
     base) while its length stays at most ``budget`` (the matrix's units). Returns each
-    route's clients in visiting order; no client is in two routes."""
+    route's clients in visiting order; no client is in two routes, nor among ``taken``
+    (clients of other routes)."""
     distance = np.ascontiguousarray(distance, dtype=np.int64)
     prize = np.ascontiguousarray(prize, dtype=np.int64)
     free = np.ones(len(prize), dtype=np.bool_)
     free[0] = False
+    if taken is not None:
+        free[np.asarray(taken, dtype=np.int64)] = False
     for start in starts:
         free[np.asarray(start, dtype=np.int64)] = False
     routes = []
@@ -295,26 +299,28 @@ def branch_loop(
     return loop, float(importance[np.unique(loop)].sum())
 
 
-def turn_loop(
+def turn_loops(
     graph: LandGraph,
     tree: RoadTree,
     budget_m: float,
     importance: np.ndarray,
     turns: int,
     rng: np.random.Generator,
-) -> tuple[list[int], float]:
-    """The best loop base -> turning point -> base whose way out is the road tree's path and
-    whose way back is a shortest path of the road-weighted graph with the importance the way
-    out filmed removed, so it comes back along other roads. Turning points: ``turns`` road
-    cells drawn at random between budget / 8 and budget / 2.2 from the base (scoring them
-    by the importance or density of their way out did worse: the way back decides).
-    Returns the loop's nodes (base first and last) and its importance."""
+    keep: int = 1,
+) -> list[tuple[list[int], float]]:
+    """The ``keep`` best distinct loops base -> turning point -> base (best first) whose way
+    out is the road tree's path and whose way back is a shortest path of the road-weighted
+    graph with the importance the way out filmed removed, so it comes back along other roads.
+    Turning points: ``turns`` road cells drawn at random between budget / 8 and budget / 2.2
+    from the base (scoring them by the importance or density of their way out did worse: the
+    way back decides). Each loop: its nodes (base first and last) and its importance; none
+    when no loop fits."""
     base = graph.base
     span = (graph.from_base > budget_m / 8) & (graph.from_base < budget_m / 2.2)
     pool = np.flatnonzero((importance > 0) & span & np.isfinite(tree.length))
-    best: tuple[list[int], float] = ([base], float(importance[base]))
+    found: list[tuple[list[int], float]] = []
     if len(pool) == 0:
-        return best
+        return found
     chosen = rng.choice(pool, size=min(turns, len(pool)), replace=False)
     for turn in chosen:
         out = _tree_path(tree.parent, base, int(turn))
@@ -334,7 +340,27 @@ def turn_loop(
         loop = out + _tree_path(back_tree, int(turn), base)[1:]
         if _path_length(graph, loop) > budget_m:
             continue
-        coverage = float(importance[np.unique(loop)].sum())
-        if coverage > best[1]:
-            best = (loop, coverage)
-    return best
+        found.append((loop, float(importance[np.unique(loop)].sum())))
+    # Stable: of equal coverages the first drawn comes first, as the single best did.
+    found.sort(key=lambda item: -item[1])
+    distinct: list[tuple[list[int], float]] = []
+    for loop, coverage in found:
+        if all(loop != other for other, _ in distinct):
+            distinct.append((loop, coverage))
+        if len(distinct) == keep:
+            break
+    return distinct
+
+
+def turn_loop(
+    graph: LandGraph,
+    tree: RoadTree,
+    budget_m: float,
+    importance: np.ndarray,
+    turns: int,
+    rng: np.random.Generator,
+) -> tuple[list[int], float]:
+    """The best loop of :func:`turn_loops` (the base alone and its importance when none
+    fits)."""
+    loops = turn_loops(graph, tree, budget_m, importance, turns, rng, keep=1)
+    return loops[0] if loops else ([graph.base], float(importance[graph.base]))

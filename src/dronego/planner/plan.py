@@ -28,7 +28,7 @@ from dronego.data.field import Field
 from dronego.errors import ConfigError
 from dronego.fleet.reconnaissance import route_budget_m
 from dronego.fleet.tables import Fleet
-from dronego.planner.construct import branch_loop, insertion_routes, road_tree, turn_loop
+from dronego.planner.construct import branch_loop, insertion_routes, road_tree, turn_loops
 from dronego.routes.graph import LandGraph, client_distances, land_graph, shortest_paths
 
 log = logging.getLogger(__name__)
@@ -52,8 +52,9 @@ class PlannerSettings:
     ``exact_radius_m``: distances up to this are exact, longer ones flyable upper bounds;
     ``progress_s``: solver times (s) at which the best solution so far is measured;
     ``thetas``: how strongly the starting loops follow roads (0: shortest paths, towards 1:
-    roads only); ``turns``: turning points drawn per road-following loop; the best loop
-    over these is kept; ``routes``: routes a base flies at once (``planner.routes``; None: one
+    roads only); ``turns``: turning points drawn per road-following loop; ``loops``: the
+    best of these loops per theta that are filled and flown as candidate starts (the best
+    flown is kept); ``routes``: routes a base flies at once (``planner.routes``; None: one
     per reconnaissance drone of results/fleet/fleet.csv,
     :func:`dronego.fleet.reconnaissance.base_drones`).
     """
@@ -64,8 +65,9 @@ class PlannerSettings:
     seed: int = 0
     exact_radius_m: float = 3000.0
     progress_s: tuple[float, ...] = (5.0, 10.0, 15.0, 20.0, 30.0, 40.0)
-    thetas: tuple[float, ...] = (0.7, 0.8, 0.9)
+    thetas: tuple[float, ...] = (0.6, 0.7, 0.8, 0.9, 0.95)
     turns: int = 60
+    loops: int = 5
     routes: int | None = None
 
     @classmethod
@@ -84,7 +86,7 @@ class PlannerSettings:
         unless ``overrides`` gives ``budget_m`` (the campaign's sortie budget);
         ``exact_radius_m`` and ``routes`` are read here; ``time_limit_s``, ``iteration_limit`` and
         ``progress_s`` too unless ``overrides`` gives them (the campaign's pools, a benchmark's
-        limit), as it may give ``thetas`` and ``turns``; ``planner`` needs only the keys
+        limit), as it may give ``thetas``, ``turns`` and ``loops``; ``planner`` needs only the keys
         read."""
         readers = {
             "time_limit_s": float,
@@ -232,45 +234,75 @@ def starting_visits(
     settings: PlannerSettings,
     given: Sequence[Sequence[int]] = (),
 ) -> list[list[int]]:
-    """The starting solution: the ``given`` routes (client location indices, e.g. the best
-    single route when planning the fleet) and, for the others, the best road-following loop
-    (:func:`~dronego.planner.construct.turn_loop`,
-    :func:`~dronego.planner.construct.branch_loop`, for each of ``settings.thetas``) on the
-    importance the previous routes left, its road cells as visits; then every route extended
-    by cheapest insertion within the budget."""
+    """The starting solution (client location indices per route), built route after route on
+    the importance the previous routes left (the cells they fly over): the ``given`` routes
+    first (e.g. the best single route when planning the fleet), extended by cheapest
+    insertion; then, for each other route, the best flown of its candidate starts
+    (:func:`_candidate_starts`)."""
+    graph = prepared.graph
+    left = np.zeros_like(graph.importance)
+    left[prepared.nodes[1:]] = graph.importance[prepared.nodes[1:]]
+    budget = math.floor(prepared.budget_m * DISTANCE_SCALE)
+    taken = np.zeros(len(prepared.nodes), dtype=bool)
+    taken[0] = True
+    starts: list[list[int]] = []
+    for visits in list(given)[:routes]:
+        visits = np.array([int(v) for v in visits if not taken[v]], dtype=np.int64)
+        visits = _trim(prepared, visits, budget)
+        (filled,) = insertion_routes(
+            prepared.distance, prepared.prize, budget, [visits], np.flatnonzero(taken)
+        )
+        starts.append(_accept(prepared, filled, taken, left))
+    rng = np.random.default_rng(settings.seed)
+    for _ in range(routes - len(starts)):
+        best, best_coverage = np.zeros(0, dtype=np.int64), -1.0
+        for visits in _candidate_starts(prepared, settings, left, rng):
+            visits = _trim(prepared, visits[~taken[visits]], budget)
+            (filled,) = insertion_routes(
+                prepared.distance, prepared.prize, budget, [visits], np.flatnonzero(taken)
+            )
+            path, length = fly(prepared, filled)
+            coverage = float(left[np.unique(path)].sum()) if length <= prepared.budget_m else -1
+            if coverage > best_coverage:
+                best, best_coverage = filled, coverage
+        starts.append(_accept(prepared, best, taken, left))
+    return starts
+
+
+def _accept(
+    prepared: Prepared, visits: np.ndarray, taken: np.ndarray, left: np.ndarray
+) -> list[int]:
+    """Take a route's clients and clear the importance of the cells it flies over."""
+    taken[visits] = True
+    left[fly(prepared, visits)[0]] = 0.0
+    return [int(v) for v in visits]
+
+
+def _candidate_starts(
+    prepared: Prepared, settings: PlannerSettings, left: np.ndarray, rng: np.random.Generator
+) -> list[np.ndarray]:
+    """A route's candidate starts (client location indices in visiting order) on the
+    importance ``left``: no visit (cheapest insertion from the base alone) and, for each of
+    ``settings.thetas``, the road cells of the road-following loops
+    (:func:`~dronego.planner.construct.branch_loop` and the ``settings.loops`` best of
+    :func:`~dronego.planner.construct.turn_loops`)."""
     graph = prepared.graph
     location = np.full(graph.graph.shape[0], -1, dtype=np.int64)
     location[prepared.nodes] = np.arange(len(prepared.nodes))
-    left = np.zeros_like(graph.importance)
-    left[prepared.nodes[1:]] = graph.importance[prepared.nodes[1:]]
-    starts = []
-    for visits in list(given)[:routes]:
-        visits = [int(v) for v in visits if left[prepared.nodes[v]] > 0]
-        left[prepared.nodes[visits]] = 0.0
-        starts.append(np.array(visits, dtype=np.int64))
     link_m = prepared.distance / DISTANCE_SCALE
-    rng = np.random.default_rng(settings.seed)
-    for _ in range(routes - len(starts)):
-        loop, best = [graph.base], -1.0
-        for theta in settings.thetas:
-            tree = road_tree(graph, left, theta)
-            for candidate, coverage in (
-                branch_loop(graph, tree, settings.budget_m, left, prepared.nodes, link_m),
-                turn_loop(graph, tree, settings.budget_m, left, settings.turns, rng),
-            ):
-                if coverage > best:
-                    loop, best = candidate, coverage
-        visits = []
-        for node in loop:
-            loc = int(location[node])
-            if loc > 0 and left[node] > 0:
-                visits.append(loc)
-                left[node] = 0.0
-        starts.append(np.array(visits, dtype=np.int64))
-    budget = math.floor(prepared.budget_m * DISTANCE_SCALE)
-    starts = [_trim(prepared, start, budget) for start in starts]
-    filled = insertion_routes(prepared.distance, prepared.prize, budget, starts)
-    return [list(map(int, v)) for v in filled]
+    candidates = [np.zeros(0, dtype=np.int64)]
+    for theta in settings.thetas:
+        tree = road_tree(graph, left, theta)
+        loops = [branch_loop(graph, tree, settings.budget_m, left, prepared.nodes, link_m)]
+        loops += turn_loops(
+            graph, tree, settings.budget_m, left, settings.turns, rng, settings.loops
+        )
+        for loop, _ in loops:
+            cells = np.asarray(loop, dtype=np.int64)
+            cells = cells[(location[cells] > 0) & (left[cells] > 0)]
+            _, first = np.unique(cells, return_index=True)
+            candidates.append(location[cells[np.sort(first)]])
+    return candidates
 
 
 def _matrix_length(distance: np.ndarray, visits: np.ndarray) -> int:
