@@ -65,7 +65,7 @@ class PlannerSettings:
     seed: int = 0
     exact_radius_m: float = 3000.0
     progress_s: tuple[float, ...] = (5.0, 10.0, 15.0, 20.0, 30.0, 40.0)
-    thetas: tuple[float, ...] = (0.6, 0.7, 0.8, 0.9, 0.95)
+    thetas: tuple[float, ...] = (0.7, 0.9, 0.97, 0.99)
     turns: int = 60
     loops: int = 5
     routes: int | None = None
