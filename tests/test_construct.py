@@ -1,5 +1,6 @@
 """The planner's starting routes (docs/model.md section 9): cheapest insertion against a
-direct reading of its rule, written here from the docstring alone."""
+direct reading of its rule, written here from the docstring alone, and the turn loops
+checked by the independent route validator."""
 
 from __future__ import annotations
 
@@ -8,7 +9,11 @@ import itertools
 import numpy as np
 import pytest
 
-from dronego.planner.construct import insertion_routes
+from dronego.planner.construct import insertion_routes, road_tree, turn_loops
+from dronego.routes.graph import land_graph
+
+from helpers import square_loop, toy_field
+from validators import check_route
 
 
 def reference_insertion(distance, prize, budget, starts):
@@ -67,3 +72,29 @@ def test_cheapest_insertion_follows_its_rule(case):
     got = insertion_routes(distance, prize, budget, [np.asarray(s, dtype=np.int64) for s in starts])
     want = reference_insertion(distance, prize, budget, starts)
     assert [list(map(int, r)) for r in got] == want
+
+
+def test_turn_loops_are_feasible_loops_best_first():
+    """Three square loops of roads around a base: every loop is a K8 route base to base within
+    the budget, they come best first, and their importance is that of
+    their distinct cells."""
+    roads = {
+        **square_loop(2, 2, 6, 1.0),
+        **square_loop(2, 14, 6, 2.0),
+        **square_loop(14, 8, 6, 3.0),
+    }
+    field = toy_field(22, roads)
+    base, budget = (10, 10), 3600.0
+    graph = land_graph(field, base, budget)
+    left = graph.importance.copy()
+    tree = road_tree(graph, left, 0.9)
+    loops = turn_loops(graph, tree, budget, left, 40, np.random.default_rng(0), keep=4)
+    assert len(loops) >= 2
+    origin = base[0] * field.grid.width + base[1]
+    flat = field.importance.ravel().astype(float)
+    for loop, coverage in loops:
+        cells = graph.cells[np.asarray(loop)]
+        check_route(cells, origin, field.land, field.elevation, 100.0, budget, 8)
+        assert coverage == pytest.approx(flat[np.unique(cells)].sum())
+    coverages = [coverage for _, coverage in loops]
+    assert coverages == sorted(coverages, reverse=True)
