@@ -2,12 +2,13 @@
 
 A route starts as a road-following loop from the base: on the land graph whose steps cost
 less into important road cells (:func:`_road_weighted`), either out along the base's
-shortest-path tree to a turning point and back along other roads (:func:`turn_loop`), or two
+shortest-path tree to a turning point and back along other roads (:func:`turn_loops`), or two
 tree branches joined at their tips (:func:`branch_loop`). Its road cells are then the visits
 of a route that cheapest insertion extends (:func:`insertion_routes`): the client with the
 highest prize per metre of added length, inserted at its cheapest position, joins it while
-the route stays within the budget. Several routes are built one after the other, each from
-the importance the previous ones left.
+the route stays within the budget. The planner fills several such starts and keeps the best
+flown (:func:`dronego.planner.plan.starting_visits`); several routes are built one after the
+other, each from the importance the previous ones left.
 """
 
 from __future__ import annotations
@@ -350,17 +351,3 @@ def turn_loops(
         if len(distinct) == keep:
             break
     return distinct
-
-
-def turn_loop(
-    graph: LandGraph,
-    tree: RoadTree,
-    budget_m: float,
-    importance: np.ndarray,
-    turns: int,
-    rng: np.random.Generator,
-) -> tuple[list[int], float]:
-    """The best loop of :func:`turn_loops` (the base alone and its importance when none
-    fits)."""
-    loops = turn_loops(graph, tree, budget_m, importance, turns, rng, keep=1)
-    return loops[0] if loops else ([graph.base], float(importance[graph.base]))

@@ -4,7 +4,7 @@ The routes of n drones from one base are a team orienteering problem on the walk
 road cells within reach are optional clients whose prize is their importance, distances are
 over-land 3-D shortest paths (:mod:`dronego.routes.graph`), every route at most the budget
 MFD * (1 - reserve share). PyVRP's iterated local search solves it as a prize-collecting VRP,
-started from road-following loops filled by cheapest insertion
+started from the best flown of several road-following loops filled by cheapest insertion
 (:mod:`dronego.planner.construct`). The solution is flown along the shortest paths between the
 visited cells, so the route visits every cell on the way: its length and coverage are measured
 again on the field (coverage counts the importance of the distinct cells of all routes once).
