@@ -12,7 +12,9 @@ import math
 
 import numpy as np
 import pytest
+import pyvrp
 
+import dronego.planner.plan as plan_module
 from dronego.errors import ConfigError
 from dronego.planner.plan import (
     DISTANCE_SCALE,
@@ -184,3 +186,27 @@ def test_the_start_collects_the_most_a_route_can_on_a_toy_field(case):
     stops = [0, *visits, 0]
     assert sum(prepared.distance[a, b] for a, b in itertools.pairwise(stops)) <= budget
     assert prepared.prize[visits].sum() == brute_force_best(prepared, budget)
+
+
+def test_a_solver_best_that_films_less_than_the_start_gives_way_to_it(monkeypatch):
+    """The solver counts the clients it visits, the flown route every cell on the way, so its
+    best can film less than its start: the start is then kept. Here the solver gives back
+    a route of one client."""
+    loop = square_loop(5, 5, 8, 1.0)
+    field = toy_field(20, loop)
+    s = settings(4000.0)
+    prepared = prepare(field, (5, 5), s)
+
+    class Result:
+        runtime, num_iterations = 0.1, 1
+
+    def worse(data, *args):
+        result = Result()
+        result.best = pyvrp.Solution(data, [pyvrp.Route(data, [0], 0)])
+        return result
+
+    monkeypatch.setattr(plan_module, "_solve", worse)
+    planned = plan_routes(prepared, 1, s)
+    (cells,) = check_planned(field, (5, 5), 4000.0, planned)
+    assert planned.set_coverage == pytest.approx(planned.start_coverage)
+    assert flat_cells(field, loop) <= cells

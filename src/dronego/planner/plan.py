@@ -446,6 +446,11 @@ def plan_routes(
     result = _solve(data, stop, settings.seed, params, initial, prepared.neighbours)
     best = result.best if result.best.is_feasible() else initial
     flown, lengths, own, union = _measure(prepared, _visits(best))
+    if union < start_coverage and _visits(initial) == start_visits:
+        # The solver counts the clients it visits, the flown route every cell on the way: its
+        # best can film less than the start it came from, which is then kept.
+        best = initial
+        flown, lengths, own, union = _measure(prepared, _visits(best))
     claimed = float(importance[prepared.nodes[[v for r in _visits(best) for v in r]]].sum())
     start_claim = float(importance[prepared.nodes[[v for r in start_visits for v in r]]].sum())
     progress = [(0.0, start_coverage, start_claim)]
