@@ -323,6 +323,10 @@ def turn_loops(
     if len(pool) == 0:
         return found
     chosen = rng.choice(pool, size=min(turns, len(pool)), replace=False)
+    g = graph.graph
+    weighted = _road_weighted(graph, importance, tree.theta)
+    into = np.argsort(g.indices, kind="stable")  # the steps into each node, node by node
+    first = np.concatenate([[0], np.cumsum(np.bincount(g.indices, minlength=g.shape[0]))])
     for turn in chosen:
         out = _tree_path(tree.parent, base, int(turn))
         out_length = float(tree.length[turn])
@@ -330,8 +334,17 @@ def turn_loops(
             continue
         left = importance.copy()
         left[out] = 0.0
+        if left.max() == importance.max():
+            # The same scale (w_max): only the steps into the way out's cells change.
+            steps = np.concatenate([into[first[v] : first[v + 1]] for v in out])
+            data = weighted.data.copy()
+            top = float(importance.max())
+            data[steps] = g.data[steps] * (1.0 - tree.theta * left[g.indices[steps]] / top)
+            back_graph = sp.csr_matrix((data, g.indices, g.indptr), shape=g.shape)
+        else:
+            back_graph = _road_weighted(graph, left, tree.theta)
         _, back_tree = dijkstra(
-            _road_weighted(graph, left, tree.theta),
+            back_graph,
             indices=int(turn),
             return_predecessors=True,
             limit=budget_m - out_length,
