@@ -320,7 +320,7 @@ def turn_loops(
     span = (graph.from_base > budget_m / 8) & (graph.from_base < budget_m / 2.2)
     pool = np.flatnonzero((importance > 0) & span & np.isfinite(tree.length))
     found: list[tuple[list[int], float]] = []
-    if len(pool) == 0:
+    if len(pool) == 0 or turns < 1:
         return found
     chosen = rng.choice(pool, size=min(turns, len(pool)), replace=False)
     g = graph.graph
