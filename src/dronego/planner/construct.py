@@ -2,12 +2,13 @@
 
 A route starts as a road-following loop from the base: on the land graph whose steps cost
 less into important road cells (:func:`_road_weighted`), either out along the base's
-shortest-path tree to a turning point and back along other roads (:func:`turn_loop`), or two
+shortest-path tree to a turning point and back along other roads (:func:`turn_loops`), or two
 tree branches joined at their tips (:func:`branch_loop`). Its road cells are then the visits
 of a route that cheapest insertion extends (:func:`insertion_routes`): the client with the
 highest prize per metre of added length, inserted at its cheapest position, joins it while
-the route stays within the budget. Several routes are built one after the other, each from
-the importance the previous ones left.
+the route stays within the budget. The planner fills several such starts and keeps the best
+flown (:func:`dronego.planner.plan.starting_visits`); several routes are built one after the
+other, each from the importance the previous ones left.
 """
 
 from __future__ import annotations
@@ -23,51 +24,91 @@ from dronego.routes.graph import LandGraph, shortest_path
 
 
 @njit(cache=True)
+def _best_position(distance, route, size, c):
+    """The first position p minimising the added length of ``c`` between route[p] and
+    route[p + 1], and that length."""
+    best_p = -1
+    best_delta = 0
+    for p in range(size - 1):
+        i = route[p]
+        j = route[p + 1]
+        delta = distance[i, c] + distance[c, j] - distance[i, j]
+        if best_p < 0 or delta < best_delta:
+            best_p = p
+            best_delta = delta
+    return best_p, best_delta
+
+
+@njit(cache=True)
 def _insertion_route(distance, prize, budget, free, start):
-    """One route (client location indices, base 0 excluded) by cheapest insertion."""
+    """One route (client location indices, base 0 excluded) by cheapest insertion. Each free
+    client keeps its cheapest position (the first of least added length) and the node before
+    it, so an insertion updates it from the two new edges and recomputes it only where its
+    edge was the one split."""
     n = distance.shape[0]
     route = np.zeros(n + 1, dtype=np.int64)  # route[0] = route[size - 1] = 0: the base
+    position = np.zeros(n, dtype=np.int64)  # of each node in the route (the base at 0)
     size = 2
     length = 0
     for c in start:
         route[size - 1] = c
         route[size] = 0
+        position[c] = size - 1
         length += distance[route[size - 2], c] + distance[c, 0] - distance[route[size - 2], 0]
         size += 1
         free[c] = False
+    after = np.full(n, -1, dtype=np.int64)  # the node after which a client is cheapest
+    added = np.zeros(n, dtype=np.int64)
+    for c in range(1, n):
+        if free[c] and prize[c] > 0:
+            p, delta = _best_position(distance, route, size, c)
+            after[c] = route[p]
+            added[c] = delta
     while True:
         best_ratio = -1.0
         best_c = -1
-        best_p = -1
-        best_delta = 0
         for c in range(1, n):
             if not free[c] or prize[c] <= 0:
                 continue
-            c_best = -1
-            c_delta = 0
-            for p in range(size - 1):
-                i = route[p]
-                j = route[p + 1]
-                delta = distance[i, c] + distance[c, j] - distance[i, j]
-                if c_best < 0 or delta < c_delta:
-                    c_best = p
-                    c_delta = delta
-            if length + c_delta > budget:
+            if length + added[c] > budget:
                 continue
-            ratio = prize[c] / max(c_delta, 1)
+            ratio = prize[c] / max(added[c], 1)
             if ratio > best_ratio:
                 best_ratio = ratio
                 best_c = c
-                best_p = c_best
-                best_delta = c_delta
         if best_c < 0:
             break
+        u = after[best_c]
+        best_p = position[u]
+        w = route[best_p + 1]
         for q in range(size, best_p + 1, -1):
             route[q] = route[q - 1]
+            position[route[q]] = q
         route[best_p + 1] = best_c
+        position[best_c] = best_p + 1
+        position[0] = 0
         size += 1
-        length += best_delta
+        length += added[best_c]
         free[best_c] = False
+        for c in range(1, n):
+            if not free[c] or prize[c] <= 0:
+                continue
+            if after[c] == u:
+                p, delta = _best_position(distance, route, size, c)
+                after[c] = route[p]
+                added[c] = delta
+                continue
+            # The old cheapest edge still exists; the two new ones are (u, x) and (x, w).
+            old_p = position[after[c]]
+            d1 = distance[u, c] + distance[c, best_c] - distance[u, best_c]
+            d2 = distance[best_c, c] + distance[c, w] - distance[best_c, w]
+            if d1 < added[c] or (d1 == added[c] and best_p < old_p):
+                after[c] = u
+                added[c] = d1
+                old_p = best_p
+            if d2 < added[c] or (d2 == added[c] and best_p + 1 < old_p):
+                after[c] = best_c
+                added[c] = d2
     return route[1 : size - 1].copy()
 
 
@@ -76,15 +117,19 @@ def insertion_routes(
     prize: np.ndarray,
     budget: int,
     starts: list[np.ndarray],
+    taken: np.ndarray | None = None,
 ) -> list[np.ndarray]:
     """One route per ``starts`` entry (client location indices in visiting order, possibly
     empty), extended by cheapest insertion on an integer distance matrix (location 0 is the
     base) while its length stays at most ``budget`` (the matrix's units). Returns each
-    route's clients in visiting order; no client is in two routes."""
+    route's clients in visiting order; no client is in two routes, nor among ``taken``
+    (clients of other routes)."""
     distance = np.ascontiguousarray(distance, dtype=np.int64)
     prize = np.ascontiguousarray(prize, dtype=np.int64)
     free = np.ones(len(prize), dtype=np.bool_)
     free[0] = False
+    if taken is not None:
+        free[np.asarray(taken, dtype=np.int64)] = False
     for start in starts:
         free[np.asarray(start, dtype=np.int64)] = False
     routes = []
@@ -266,27 +311,33 @@ def branch_loop(
     return loop, float(importance[np.unique(loop)].sum())
 
 
-def turn_loop(
+def turn_loops(
     graph: LandGraph,
     tree: RoadTree,
     budget_m: float,
     importance: np.ndarray,
     turns: int,
     rng: np.random.Generator,
-) -> tuple[list[int], float]:
-    """The best loop base -> turning point -> base whose way out is the road tree's path and
-    whose way back is a shortest path of the road-weighted graph with the importance the way
-    out filmed removed, so it comes back along other roads. Turning points: ``turns`` road
-    cells drawn at random between budget / 8 and budget / 2.2 from the base (scoring them
-    by the importance or density of their way out did worse: the way back decides).
-    Returns the loop's nodes (base first and last) and its importance."""
+    keep: int = 1,
+) -> list[tuple[list[int], float]]:
+    """The ``keep`` best distinct loops base -> turning point -> base (best first) whose way
+    out is the road tree's path and whose way back is a shortest path of the road-weighted
+    graph with the importance the way out filmed removed, so it comes back along other roads.
+    Turning points: ``turns`` road cells drawn at random between budget / 8 and budget / 2.2
+    from the base (scoring them by the importance or density of their way out did worse: the
+    way back decides). Each loop: its nodes (base first and last) and its importance; none
+    when no loop fits."""
     base = graph.base
     span = (graph.from_base > budget_m / 8) & (graph.from_base < budget_m / 2.2)
     pool = np.flatnonzero((importance > 0) & span & np.isfinite(tree.length))
-    best: tuple[list[int], float] = ([base], float(importance[base]))
-    if len(pool) == 0:
-        return best
+    found: list[tuple[list[int], float]] = []
+    if len(pool) == 0 or turns < 1:
+        return found
     chosen = rng.choice(pool, size=min(turns, len(pool)), replace=False)
+    g = graph.graph
+    weighted = _road_weighted(graph, importance, tree.theta)
+    into = np.argsort(g.indices, kind="stable")  # the steps into each node, node by node
+    first = np.concatenate([[0], np.cumsum(np.bincount(g.indices, minlength=g.shape[0]))])
     for turn in chosen:
         out = _tree_path(tree.parent, base, int(turn))
         out_length = float(tree.length[turn])
@@ -298,8 +349,17 @@ def turn_loop(
         # search needs to go no farther (with a slack for the sum's rounding): the same way
         # back as a search to the whole limit, in a fraction of the time.
         limit = min(budget_m - out_length, out_length * (1 + 1e-9) + 1e-6)
+        if left.max() == importance.max():
+            # The same scale (w_max): only the steps into the way out's cells change.
+            steps = np.concatenate([into[first[v] : first[v + 1]] for v in out])
+            data = weighted.data.copy()
+            top = float(importance.max())
+            data[steps] = g.data[steps] * (1.0 - tree.theta * left[g.indices[steps]] / top)
+            back_graph = sp.csr_matrix((data, g.indices, g.indptr), shape=g.shape)
+        else:
+            back_graph = _road_weighted(graph, left, tree.theta)
         _, back_tree = dijkstra(
-            _road_weighted(graph, left, tree.theta),
+            back_graph,
             indices=int(turn),
             return_predecessors=True,
             limit=limit,
@@ -309,7 +369,13 @@ def turn_loop(
         loop = out + _tree_path(back_tree, int(turn), base)[1:]
         if _path_length(graph, loop) > budget_m:
             continue
-        coverage = float(importance[np.unique(loop)].sum())
-        if coverage > best[1]:
-            best = (loop, coverage)
-    return best
+        found.append((loop, float(importance[np.unique(loop)].sum())))
+    # Stable: of equal coverages the first drawn comes first, as the single best did.
+    found.sort(key=lambda item: -item[1])
+    distinct: list[tuple[list[int], float]] = []
+    for loop, coverage in found:
+        if all(loop != other for other, _ in distinct):
+            distinct.append((loop, coverage))
+        if len(distinct) == keep:
+            break
+    return distinct
