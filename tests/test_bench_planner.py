@@ -21,7 +21,7 @@ from dronego.bench.figures import (
     spread,
 )
 from dronego.bench.scale import base_bbox, count_clients
-from dronego.bench.solvers import _solver_seconds
+from dronego.bench.solvers import _search_seconds
 from dronego.planner.plan import PlannerSettings, prepare
 
 from helpers import square_loop, toy_field
@@ -91,13 +91,25 @@ def test_a_base_bbox_holds_every_point_within_its_radius(lat):
         assert west < lon + dlon < east and south < point_lat < north
 
 
-def test_the_solver_seconds_of_a_base_count_a_shared_solve_once():
+def test_the_search_seconds_of_a_base_are_starts_and_solves_a_shared_one_once():
     two = pd.DataFrame(
-        {"problem": ["single", "fleet", "fleet"], "routes": [1, 2, 2], "wall_s": [20, 40, 40]}
+        {
+            "problem": ["single", "fleet", "fleet"],
+            "routes": [1, 2, 2],
+            "start_s": [5.0, 8.0, 8.0],
+            "solve_s": [15.0, 32.0, 32.0],
+        }
     )
-    assert _solver_seconds(two) == 60.0
-    one = pd.DataFrame({"problem": ["single", "fleet"], "routes": [1, 1], "wall_s": [60, 60]})
-    assert _solver_seconds(one) == 60.0
+    assert _search_seconds(two) == 60.0
+    one = pd.DataFrame(
+        {
+            "problem": ["single", "fleet"],
+            "routes": [1, 1],
+            "start_s": [9.0, 9.0],
+            "solve_s": [51.0, 51.0],
+        }
+    )
+    assert _search_seconds(one) == 60.0
 
 
 @pytest.fixture

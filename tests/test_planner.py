@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import itertools
 import math
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -19,6 +20,7 @@ from dronego.errors import ConfigError
 from dronego.planner.plan import (
     DISTANCE_SCALE,
     PlannerSettings,
+    plan_base,
     plan_routes,
     prepare,
     starting_visits,
@@ -210,3 +212,38 @@ def test_a_solver_best_that_films_less_than_the_start_gives_way_to_it(monkeypatc
     (cells,) = check_planned(field, (5, 5), 4000.0, planned)
     assert planned.set_coverage == pytest.approx(planned.start_coverage)
     assert flat_cells(field, loop) <= cells
+
+
+def test_the_base_time_limit_bounds_the_starts_too(monkeypatch):
+    """plan_base: each problem's share of planner.time_limit_s bounds its start and its solver
+    together, so the solver gets what the start left (here a start made to take 0.4 s of a
+    1 s share), never less than MIN_SOLVER_SHARE of it; plan_routes alone gives the solver the
+    whole limit."""
+    import time
+
+    loop = square_loop(5, 5, 8, 1.0)
+    field = toy_field(20, loop)
+    s = PlannerSettings(budget_m=4000.0, time_limit_s=3.0, seed=3)
+    prepared = prepare(field, (5, 5), s)
+    given = []
+    real_runtime, real_start = plan_module.MaxRuntime, plan_module.starting_visits
+
+    def runtime(seconds):
+        given.append(seconds)
+        return real_runtime(seconds)
+
+    def slow_start(*args, **kwargs):
+        time.sleep(0.4)
+        return real_start(*args, **kwargs)
+
+    monkeypatch.setattr(plan_module, "MaxRuntime", runtime)
+    monkeypatch.setattr(plan_module, "starting_visits", slow_start)
+    problems = plan_base(prepared, 2, s)  # shares: 1 s (single) and 2 s (fleet)
+    assert len(given) == 2
+    assert 0.1 <= given[0] <= 1.0 - 0.4
+    assert 0.2 <= given[1] <= 2.0 - 0.4
+    for planned in problems.values():
+        assert planned.start_s >= 0.4
+    given.clear()
+    plan_routes(prepared, 1, replace(s, time_limit_s=1.0))
+    assert given == [1.0]

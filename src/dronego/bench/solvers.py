@@ -11,13 +11,15 @@ from dronego.bench.runs import needed_files, out_folder, run_config
 from dronego.fleet.tables import read_fleet_folder
 
 
-def _solver_seconds(table: pd.DataFrame) -> float:
-    """Solver seconds of a base's plans table: the sum of its problems' ``wall_s``, once when
-    the fleet is the single route (one route per base: one solve, two rows)."""
+def _search_seconds(table: pd.DataFrame) -> float:
+    """Search seconds of a base's plans table, what ``planner.time_limit_s`` bounds: the sum of
+    its problems' start (``start_s``) and solver (``solve_s``, with its set-up) seconds, once
+    when the fleet is the single route (one route per base: one solve, two rows)."""
     first = table.groupby("problem", sort=False).first()
+    search = first["start_s"] + first["solve_s"]
     if "fleet" in first.index and int(first.loc["fleet", "routes"]) == 1:
-        return float(first.loc["single", "wall_s"])
-    return float(first["wall_s"].sum())
+        return float(search.loc["single"])
+    return float(search.sum())
 
 
 def bench_planner(
@@ -32,8 +34,10 @@ def bench_planner(
     """Plan every base of the run in ``results`` with :func:`dronego.planner.run.run_planner`
     ``runs`` times (plans written to ``out``, default a temporary folder) and print per base
     and problem the coverage against the best known (:data:`dronego.bench.figures.BEST_KNOWN`),
-    the bound and gap, and the base's overhead share (its wall time outside the solver over
-    the solver's), each as median [min, max] over the runs; with the run's walk when its
+    the bound and gap, and the base's overhead share (its wall time outside the search, the
+    start and the solver that ``planner.time_limit_s`` bounds, over the search's; also without
+    the distances, which the workflow computes once per base for the planner and the
+    campaign), each as median [min, max] over the runs; with the run's walk when its
     results hold one."""
     import statistics
     import time
@@ -93,8 +97,9 @@ def bench_planner(
     )
     print(
         "best known: issue 22's measurements at the Puerto Rico default run's bases "
-        "(dronego.bench.figures.BEST_KNOWN); overhead: (run_planner's wall time - solver "
-        "time) / solver time"
+        "(dronego.bench.figures.BEST_KNOWN); overhead: (run_planner's wall time - search "
+        "time) / search time, the search being the starts and the solver (planner.time_limit_s "
+        "bounds both); 'no dist': the same without the distances' time"
         + (f"; walk: experiment {experiment}" if has_walk else "; no walk in these results")
     )
     # figures[(base, problem)][name] = one value per run
@@ -114,7 +119,8 @@ def bench_planner(
                     Path(folder) / f"{base}_progress.csv",
                 )
                 wall_s = time.perf_counter() - start
-                solver_s = _solver_seconds(table)
+                search_s = _search_seconds(table)
+                distances_s = float(table["distances_s"].iloc[0])
                 for problem, rows in table.groupby("problem", sort=False):
                     row = rows.iloc[0]
                     known = best_known(problem, base)
@@ -131,8 +137,10 @@ def bench_planner(
                         "iterations": float(row["iterations"]),
                         "solve s": float(row["wall_s"]),
                         "prep s": float(row["prepare_s"]),
+                        "start s": float(row["start_s"]),
                         "wall s": wall_s,
-                        "overhead": overhead_share(wall_s, [solver_s]),
+                        "overhead": overhead_share(wall_s, [search_s]),
+                        "no dist": overhead_share(wall_s - distances_s, [search_s]),
                     }
                     if has_walk:
                         values["walk"] = walk[(base, problem)]
@@ -148,7 +156,8 @@ def bench_planner(
                         f"  run {run + 1} base {base} {problem}: coverage {values['coverage']:.1f}"
                         f" (vs best {values['vs best']:.3f}), bound {values['bound']:.1f}, "
                         f"{values['iterations']:.0f} iterations in {values['solve s']:.1f} s, "
-                        f"base wall {wall_s:.1f} s, overhead {values['overhead']:.2f}",
+                        f"base wall {wall_s:.1f} s, overhead {values['overhead']:.2f} "
+                        f"({values['no dist']:.2f} without the distances)",
                         flush=True,
                     )
             print(f"(run {run + 1} of {runs} done; {machine_load()})")
@@ -160,8 +169,10 @@ def bench_planner(
         ("iterations", 0),
         ("solve s", 1),
         ("prep s", 1),
+        ("start s", 1),
         ("wall s", 1),
         ("overhead", 2),
+        ("no dist", 2),
     ]
     print(
         f"{'base':>4} {'problem':>7} {'n':>2} {'clients':>7} {'best':>7} {'best gap':>8}  "

@@ -40,6 +40,10 @@ log = logging.getLogger(__name__)
 #: solver maximises importance within the budget and uses length only to break ties.
 PRIZE_SCALE = 100_000.0
 
+#: The least share of a problem's time limit the solver gets when the limit bounds the start
+#: too (``plan_routes(start_in_limit=True)``), however long the start took.
+MIN_SOLVER_SHARE = 0.1
+
 
 @dataclass(frozen=True)
 class PlannerSettings:
@@ -481,10 +485,16 @@ def plan_routes(
     routes: int,
     settings: PlannerSettings,
     given: Sequence[Sequence[int]] = (),
+    start_in_limit: bool = False,
 ) -> PlannedSet:
     """Plan ``routes`` routes from the base of ``prepared`` (see the module docstring),
     starting from the ``given`` routes' visits (e.g. ``PlannedSet.visits`` of the single
-    route) and road-following loops for the rest."""
+    route) and road-following loops for the rest.
+
+    ``start_in_limit``: ``settings.time_limit_s`` bounds the search as a whole, the building of
+    the start and the solver's set-up included; the solver gets what they leave, at least
+    :data:`MIN_SOLVER_SHARE` of the limit (:func:`plan_base` does this). Otherwise the limit
+    is the solver's alone. An iteration limit is not affected."""
     if routes < 1:
         raise ConfigError(f"config key planner.routes: {routes} routes is not >= 1")
     label = f"{routes} route{'s' if routes > 1 else ''}: "
@@ -509,15 +519,20 @@ def plan_routes(
     if not initial.is_feasible():
         initial = pyvrp.Solution(data, [])
         measured = (None, math.nan, math.nan)
-    if settings.iteration_limit is not None:
-        stop = MaxIterations(settings.iteration_limit)
-    else:
-        stop = MaxRuntime(settings.time_limit_s)
     began = time.perf_counter()
     recorder = _Recorder(label, settings.progress_s)
     params = pyvrp.SolveParams(ils=pyvrp.IteratedLocalSearchParams(callbacks=recorder))
     if prepared.neighbours is None:
         prepared.neighbours = compute_neighbours(data, params.neighbourhood)
+    if settings.iteration_limit is not None:
+        stop = MaxIterations(settings.iteration_limit)
+    elif start_in_limit:
+        spent = start_s + time.perf_counter() - began
+        left = max(settings.time_limit_s - spent, MIN_SOLVER_SHARE * settings.time_limit_s)
+        log.info("%ssolver gets %.1f s of the %.1f s limit", label, left, settings.time_limit_s)
+        stop = MaxRuntime(left)
+    else:
+        stop = MaxRuntime(settings.time_limit_s)
     result = _solve(data, stop, settings.seed, params, initial, prepared.neighbours)
     solve_s = time.perf_counter() - began
     began = time.perf_counter()
@@ -569,18 +584,19 @@ def plan_base(
     """A base's two problems: ``single`` (one route) and ``fleet`` (``fleet_routes`` routes,
     started from the single route's visits; the same set when ``fleet_routes`` is 1).
 
-    ``settings.time_limit_s`` is the solver time of the base: the problems share it in
-    proportion to their routes (1 : n; with n = 2, a third and two thirds). An iteration
-    limit applies to each problem."""
+    ``settings.time_limit_s`` is the search time of the base, the starts included
+    (``start_in_limit``): the problems share it in proportion to their routes (1 : n; with
+    n = 2, a third and two thirds). An iteration limit applies to each problem."""
     if fleet_routes == 1:
-        single = plan_routes(prepared, 1, settings)
+        single = plan_routes(prepared, 1, settings, start_in_limit=True)
         return {"single": single, "fleet": single}
     share = settings.time_limit_s / (1 + fleet_routes)
-    single = plan_routes(prepared, 1, replace(settings, time_limit_s=share))
+    single = plan_routes(prepared, 1, replace(settings, time_limit_s=share), start_in_limit=True)
     fleet = plan_routes(
         prepared,
         fleet_routes,
         replace(settings, time_limit_s=share * fleet_routes),
         given=single.visits,
+        start_in_limit=True,
     )
     return {"single": single, "fleet": fleet}
