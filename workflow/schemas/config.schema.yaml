@@ -551,9 +551,11 @@ properties:
         exclusiveMaximum: 1
       time_limit_s:
         description: >-
-          Solver wall-clock time (s) per base (default 60), shared by its single-route and
-          fleet problems in proportion to their routes (1 : n; 20 s and 40 s with n = 2).
-          Results then vary slightly from run to run.
+          Search wall-clock time (s) per base (default 60): the starting routes and the
+          solver together, shared by its single-route and fleet problems in proportion to
+          their routes (1 : n; 20 s and 40 s with n = 2); the solver gets what a problem's
+          start leaves of its share, at least a tenth. Results then vary slightly from run to
+          run.
         type: number
         exclusiveMinimum: 0
       iteration_limit:
