@@ -207,7 +207,7 @@ def test_a_solver_best_that_films_less_than_the_start_gives_way_to_it(monkeypatc
         result.best = pyvrp.Solution(data, [pyvrp.Route(data, [0], 0)])
         return result
 
-    monkeypatch.setattr(plan_module, "_solve", worse)
+    monkeypatch.setattr(plan_module, "solve", worse)
     planned = plan_routes(prepared, 1, s)
     (cells,) = check_planned(field, (5, 5), 4000.0, planned)
     assert planned.set_coverage == pytest.approx(planned.start_coverage)

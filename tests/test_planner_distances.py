@@ -136,11 +136,11 @@ def test_a_file_that_is_not_distances_is_refused(tmp_path):
 
 
 def test_the_log_follows_the_solver(caplog, monkeypatch):
-    monkeypatch.setattr("dronego.planner.plan.PROGRESS_LOG_S", 0.0)
+    monkeypatch.setattr("dronego.planner.solver.PROGRESS_LOG_S", 0.0)
     field = hilly_field()
     s = replace(settings(), iteration_limit=400)
     prepared = prepare(field, BASE, s)
-    with caplog.at_level(logging.INFO, logger="dronego.planner.plan"):
+    with caplog.at_level(logging.INFO, logger="dronego.planner"):
         planned = plan_routes(prepared, 2, s)
     lines = [r.getMessage() for r in caplog.records]
     assert any(m.startswith("2 routes: start built in ") for m in lines), lines
@@ -167,10 +167,10 @@ def test_plan_routes_and_plan_sorties_read_the_distances_of_their_base(target, t
 
 
 def test_the_log_says_the_best_claim_at_each_checkpoint(caplog, monkeypatch):
-    monkeypatch.setattr("dronego.planner.plan.PROGRESS_LOG_S", 1e9)
+    monkeypatch.setattr("dronego.planner.solver.PROGRESS_LOG_S", 1e9)
     s = replace(settings(), iteration_limit=100, progress_s=(1e-9,))
     prepared = prepare(hilly_field(), BASE, s)
-    with caplog.at_level(logging.INFO, logger="dronego.planner.plan"):
+    with caplog.at_level(logging.INFO, logger="dronego.planner"):
         plan_routes(prepared, 1, s)
     lines = [r.getMessage() for r in caplog.records if " solver at " in r.getMessage()]
     assert len(lines) == 1 and "(1 iterations)" in lines[0], lines
