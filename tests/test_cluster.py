@@ -21,6 +21,7 @@ import time
 from collections import Counter
 from pathlib import Path
 
+import numpy as np
 import pandas as pd
 import pytest
 
@@ -58,7 +59,12 @@ LOCAL_RULES = local_rules() | {"all"}
 # Outputs that record how long the solver took (wall_s, prepare_s): compared without those
 # columns. The planner's progress is sampled at wall-clock times, so it is not compared.
 TIMED_TABLES = ("plans/*.parquet", "plans/summary.csv", "campaign/planner/pool/*.parquet")
+#: Columns of seconds measured on the clock: every timed table has the first two; the
+#: planner's plans also the time of each phase (docs/outputs.md).
 TIMING_COLUMNS = ["wall_s", "prepare_s"]
+PHASE_COLUMNS = ["read_s", "distances_s", "start_s", "solve_s", "measure_s", "bound_s"]
+#: The distances of a base (rule compute_distances) record the seconds they took.
+TIMED_ARRAYS = ("plans/distances/*.npz",)
 NOT_COMPARED = ("plans/*_progress.csv", "field/summary.json")
 COMPARED = ("**/*.parquet", "**/*.csv", "**/*.geojson", "**/*.plan", "**/*.npz", "**/*.json")
 
@@ -218,6 +224,8 @@ def test_results_are_identical_to_the_local_run(cluster_run, local_run):
     files = relative_files(local, COMPARED) - relative_files(local, NOT_COMPARED)
     assert relative_files(cluster, COMPARED) - relative_files(cluster, NOT_COMPARED) == files
     timed = relative_files(local, TIMED_TABLES)
+    timed_arrays = relative_files(local, TIMED_ARRAYS)
+    assert timed_arrays, "no distances file in the local run"
     for required in (
         "walks/modified/walks.parquet",
         "combine/modified/pairs.csv",
@@ -227,7 +235,7 @@ def test_results_are_identical_to_the_local_run(cluster_run, local_run):
         assert required in files
     assert any(name.startswith("walks/modified/1/shard_") for name in files)
     different = []
-    for name in sorted(files - timed):
+    for name in sorted(files - timed - timed_arrays):
         if (local / name).read_bytes() != (cluster / name).read_bytes():
             different.append(name)
     assert not different, f"differ between the local and the cluster run: {different}"
@@ -235,5 +243,10 @@ def test_results_are_identical_to_the_local_run(cluster_run, local_run):
         read = pd.read_parquet if name.endswith(".parquet") else pd.read_csv
         a, b = read(local / name), read(cluster / name)
         assert set(TIMING_COLUMNS) <= set(a.columns), name
-        drop = {"columns": TIMING_COLUMNS}
+        drop = {"columns": [c for c in TIMING_COLUMNS + PHASE_COLUMNS if c in a.columns]}
         pd.testing.assert_frame_equal(a.drop(**drop), b.drop(**drop))
+    for name in sorted(timed_arrays):
+        with np.load(local / name) as a, np.load(cluster / name) as b:
+            assert set(a.files) == set(b.files) and "compute_s" in a.files, name
+            for key in sorted(set(a.files) - {"compute_s"}):
+                np.testing.assert_array_equal(a[key], b[key], err_msg=f"{name}: {key}")
