@@ -78,6 +78,9 @@ fleet:
   container: config/fleet/container.csv
   mdc_factor: 1.3
   range_model: round_trip
+  # Speed of every range and reach (docs/model.md section 3): flown, the plans' ground speed
+  # min(drone speed, missions.max_speed_ms); catalogue, the drone table's (the paper's reading).
+  range_speed: flown
   tight_margin_km: 1.0
   spares_factor: 2
   tethered_per_base: 2
@@ -163,3 +166,15 @@ campaign:
   timezone: auto
   windows: daylight
   filmed: null
+  # A sortie that would film less than this share of its base's reach is not flown.
+  min_new_share: 0.005
+
+# Medical deliveries as an operation (docs/model.md section 13): loads split to reach, paths as
+# flown around the no-fly zones, a daily schedule on the drones' timeline, flight plans.
+delivery:
+  path: flown
+  split_loads: true
+  reserve_share: 0.1
+  windows: campaign
+  unload_min: 10
+  on_shortfall: warn

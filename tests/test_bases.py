@@ -408,7 +408,19 @@ def test_base_settings_are_read_from_the_config_keys():
     bad value is an error naming the key."""
     config = {
         "seed": 11,
-        "fleet": {"range_model": "paper", "tight_margin_km": 0.4},
+        "fleet": {
+            "range_model": "paper",
+            "tight_margin_km": 0.4,
+            "range_speed": "flown",
+            "mdc_factor": 1.25,
+        },
+        "delivery": {"path": "flown", "split_loads": True, "reserve_share": 0.15},
+        "missions": {
+            "max_speed_ms": 18.0,
+            "height_m": 60.0,
+            "min_clearance_m": 25.0,
+            "altitude_tolerance_m": 12.0,
+        },
         "bases": {
             "k_max": 2,
             "road_points": 700,
@@ -428,7 +440,20 @@ def test_base_settings_are_read_from_the_config_keys():
         seed=11,
         n_init=4,
         tight_margin_km=0.4,
+        path="flown",
+        split_loads=True,
+        reserve_share=0.15,
+        max_speed_ms=18.0,
+        mdc_factor=1.25,
+        height_m=60.0,
+        min_clearance_m=25.0,
+        altitude_tolerance_m=12.0,
     )
+    catalogue = {**config, "fleet": {**config["fleet"], "range_speed": "catalogue"}}
+    assert BaseSettings.from_config(catalogue).max_speed_ms is None
+    bad = {**config, "delivery": {**config["delivery"], "reserve_share": 1.0}}
+    with pytest.raises(ConfigError, match=r"config key delivery\.reserve_share"):
+        BaseSettings.from_config(bad)
     bad = {**config, "bases": {**config["bases"], "weight_growth": 1.0}}
     with pytest.raises(ConfigError, match=r"config key bases\.weight_growth"):
         BaseSettings.from_config(bad)

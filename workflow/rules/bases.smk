@@ -10,8 +10,10 @@ from dronego.fleet.base_settings import BaseSettings
 
 checkpoint cluster_bases:
     input:
+        unpack(fleet_inputs),
         field=rules.build_field.output.field,
         plans=rules.pack_cargo_bays.output.plans,
+        splits=rules.pack_cargo_bays.output.splits,
         destinations=project_path(config["destinations"]),
     output:
         gpkg="results/bases/bases.gpkg",
@@ -39,7 +41,7 @@ checkpoint cluster_bases:
 rule select_fleet:
     input:
         unpack(fleet_inputs),
-        plans=rules.pack_cargo_bays.output.plans,
+        splits=rules.pack_cargo_bays.output.splits,
         placements=rules.pack_cargo_bays.output.placements,
         bases=rules.cluster_bases.output.bases,
         assignment=rules.cluster_bases.output.assignment,
@@ -55,6 +57,7 @@ rule select_fleet:
         mem_mb=600,
         runtime=5,
     params:
+        reach=asdict(BaseSettings.from_config(config)),
         mdc_factor=config["fleet"]["mdc_factor"],
         range_model=config["fleet"]["range_model"],
         tight_margin_km=config["fleet"]["tight_margin_km"],

@@ -17,8 +17,10 @@ rule compute_ranges:
         runtime=5,
     params:
         mdc_factor=config["fleet"]["mdc_factor"],
+        range_speed=config["fleet"]["range_speed"],
+        max_speed_ms=config["missions"]["max_speed_ms"],
     message:
-        "Computing flight ranges under load (k = {params.mdc_factor})"
+        "Computing flight ranges under load (k = {params.mdc_factor}, {params.range_speed} speed)"
     script:
         "../scripts/compute_ranges.py"
 
@@ -31,6 +33,7 @@ rule pack_cargo_bays:
     output:
         plans="results/fleet/drone_plans.csv",
         placements="results/fleet/bay_placements.json",
+        splits="results/fleet/load_splits.csv",
         figure="results/fleet/bay_packings.png",
     log:
         "logs/pack_cargo_bays.log",

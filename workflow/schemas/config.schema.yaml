@@ -9,7 +9,7 @@ description: >-
 type: object
 additionalProperties: false
 required: [run, seed, region, destinations, data, field, fleet, bases, walks, analysis, learning,
-           planner, campaign, missions]
+           planner, campaign, delivery, missions]
 properties:
   seed:
     description: >-
@@ -283,8 +283,8 @@ properties:
       reach and count rules.
     type: object
     additionalProperties: false
-    required: [drones, bays, packages, container, mdc_factor, range_model, tight_margin_km,
-               spares_factor, tethered_per_base]
+    required: [drones, bays, packages, container, mdc_factor, range_model, range_speed,
+               tight_margin_km, spares_factor, tethered_per_base]
     properties:
       drones:
         description: CSV of the drone types (default config/fleet/drones.csv).
@@ -316,6 +316,13 @@ properties:
           empty) or "paper" (r <= D(l), what the paper's base placement implicitly uses).
         type: string
         enum: [round_trip, paper]
+      range_speed:
+        description: >-
+          The speed V of every range, reach and margin (docs/model.md sections 3 and 13):
+          flown (default), the plans' ground speed min(drone speed, missions.max_speed_ms);
+          catalogue, the drone table's speed (the paper's reading).
+        type: string
+        enum: [flown, catalogue]
       tight_margin_km:
         description: >-
           A destination whose reach margin (km: reach radius of the base's delivery drone
@@ -597,7 +604,7 @@ properties:
     type: object
     additionalProperties: false
     required: [source, hours, turnaround_min, method, time_limit_s, iteration_limit,
-               walk_experiment, targets, start, timezone, windows, filmed]
+               walk_experiment, targets, start, timezone, windows, filmed, min_new_share]
     properties:
       source:
         description: >-
@@ -710,6 +717,77 @@ properties:
               description: A file or folder of routes already flown.
               type: string
               minLength: 1
+      min_new_share:
+        description: >-
+          A sortie that would film less than this share of its base's reach (the road
+          importance within reach of the base) is not flown and its drone stays free (default
+          0.005).
+        type: number
+        minimum: 0
+        exclusiveMaximum: 1
+  delivery:
+    description: >-
+      Medical deliveries as an operation (docs/model.md section 13): each destination's day of
+      demand split into sorties within range as flown, scheduled every day of the campaign's
+      horizon on the delivery drones' timeline, with flight plans. Outputs under
+      results/delivery/.
+    type: object
+    additionalProperties: false
+    required: [path, split_loads, reserve_share, windows, unload_min, on_shortfall]
+    properties:
+      path:
+        description: >-
+          The base-to-destination distance of every reach and margin: flown (default), the
+          shortest path that stays out of every field.no_fly zone, flown at missions.height_m
+          over the terrain with missions.min_clearance_m along every leg, 3-D length (climbs
+          and descents counted); straight, the geodesic straight line (the paper's reading).
+        type: string
+        enum: [flown, straight]
+      split_loads:
+        description: >-
+          Whether a destination's day of demand may be split into several sorties, each
+          fitting the bay and the payload and each within range at its own load, fewest
+          sorties first (default true); false keeps one sortie per day's demand (the paper's
+          reading).
+        type: boolean
+      reserve_share:
+        description: >-
+          Share of the battery left after a delivery sortie (out loaded, back empty), in [0, 1)
+          (default 0.1).
+        type: number
+        minimum: 0
+        exclusiveMaximum: 1
+      windows:
+        description: >-
+          When delivery sorties may fly: campaign (default: campaign.windows); daylight; night
+          (the hours outside the daylight windows); a list of daily local windows
+          [HH:MM, HH:MM]; or null: round the clock.
+        oneOf:
+          - {type: string, enum: [campaign, daylight, night]}
+          - {type: "null"}
+          - type: array
+            minItems: 1
+            items:
+              description: A daily local window [start, end], start before end (HH:MM).
+              type: array
+              minItems: 2
+              maxItems: 2
+              items:
+                description: A local time of day, HH:MM.
+                type: string
+                pattern: "^([01][0-9]|2[0-3]):[0-5][0-9]$"
+      unload_min:
+        description: >-
+          Minutes a delivery drone stays landed at the destination to unload (default 10).
+        type: number
+        minimum: 0
+      on_shortfall:
+        description: >-
+          A delivery that no split brings within range as flown: warn (default: it is left out
+          of the schedule and named in the summary, the report and the briefing) or error
+          (the run stops, naming the destination, the path km and the range km).
+        type: string
+        enum: [warn, error]
   missions:
     description: The exported flight plans (GeoJSON, KML, QGroundControl).
     type: object

@@ -2,6 +2,7 @@
 
 from dronego.fleet.base_settings import BaseSettings
 from dronego.fleet.run import BasesOutputs, run_bases
+from dronego.fleet.tables import read_fleet
 from dronego.logs import setup_logging
 from dronego.plots.fleet import plot_bases
 
@@ -18,6 +19,8 @@ def main(snakemake) -> None:
         BasesOutputs(
             bases=output.bases, assignment=output.assignment, by_k=output.by_k, gpkg=output.gpkg
         ),
+        splits_path=inputs.splits,
+        fleet=read_fleet(inputs.drones, inputs.bays, inputs.packages, inputs.container),
     )
     plot_bases(
         run.field,

@@ -9,6 +9,7 @@ import pandas as pd
 from dronego.data.destinations import read_destinations
 from dronego.files import atomic_path, write_json
 from dronego.fleet.cargo import cargo_bay_plans, undecided_plans, unserved_destinations
+from dronego.fleet.loads import check_carriable, load_splits
 from dronego.fleet.tables import read_fleet
 from dronego.logs import setup_logging
 from dronego.plots.fleet import bay_packing_panels, plot_bay_packings
@@ -38,6 +39,17 @@ def main(snakemake) -> None:
             dest,
             ", ".join(f"{r.drone} {r.outcome}" for r in mine.itertuples()),
         )
+    start = time.perf_counter()
+    splits = load_splits(destinations, fleet)
+    check_carriable(splits, fleet, inputs.destinations)
+    log.info(
+        "best load splits of %d (destination, drone, sorties) in %.3f s, %d feasible",
+        len(splits),
+        time.perf_counter() - start,
+        int(splits["feasible"].sum()),
+    )
+    with atomic_path(snakemake.output.splits) as tmp:
+        splits.round(4).to_csv(tmp, index=False)
     with atomic_path(snakemake.output.plans) as tmp:
         plans.round(4).to_csv(tmp, index=False)
     write_json(snakemake.output.placements, placements)

@@ -7,7 +7,9 @@ from pathlib import Path
 import pandas as pd
 
 from dronego.files import atomic_path
+from dronego.fleet.base_settings import BaseSettings
 from dronego.fleet.bases import base_distances
+from dronego.fleet.run import reach_by_model
 from dronego.fleet.selection import fleet_warnings, medicine_transfers, select_fleet
 from dronego.fleet.tables import read_fleet
 from dronego.logs import setup_logging
@@ -21,10 +23,12 @@ def main(snakemake) -> None:
     fleet = read_fleet(inputs.drones, inputs.bays, inputs.packages, inputs.container)
     bases = pd.read_csv(inputs.bases)
     assignment = pd.read_csv(inputs.assignment)
+    settings = BaseSettings(**params.reach)
+    reach = reach_by_model(pd.read_csv(inputs.splits), fleet, settings)[settings.range_model]
     table = select_fleet(
         assignment,
         bases,
-        pd.read_csv(inputs.plans),
+        reach,
         fleet,
         params.range_model,
         params.spares_factor,

@@ -99,6 +99,13 @@ def _to_lonlat(crs: str) -> Transformer:
     return Transformer.from_crs(crs, "EPSG:4326", always_xy=True)
 
 
+def lonlat_of(field: Field, xy: np.ndarray) -> np.ndarray:
+    """Longitude and latitude (degrees, EPSG:4326) of points ``xy`` (n x 2, the field's CRS,
+    m)."""
+    lon, lat = _to_lonlat(str(field.grid.crs)).transform(xy[:, 0], xy[:, 1])
+    return np.column_stack([lon, lat])
+
+
 def flight_track(
     field: Field,
     route: np.ndarray,
@@ -136,14 +143,13 @@ def flight_track(
     t = field.grid.transform
     xy = np.column_stack([t.c + (cols + 0.5) * t.a, t.f + (rows + 0.5) * t.e])
     legs = np.sqrt((np.diff(xy, axis=0) ** 2).sum(axis=1) + np.diff(altitude) ** 2)
-    lon, lat = _to_lonlat(str(field.grid.crs)).transform(xy[:, 0], xy[:, 1])
     return FlightTrack(
         cells,
         xy,
         altitude,
         float(legs.sum()),
         float(lowest),
-        np.column_stack([lon, lat]),
+        lonlat_of(field, xy),
         len(route),
         terrain,
     )

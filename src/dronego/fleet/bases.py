@@ -12,6 +12,8 @@ status, margin and shortfall, never "any drone".
 from __future__ import annotations
 
 import logging
+import time
+from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -21,10 +23,12 @@ from sklearn.cluster import KMeans
 
 from dronego.data.field import Field
 from dronego.errors import ConfigError, InputDataError
+from dronego.export.flight import MissionSettings
 from dronego.fleet.base_settings import BaseSettings
 from dronego.fleet.ranges import reach_radius_km
-from dronego.fleet.selection import delivery_choice, drone_margins
+from dronego.fleet.selection import delivery_choice, drone_margins, split_sorties
 from dronego.fleet.tables import RANGE_MODELS
+from dronego.routes.flown import FlownPaths
 
 log = logging.getLogger(__name__)
 GEOD = Geod(ellps="WGS84")
@@ -62,11 +66,23 @@ def sample_road_points(roads: pd.DataFrame, n: int, seed: int) -> pd.DataFrame:
 
 
 def reach_table(plans: pd.DataFrame, range_model: str) -> pd.DataFrame:
-    """Reach radius (km) of each feasible (destination, drone) plan: columns destination,
-    drone, D_km, radius_km."""
+    """Reach radius (km) of each feasible (destination, drone) plan of the cargo-bay plans
+    (one sortie per day's demand): columns destination, drone, sorties (1), D_km, radius_km.
+    A reach table of :func:`dronego.fleet.loads.reach_options` (with ``radius_km``) is
+    returned as it is."""
+    if "radius_km" in plans.columns:
+        return plans
     feasible = plans[plans["feasible"]][["destination", "drone", "D_km"]].copy()
+    feasible.insert(2, "sorties", 1)
     feasible["radius_km"] = reach_radius_km(feasible["D_km"], range_model)
     return feasible
+
+
+def geodesic_distances(roads: pd.DataFrame, destinations: pd.DataFrame) -> dict[str, np.ndarray]:
+    """Geodesic distance (km) from every road cell to each destination: id -> array in the
+    order of ``roads`` (the straight line, the paper's reading)."""
+    lon, lat = roads["lon"].to_numpy(), roads["lat"].to_numpy()
+    return {d["id"]: geodesic_km(lon, lat, d["lon"], d["lat"]) for _, d in destinations.iterrows()}
 
 
 def geodesic_km(lon1, lat1, lon2, lat2) -> np.ndarray:
@@ -77,20 +93,22 @@ def geodesic_km(lon1, lat1, lon2, lat2) -> np.ndarray:
 
 
 def margins_by_drone(
-    lon: np.ndarray, lat: np.ndarray, destinations: pd.DataFrame, reach: pd.DataFrame
+    distances_km: dict[str, np.ndarray], destinations: pd.DataFrame, reach: pd.DataFrame
 ) -> dict[str, np.ndarray]:
-    """Worst reach margin (km; radius - distance, minimum over ``destinations``) at each point,
-    for every drone type that has a feasible plan for all of the destinations."""
+    """Worst reach margin (km; the farthest reach of any split minus the distance, minimum
+    over ``destinations``) at each point whose distance to each destination (km) is
+    ``distances_km[id]``, for every drone type that has a feasible plan for all of the
+    destinations: where it is >= 0 the drone reaches them all."""
     out = {}
     ids = list(destinations["id"])
+    points = len(next(iter(distances_km.values()))) if distances_km else 0
     for drone, group in reach.groupby("drone"):
-        radius = group.set_index("destination")["radius_km"]
+        radius = group.groupby("destination")["radius_km"].max()
         if not all(d in radius.index for d in ids):
             continue
-        worst = np.full(np.shape(lon), np.inf)
-        for _, d in destinations.iterrows():
-            dist = geodesic_km(lon, lat, d["lon"], d["lat"])
-            worst = np.minimum(worst, radius[d["id"]] - dist)
+        worst = np.full(points, np.inf)
+        for d in ids:
+            worst = np.minimum(worst, radius[d] - np.asarray(distances_km[d], float))
         out[drone] = worst
     return out
 
@@ -172,8 +190,18 @@ def place_bases(
     destinations: pd.DataFrame,
     plans: pd.DataFrame,
     settings: BaseSettings,
+    reach: dict[str, pd.DataFrame] | None = None,
+    distances_km: dict[str, np.ndarray] | None = None,
+    exact_km: Callable[[str, pd.Series], float] | None = None,
 ) -> BaseLayout:
     """Bases for ``k`` clusters (docs/model.md section 5) under ``settings``.
+
+    ``reach``: range model -> reach table of the load splits
+    (:func:`dronego.fleet.loads.reach_options`; None: the cargo-bay ``plans``, one sortie per
+    day's demand); ``distances_km``: destination id -> distance (km) from every road cell of
+    ``roads`` (the path as flown, :mod:`dronego.routes.flown`; None: the geodesic);
+    ``exact_km(destination id, road cell)``: the distance at the chosen cell, when
+    ``distances_km`` holds only a lower bound there (None: ``distances_km``'s).
 
     Destinations are oversampled so that together they weigh
     ``settings.destination_weight`` times all road points; k-means runs on projected
@@ -188,7 +216,10 @@ def place_bases(
     and status under ``settings.range_model``; a margin below ``settings.tight_margin_km``
     (km) is flagged tight.
     """
-    reach = reach_table(plans, settings.range_model)
+    tables = {model: reach_table(reach[model] if reach else plans, model) for model in RANGE_MODELS}
+    reach = tables[settings.range_model]
+    if distances_km is None:
+        distances_km = geodesic_distances(roads, destinations)
     planned = set(reach["destination"])
     dest_xy = destinations[["x", "y"]].to_numpy(float)
     road_xy = road_sample[["x", "y"]].to_numpy(float)
@@ -223,9 +254,7 @@ def place_bases(
         ids = list(mine["id"])
         d2 = (roads["x"] - centroids[b, 0]) ** 2 + (roads["y"] - centroids[b, 1]) ** 2
         servable = mine[mine["id"].isin(planned)]  # an unservable destination cannot decide
-        margins = margins_by_drone(
-            roads["lon"].to_numpy(), roads["lat"].to_numpy(), servable, reach
-        )
+        margins = margins_by_drone(distances_km, servable, reach)
         best = np.max(np.vstack(list(margins.values())), axis=0) if margins else None
         ok = best >= 0 if best is not None else np.zeros(len(roads), bool)
         if len(servable) == 0 or not ok.any():
@@ -234,16 +263,21 @@ def place_bases(
             choice = int(np.flatnonzero(ok)[np.argmin(d2.to_numpy()[ok])])
         cell = roads.iloc[choice]
         base_id = b + 1
-        dist = dict(
+        dist = {
+            d: float(distances_km[d][choice] if exact_km is None else exact_km(d, cell))
+            for d in ids
+        }
+        straight = dict(
             zip(ids, geodesic_km(cell["lon"], cell["lat"], mine["lon"], mine["lat"]), strict=True)
         )
-        delivery = delivery_choice(ids, dist, plans, settings.range_model)
+        delivery = delivery_choice(ids, dist, reach, settings.range_model)
         by_model = {
             model: delivery
             if model == settings.range_model
-            else drone_margins(delivery.drone, ids, dist, plans, model)
+            else drone_margins(delivery.drone, ids, dist, tables[model], model)
             for model in RANGE_MODELS
         }
+        flown = split_sorties(ids, dist, reach, settings.range_model)
         base_rows.append(
             {
                 "base": base_id,
@@ -266,15 +300,19 @@ def place_bases(
                 "destination": d,
                 "base": base_id,
                 "distance_km": r,
+                "straight_km": float(straight[d]),
                 "delivery_drone": delivery.drone or "",
+                "sorties": int(flown.at[d, delivery.drone])
+                if delivery.drone in flown.columns
+                else 0,
             }
-            options = reach[reach["destination"] == d]
             for model in RANGE_MODELS:
                 margin = by_model[model].margins_km[d]
                 row[f"margin_{model}_km"] = margin
                 row[f"reachable_{model}"] = bool(np.isfinite(margin) and margin >= 0)
-                radii = reach_radius_km(options["D_km"], model)
-                row[f"drones_{model}"] = ";".join(options["drone"][radii >= r].astype(str))
+                options = tables[model][tables[model]["destination"] == d]
+                radii = options.groupby("drone")["radius_km"].max()
+                row[f"drones_{model}"] = ";".join(radii.index[radii >= r].astype(str))
             margin = row[f"margin_{settings.range_model}_km"]
             reached = row[f"reachable_{settings.range_model}"]
             row["shortfall_km"] = max(0.0, -margin) if np.isfinite(margin) else np.nan
@@ -332,14 +370,18 @@ def choose_bases(
     destinations: pd.DataFrame,
     plans: pd.DataFrame,
     settings: BaseSettings,
+    reach: dict[str, pd.DataFrame] | None = None,
 ) -> tuple[BaseLayout, list[BaseLayout], pd.DataFrame]:
     """Try k = 1, 2, ... up to ``settings.k_max`` and keep the first k whose bases (each
     judged by its delivery drone) reach every destination under ``settings.range_model``;
     if none does, the layout of :func:`best_layout` (fewest unreachable, then smallest total
     shortfall in km, then smallest k), whose assignment table records each shortfall.
 
-    ``destinations`` must carry x, y (grid CRS, m) and lon, lat. Returns the chosen
-    layout, all layouts tried, and the sampled road points.
+    ``reach``: range model -> reach table of the load splits (None: the cargo-bay
+    ``plans``). Distances are those of ``settings.path``: the geodesic (``straight``) or
+    the path as flown (``flown``: :func:`flown_distances`). ``destinations`` must carry x,
+    y (grid CRS, m), lon, lat, row and col. Returns the chosen layout, all layouts tried,
+    and the sampled road points.
     """
     if settings.k_max > len(destinations):
         raise ConfigError(
@@ -349,6 +391,17 @@ def choose_bases(
     roads = road_cells(field)
     roads.attrs["crs"] = field.grid.crs
     sample = sample_road_points(roads, settings.road_points, settings.seed)
+    exact = None
+    if settings.path == "flown":
+        table = reach_table(reach[settings.range_model] if reach else plans, settings.range_model)
+        cutoff = float(table["radius_km"].max()) + 1.0 if len(table) else 0.0
+        distances = flown_distances(field, roads, destinations, settings.missions(), cutoff)
+        by_id = destinations.set_index("id")
+
+        def exact(d: str, cell: pd.Series) -> float:
+            return flown_km(field, cell, by_id.loc[d], settings.missions())
+    else:
+        distances = geodesic_distances(roads, destinations)
     layouts = []
     for k in range(1, settings.k_max + 1):
         layout = place_bases(
@@ -358,6 +411,9 @@ def choose_bases(
             destinations=destinations,
             plans=plans,
             settings=settings,
+            reach=reach,
+            distances_km=distances,
+            exact_km=exact,
         )
         log.info(
             "k=%d: delivery drones %s, unreachable %s (shortfall km %s) after %d reweighting "
@@ -372,6 +428,52 @@ def choose_bases(
         if not layout.unreachable:
             break
     return best_layout(layouts), layouts, sample
+
+
+def flown_distances(
+    field: Field,
+    roads: pd.DataFrame,
+    destinations: pd.DataFrame,
+    missions: MissionSettings,
+    cutoff_km: float = np.inf,
+) -> dict[str, np.ndarray]:
+    """The 3-D length (km) of the path as flown (:class:`dronego.routes.flown.FlownPaths`)
+    from every road cell of ``roads`` to each destination (columns row, col): id -> array in
+    the order of ``roads``. Cells farther than ``cutoff_km`` in a straight line (beyond every
+    drone's reach) keep that straight 2-D distance, a lower bound of their path: out of reach
+    either way; :func:`flown_km` gives any one cell's exactly."""
+    width = field.grid.width
+    size = field.grid.cell_size / 1000.0
+    rows, cols = roads["row"].to_numpy(np.int64), roads["col"].to_numpy(np.int64)
+    starts = rows * width + cols
+    out = {}
+    for _, d in destinations.iterrows():
+        start = time.perf_counter()
+        straight = np.hypot(rows - int(d["row"]), cols - int(d["col"])) * size
+        near = straight <= cutoff_km
+        paths = FlownPaths(field, int(d["row"]) * width + int(d["col"]), missions)
+        km = straight.copy()
+        km[near] = paths.lengths_km(starts[near])
+        out[d["id"]] = km
+        log.info(
+            "paths as flown to %s from %d of %d road cells (within %.1f km) in %.1f s "
+            "(%.0f %% round a no-fly zone)",
+            d["id"],
+            int(near.sum()),
+            len(starts),
+            cutoff_km,
+            time.perf_counter() - start,
+            100.0 * paths.detours / max(1, int(near.sum())),
+        )
+    return out
+
+
+def flown_km(field: Field, cell: pd.Series, destination: pd.Series, missions: MissionSettings):
+    """The 3-D length (km) of the path as flown from road ``cell`` (row, col) to
+    ``destination`` (row, col)."""
+    width = field.grid.width
+    paths = FlownPaths(field, int(destination["row"]) * width + int(destination["col"]), missions)
+    return float(paths.lengths_km(np.array([int(cell["row"]) * width + int(cell["col"])]))[0])
 
 
 def shortfall_text(shortfalls_km: dict[str, float]) -> str:

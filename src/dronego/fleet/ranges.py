@@ -3,6 +3,8 @@ ranges, in kilometres."""
 
 from __future__ import annotations
 
+from collections.abc import Mapping
+
 import numpy as np
 import pandas as pd
 
@@ -56,10 +58,19 @@ def destination_loads(destinations: pd.DataFrame, packages: pd.DataFrame) -> pd.
     )
 
 
-def compute_ranges(destinations: pd.DataFrame, fleet: Fleet, k: float) -> pd.DataFrame:
+def compute_ranges(
+    destinations: pd.DataFrame,
+    fleet: Fleet,
+    k: float,
+    speeds_kmh: Mapping[str, float] | None = None,
+) -> pd.DataFrame:
     """D(l) of every (destination, drone able to carry medical packages) for the destination's
     daily load, with MFD, reach radii under both models and the one-way transfer range.
 
+    Ranges are flown at ``speeds_kmh[drone]`` (km/h; docs/model.md section 13: the plans'
+    ground speed) or, when None, at the drone table's speed; ``speed_kmh`` records it, and
+    ``D_catalogue_km`` is D(l) at the drone table's speed (the paper's reading). MFD is
+    always at the drone table's speed (the reconnaissance routes' budget).
     Rows whose load exceeds the drone's payload have ``within_payload`` False and NaN ranges.
     """
     loads = destination_loads(destinations, fleet.packages)
@@ -68,10 +79,18 @@ def compute_ranges(destinations: pd.DataFrame, fleet: Fleet, k: float) -> pd.Dat
     for dest, load in loads.items():
         for drone, d in carriers.iterrows():
             ok = bool(load <= d["payload_lb"])
-            dist = (
-                float(round_trip_km(load, d["payload_lb"], d["speed_kmh"], d["flight_time_min"], k))
+            speed = float(d["speed_kmh"] if speeds_kmh is None else speeds_kmh[drone])
+            dist, catalogue = (
+                (
+                    float(round_trip_km(load, d["payload_lb"], speed, d["flight_time_min"], k)),
+                    float(
+                        round_trip_km(
+                            load, d["payload_lb"], d["speed_kmh"], d["flight_time_min"], k
+                        )
+                    ),
+                )
                 if ok
-                else np.nan
+                else (np.nan, np.nan)
             )
             rows.append(
                 {
@@ -80,12 +99,14 @@ def compute_ranges(destinations: pd.DataFrame, fleet: Fleet, k: float) -> pd.Dat
                     "load_lb": float(load),
                     "payload_lb": float(d["payload_lb"]),
                     "within_payload": ok,
+                    "speed_kmh": speed,
                     "D_km": dist,
+                    "D_catalogue_km": catalogue,
                     "MFD_km": float(max_flight_distance_km(d["speed_kmh"], d["flight_time_min"])),
                     "reach_round_trip_km": float(reach_radius_km(dist, "round_trip")),
                     "reach_paper_km": float(reach_radius_km(dist, "paper")),
                     "one_way_km": float(
-                        one_way_km(load, d["payload_lb"], d["speed_kmh"], d["flight_time_min"], k)
+                        one_way_km(load, d["payload_lb"], speed, d["flight_time_min"], k)
                     )
                     if ok
                     else np.nan,

@@ -26,6 +26,8 @@ from dronego.fleet.bases import (
     tight_text,
     unreachable_text,
 )
+from dronego.fleet.loads import range_speeds_kmh, reach_options
+from dronego.fleet.tables import RANGE_MODELS, Fleet
 
 log = logging.getLogger(__name__)
 
@@ -66,18 +68,37 @@ class BasesRun:
     sample: pd.DataFrame
 
 
+def reach_by_model(splits: pd.DataFrame, fleet: Fleet, settings: BaseSettings) -> dict:
+    """Range model -> reach table of the load ``splits`` (results/fleet/load_splits.csv) at
+    the ranges' speed, with the delivery reserve (:func:`dronego.fleet.loads.reach_options`);
+    without ``settings.split_loads`` only the one-sortie plans."""
+    if not settings.split_loads:
+        splits = splits[splits["sorties"] == 1]
+    speeds = range_speeds_kmh(fleet, settings.max_speed_ms)
+    return {
+        model: reach_options(
+            splits, fleet, settings.mdc_factor, speeds, model, settings.reserve_share
+        )
+        for model in RANGE_MODELS
+    }
+
+
 def run_bases(
     field_path: StrPath,
     destinations_path: StrPath,
     plans_path: StrPath,
     settings: BaseSettings,
     outputs: BasesOutputs,
+    splits_path: StrPath | None = None,
+    fleet: Fleet | None = None,
 ) -> BasesRun:
     """Place the bases (:func:`~dronego.fleet.bases.choose_bases`) on the field GeoTIFF at
     ``field_path`` for the destinations CSV at ``destinations_path`` and the cargo-bay plans
     of results/fleet/cargo_bays.csv (``plans_path``), warn of destinations out of reach or
     with tight margins (below ``settings.tight_margin_km`` km), and write ``outputs``: the
-    three CSVs rounded to 4 decimals and the GeoPackage."""
+    three CSVs rounded to 4 decimals and the GeoPackage. With ``splits_path``
+    (results/fleet/load_splits.csv) and the ``fleet`` tables, reach is judged by the load
+    splits (:func:`reach_by_model`) instead of one sortie per day's demand."""
     field = read_field(field_path)
     destinations = locate_destinations(
         read_destinations(destinations_path),
@@ -91,6 +112,9 @@ def run_bases(
         destinations=destinations,
         plans=pd.read_csv(plans_path),
         settings=settings,
+        reach=None
+        if splits_path is None or fleet is None
+        else reach_by_model(pd.read_csv(splits_path), fleet, settings),
     )
     if chosen.unreachable:
         log.warning(

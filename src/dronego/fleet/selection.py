@@ -11,6 +11,7 @@ import numpy as np
 import pandas as pd
 
 from dronego.errors import InputDataError
+from dronego.fleet.loads import split_margin
 from dronego.fleet.ranges import max_flight_distance_km, one_way_km, reach_radius_km
 from dronego.fleet.tables import SIZE, Fleet
 
@@ -24,24 +25,64 @@ def plan_margins(
     """Reach margin (km; reach radius of the plan minus the distance) of every feasible
     (destination, drone) plan for ``destinations`` at ``distances_km`` from a base.
 
+    ``plans`` is either the cargo-bay plans (results/fleet/drone_plans.csv: one sortie per
+    day's demand, radius from D_km under ``range_model``) or a reach table with a
+    ``radius_km`` column per (destination, drone, sorties) (:func:`dronego.fleet.loads.
+    reach_options`, already under its range model), whose margin is that of the split flown
+    (:func:`dronego.fleet.loads.split_margin`: the fewest sorties that reach).
+
     Rows: ``destinations`` in their order; columns: drone types with at least one feasible
     plan among them; NaN where the drone has no feasible plan for the destination.
     """
+    return _split_table(destinations, distances_km, plans, range_model)[0]
+
+
+def split_sorties(
+    destinations: Sequence[str],
+    distances_km: Mapping[str, float],
+    plans: pd.DataFrame,
+    range_model: str,
+) -> pd.DataFrame:
+    """The number of sorties of the split flown (0: none reaches) of every (destination,
+    drone) of :func:`plan_margins` (same rows and columns)."""
+    return _split_table(destinations, distances_km, plans, range_model)[1]
+
+
+def _split_table(
+    destinations: Sequence[str],
+    distances_km: Mapping[str, float],
+    plans: pd.DataFrame,
+    range_model: str,
+) -> tuple[pd.DataFrame, pd.DataFrame]:
+    """:func:`plan_margins` and :func:`split_sorties` together."""
     ids = list(destinations)
-    feasible = plans[plans["feasible"].astype(bool) & plans["destination"].isin(ids)]
-    if feasible.empty:
-        return pd.DataFrame(index=pd.Index(ids, name="destination"), dtype=float)
-    radius = reach_radius_km(feasible["D_km"], range_model)
-    distance = feasible["destination"].map(distances_km).to_numpy(float)
-    table = pd.DataFrame(
-        {"destination": feasible["destination"], "drone": feasible["drone"].astype(str)}
-    ).assign(margin_km=radius - distance)
-    wide = table.pivot_table(
-        index="destination", columns="drone", values="margin_km", aggfunc="max"
-    )
-    return wide.reindex(index=ids, columns=sorted(wide.columns)).rename_axis(
-        index="destination", columns="drone"
-    )
+    if "radius_km" in plans.columns:
+        options = plans[plans["destination"].isin(ids)]
+    else:
+        feasible = plans[plans["feasible"].astype(bool) & plans["destination"].isin(ids)]
+        options = pd.DataFrame(
+            {
+                "destination": feasible["destination"],
+                "drone": feasible["drone"].astype(str),
+                "sorties": 1,
+                "radius_km": reach_radius_km(feasible["D_km"], range_model),
+            }
+        )
+    index = pd.Index(ids, name="destination")
+    if options.empty:
+        empty = pd.DataFrame(index=index, dtype=float)
+        return empty, empty
+    drones = sorted(options["drone"].astype(str).unique())
+    margins = pd.DataFrame(np.nan, index=index, columns=drones)
+    sorties = pd.DataFrame(0, index=index, columns=drones)
+    for (dest, drone), group in options.groupby(["destination", "drone"]):
+        radii = np.full(int(group["sorties"].max()), np.nan)
+        radii[group["sorties"].to_numpy(int) - 1] = group["radius_km"].to_numpy(float)
+        margin, n = split_margin(radii, np.asarray([float(distances_km[dest])]))
+        margins.at[dest, str(drone)] = float(margin[0])
+        sorties.at[dest, str(drone)] = int(n[0])
+    margins = margins.rename_axis(columns="drone")
+    return margins, sorties.rename_axis(columns="drone")
 
 
 @dataclass(frozen=True)

@@ -98,16 +98,20 @@ def land_and_crs_rows(summary: Mapping[str, Any]) -> list[tuple[str, str]]:
 def range_comparison(ranges: pd.DataFrame, drones: pd.DataFrame, mdc_factor: float) -> pd.DataFrame:
     """The paper's D(l) table beside ours.
 
-    D(l) depends only on the drone and the load, so our value is taken from ``ranges``
-    (results/fleet/ranges.csv) where this run has a destination with that drone and load, and
-    is otherwise computed with the same formula (:func:`dronego.fleet.ranges.round_trip_km`) from
-    ``drones`` (the config's drone table, indexed or with a column ``drone``).
+    Like with like: the paper's values are at the drone table's speed, so ours are too
+    (``D_catalogue_km`` of ranges.csv, whatever ``fleet.range_speed`` the run flies its ranges
+    at; ``D_km`` in a ranges table without that column). D(l) depends only on the drone and
+    the load, so our value is taken from ``ranges`` (results/fleet/ranges.csv) where this run
+    has a destination with that drone and load, and is otherwise computed with the same
+    formula (:func:`dronego.fleet.ranges.round_trip_km`) from ``drones`` (the config's drone
+    table, indexed or with a column ``drone``).
     """
     from dronego.fleet.ranges import round_trip_km
 
     table_ = drones.set_index("drone") if "drone" in drones.columns else drones
-    ours = ranges.dropna(subset=["D_km"]).drop_duplicates(["drone", "load_lb"])
-    ours = ours.set_index(["drone", "load_lb"])["D_km"]
+    column = "D_catalogue_km" if "D_catalogue_km" in ranges.columns else "D_km"
+    ours = ranges.dropna(subset=[column]).drop_duplicates(["drone", "load_lb"])
+    ours = ours.set_index(["drone", "load_lb"])[column]
     out = PAPER_RANGES.copy()
     values, sources = [], []
     for r in out.itertuples():
