@@ -23,6 +23,7 @@ from shapely.geometry import LineString
 
 MAV_CMD_NAV_WAYPOINT = 16
 MAV_CMD_NAV_RETURN_TO_LAUNCH = 20
+MAV_CMD_NAV_LAND = 21
 MAV_CMD_NAV_TAKEOFF = 22
 MAV_CMD_DO_CHANGE_SPEED = 178
 MAV_CMD_NAV_FENCE_POLYGON_VERTEX_EXCLUSION = 5002
@@ -78,6 +79,15 @@ class MavsdkReader:
         if system is None:
             raise RuntimeError("MAVSDK: no autopilot appeared on the loopback link")
         self._mission = MissionRaw(system)
+
+    def close(self) -> None:
+        """Let go of MAVSDK's objects in the order it needs: the plugin (which holds the
+        system), then the ground station, then the autopilot. Left to the garbage collector
+        (as when a failed test's traceback keeps the reader alive), they may go in another
+        order, and MAVSDK aborts the process."""
+        for name in ("_mission", "_gcs", "_autopilot"):
+            if hasattr(self, name):
+                delattr(self, name)
 
     def read(self, path: str | Path) -> ReadPlan:
         """The mission and geofence of the ``.plan`` file ``path``."""
@@ -174,11 +184,14 @@ def check_flight(
     speed_ms: float | None = None,
     max_items: int = 500,
     step_m: float = 1.0,
+    end: str = "rtl",
 ) -> Flight:
     """Check a plan read back against the route (flat cells, base first and last) it flies on
     ``field``: take-off at the base, exactly one ground-speed item (``speed_ms`` when given),
-    then waypoints (AMSL) ending at the route's last cell (the base) and a return to launch;
-    at most ``max_items`` items; every waypoint at least ``height_m`` above its cell's terrain;
+    then waypoints (AMSL) ending at the route's last cell (the base) and a return to launch
+    (``end="rtl"``), or a landing within a metre of the last waypoint's position
+    (``end="land"``: a delivery leg, whose route ends away from where it took off); at most
+    ``max_items`` items; every waypoint at least ``height_m`` above its cell's terrain;
     along every leg,
     sampled each ``step_m`` metres, at least ``min_clearance_m`` above the terrain (and within
     ``tolerance_m`` of terrain + height on a leg longer than a move between two waypoints at
@@ -191,7 +204,10 @@ def check_flight(
     assert (
         items[0].command == MAV_CMD_NAV_TAKEOFF and items[0].frame == MAV_FRAME_GLOBAL_RELATIVE_ALT
     )
-    assert items[-1].command == MAV_CMD_NAV_RETURN_TO_LAUNCH
+    if end == "land":
+        assert items[-1].command == MAV_CMD_NAV_LAND
+    else:
+        assert end == "rtl" and items[-1].command == MAV_CMD_NAV_RETURN_TO_LAUNCH
     speeds = [i for i in items if i.command == MAV_CMD_DO_CHANGE_SPEED]
     assert len(speeds) == 1 and speeds[0].param1 == 1 and speeds[0].param3 == -1
     assert items[1].command == MAV_CMD_DO_CHANGE_SPEED
@@ -208,6 +224,9 @@ def check_flight(
     lat = np.array([items[0].lat] + [w.lat for w in waypoints])
     lon = np.array([items[0].lon] + [w.lon for w in waypoints])
     x, y = to_xy.transform(lon, lat)
+    if end == "land":
+        lx, ly = to_xy.transform(items[-1].lon, items[-1].lat)
+        assert math.hypot(lx - x[-1], ly - y[-1]) <= 1.0, "the landing is not at the last waypoint"
     rows = np.floor((t.f - y) / size).astype(int)
     cols = np.floor((x - t.c) / size).astype(int)
     base_row, base_col = divmod(int(route[0]), width)

@@ -4,8 +4,9 @@ and the table of the plans (``plans.csv``, docs/outputs.md).
 A plan flies a route's flight track (:func:`dronego.export.flight.flight_track`): take off at
 the base, set the ground speed the schedule uses (MAV_CMD_DO_CHANGE_SPEED), fly the track's
 waypoints at their absolute altitudes above mean sea level (MAVLink frame MAV_FRAME_GLOBAL,
-QGroundControl altitude mode "AMSL"), return to launch. The no-fly zones are the plan's
-geoFence exclusion polygons.
+QGroundControl altitude mode "AMSL"), then return to launch (a reconnaissance sortie) or land at
+the track's last waypoint (``end="land"``: a delivery leg, which ends away from its take-off).
+The no-fly zones are the plan's geoFence exclusion polygons.
 """
 
 from __future__ import annotations
@@ -22,6 +23,7 @@ from dronego.export.flight import FlightTrack, MissionSettings, flight_track
 
 MAV_CMD_NAV_WAYPOINT = 16
 MAV_CMD_NAV_RETURN_TO_LAUNCH = 20
+MAV_CMD_NAV_LAND = 21
 MAV_CMD_NAV_TAKEOFF = 22
 MAV_CMD_DO_CHANGE_SPEED = 178
 MAV_FRAME_GLOBAL = 0
@@ -33,6 +35,8 @@ QGC_ALTITUDE_MODE_RELATIVE = 1
 QGC_ALTITUDE_MODE_AMSL = 2
 QGC_FIRMWARE_PX4 = 12
 QGC_VEHICLE_MULTIROTOR = 2
+#: How a plan may end (``end``): return to launch, or land at the track's last waypoint.
+PLAN_ENDS = ("rtl", "land")
 
 #: Columns of ``plans.csv`` after the sortie's own (plan, base, sortie, drone...).
 PLAN_FACTS = [
@@ -99,9 +103,17 @@ def _command(jump_id: int, command: int, frame: int, params: list) -> dict:
     }
 
 
-def plan_items(waypoints: int) -> int:
-    """The mission items of a plan of ``waypoints`` track waypoints (base first and last):
-    take-off, the speed, every waypoint after the base, return to launch."""
+def _check_end(end: str) -> None:
+    """Raise :class:`ValueError` unless ``end`` is one of :data:`PLAN_ENDS`."""
+    if end not in PLAN_ENDS:
+        raise ValueError(f"a plan's end is one of {', '.join(PLAN_ENDS)}, not {end!r}")
+
+
+def plan_items(waypoints: int, end: str = "rtl") -> int:
+    """The mission items of a plan of ``waypoints`` track waypoints (the take-off's first):
+    take-off, the speed, every waypoint after the take-off's, and the end: return to launch
+    (``end="rtl"``) or land at the last waypoint (``end="land"``), one item either way."""
+    _check_end(end)
     return waypoints + 2
 
 
@@ -111,14 +123,18 @@ def qgc_plan(
     settings: MissionSettings,
     speed_ms: float,
     fences: Sequence[dict[str, Any]] = (),
+    end: str = "rtl",
 ) -> dict[str, Any]:
-    """The QGroundControl plan ``name`` of a flight track: take off at the base to its
-    waypoint's height above the ground (``settings.height_m`` unless raised), set the ground
-    speed ``speed_ms`` (m/s), fly every later waypoint at its AMSL altitude, return to launch;
-    ``fences``: :func:`fence_polygons`. More items than ``settings.max_items`` is a
-    :class:`ConfigError` naming the plan and its count."""
+    """The QGroundControl plan ``name`` of a flight track: take off at its first waypoint
+    (the plan's home) to that waypoint's height above the ground (``settings.height_m``
+    unless raised), set the ground speed ``speed_ms`` (m/s), fly every later waypoint at its
+    AMSL altitude, then return to launch (``end="rtl"``) or land at the last waypoint
+    (``end="land"``: MAV_CMD_NAV_LAND at its latitude and longitude, its altitude the ground
+    there, m AMSL; the autopilot descends until it touches down). ``fences``:
+    :func:`fence_polygons`. More items than ``settings.max_items`` is a :class:`ConfigError`
+    naming the plan and its count; an ``end`` not in :data:`PLAN_ENDS` a ValueError."""
     waypoints = track_waypoints(track)
-    count = plan_items(len(waypoints))
+    count = plan_items(len(waypoints), end)
     if count > settings.max_items:
         raise ConfigError(
             f"config key missions.max_items: plan {name} has {count} mission items, "
@@ -153,14 +169,27 @@ def qgc_plan(
                 float(alt),
             )
         )
-    items.append(
-        _command(
-            len(items) + 1,
-            MAV_CMD_NAV_RETURN_TO_LAUNCH,
-            MAV_FRAME_GLOBAL_RELATIVE_ALT,
-            [0, 0, 0, 0, 0, 0, 0],
+    if end == "land":
+        lat, lon, _ = waypoints[-1]
+        landing_m = float(track.terrain_m[-1])
+        items.append(
+            _item(
+                len(items) + 1,
+                MAV_CMD_NAV_LAND,
+                MAV_FRAME_GLOBAL,
+                [0, 0, 0, None, float(lat), float(lon), landing_m],
+                landing_m,
+            )
         )
-    )
+    else:
+        items.append(
+            _command(
+                len(items) + 1,
+                MAV_CMD_NAV_RETURN_TO_LAUNCH,
+                MAV_FRAME_GLOBAL_RELATIVE_ALT,
+                [0, 0, 0, 0, 0, 0, 0],
+            )
+        )
     return {
         "fileType": "Plan",
         "geoFence": {"circles": [], "polygons": list(fences), "version": 2},
@@ -212,13 +241,24 @@ class PlanBuilder:
         return flight_track(self.field, route, self.settings)
 
     def plan(
-        self, name: str, route: np.ndarray, speed_ms: float, route_m: float
+        self, name: str, route: np.ndarray, speed_ms: float, route_m: float, end: str = "rtl"
     ) -> tuple[dict[str, Any], FlightTrack, dict[str, Any]]:
         """The plan ``name`` (file name without .plan) of ``route`` flown at ``speed_ms``
-        (m/s; the route's own length ``route_m``, m): the QGroundControl plan, its track and
-        its row of plans.csv (:data:`PLAN_FACTS`, with ``plan``, the file name)."""
+        (m/s; the route's own length ``route_m``, m) and ending with ``end`` (:func:`qgc_plan`:
+        return to launch, or land at the route's last cell): the QGroundControl plan, its track
+        and its row of plans.csv (:data:`PLAN_FACTS`, with ``plan``, the file name)."""
+        _check_end(end)
         track = self.track(route)
-        plan = qgc_plan(name, track, self.settings, speed_ms, self.fences)
+        plan, facts = self.track_plan(name, track, speed_ms, route_m, end)
+        return plan, track, facts
+
+    def track_plan(
+        self, name: str, track: FlightTrack, speed_ms: float, route_m: float, end: str = "rtl"
+    ) -> tuple[dict[str, Any], dict[str, Any]]:
+        """The plan ``name`` of a flight track made already (:meth:`track`; a delivery's
+        way back flies its way out's track reversed) and its row of plans.csv, as
+        :meth:`plan`."""
+        plan = qgc_plan(name, track, self.settings, speed_ms, self.fences, end)
         facts = {
             "plan": f"{name}.plan",
             "items": len(plan["mission"]["items"]),
@@ -231,7 +271,7 @@ class PlanBuilder:
             "min_clearance_m": track.min_clearance_m,
             "fenced_zones": len(self.fences),
         }
-        return plan, track, facts
+        return plan, facts
 
 
 def mission_plans(

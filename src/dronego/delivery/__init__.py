@@ -1,0 +1,1 @@
+"""Medical deliveries as an operation (docs/model.md section 13)."""
