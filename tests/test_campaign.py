@@ -23,7 +23,7 @@ from dronego.campaign.daylight import Clock, flying_windows, parse_start, resolv
 from dronego.campaign.exports import campaign_records, schedule_table, share_at
 from dronego.campaign.filmed import filmed_before, filmed_paths
 from dronego.campaign.inputs import SortieSettings
-from dronego.campaign.pools import planner_pool, walk_pool
+from dronego.campaign.pools import planner_pool, read_pool, walk_pool
 from dronego.campaign.reach import campaign_scopes
 from dronego.campaign.run import run_sorties
 from dronego.campaign.schedule import (
@@ -891,3 +891,226 @@ def test_first_day_takes_the_first_window_and_at_most_24_hours():
     assert first_day(schedule, round_the_clock)["takeoff_h"].tolist() == [0.5, 1.0, 1.0, 13.5, 23.0]
     assert first_day(schedule.assign(takeoff_h=schedule["takeoff_h"] + 24), round_the_clock).empty
     assert first_day(schedule.iloc[:0], daylight).empty
+
+
+# ---------------------------------------------------------------------------- shared timeline
+
+
+def reference_schedule(pools, drones, importance, width, settings_, flown_m=None):
+    """A copy of schedule_campaign as it was before the deliveries shared its drones (no busy
+    intervals, no least gain), kept as the reference the new one must equal."""
+    import heapq
+
+    from dronego.campaign.schedule import SCHEDULE_COLUMNS, SCHEDULE_TYPES, filmed_cells
+
+    def window_at(windows, t):
+        for i, (_, end) in enumerate(windows):
+            if t < end - 1e-9:
+                return i
+        return None
+
+    class Candidates:
+        def __init__(self, pool):
+            cells = [filmed_cells(r, width) for r in pool.routes]
+            roads = [c[importance[c] > 0] for c in cells]
+            self.own = np.array([float(importance[c].sum()) for c in roads])
+            keep = np.flatnonzero([len(c) > 0 for c in roads])
+            self.index = keep
+            self.cells = np.concatenate([roads[i] for i in keep]) if len(keep) else np.zeros(0, int)
+            sizes = np.array([len(roads[i]) for i in keep], dtype=np.int64)
+            self.starts = np.concatenate([[0], np.cumsum(sizes)[:-1]]).astype(np.int64)
+            self.weights = importance[self.cells]
+            self.left = np.ones(len(keep), dtype=bool)
+
+        def gains(self, filmed):
+            if not len(self.index):
+                return np.zeros(0)
+            return np.add.reduceat(np.where(filmed[self.cells], 0.0, self.weights), self.starts)
+
+    importance = np.asarray(importance, dtype=float).ravel()
+    windows = settings_.flight_windows()
+    candidates = {b: Candidates(pools[b]) for b in sorted(pools)}
+    flights = {b: np.full(len(candidates[b].index), np.nan) for b in candidates}
+    filmed = np.zeros(importance.size, dtype=bool)
+    free = [(0.0, int(b), d) for b in sorted(drones) if b in pools for d in range(1, drones[b] + 1)]
+    heapq.heapify(free)
+    count, rows, flown = {}, [], []
+    while free:
+        takeoff, base, drone = heapq.heappop(free)
+        at = window_at(windows, takeoff)
+        if at is None:
+            continue
+        if takeoff < windows[at][0]:
+            heapq.heappush(free, (windows[at][0], base, drone))
+            continue
+        pool, cand, flight_m = pools[base], candidates[base], flights[base]
+        room_m = (windows[at][1] - takeoff) * settings_.speed_kmh * 1e3
+        gains = np.where(cand.left, cand.gains(filmed), -1.0)
+        pick = None
+        while True:
+            fits = (gains > 0) & ~(flight_m > room_m)
+            if not fits.any():
+                break
+            best = int(np.argmax(np.where(fits, gains, -1.0)))
+            if np.isnan(flight_m[best]):
+                route = pool.routes[cand.index[best]]
+                length = pool.length_m[cand.index[best]]
+                flight_m[best] = float(length if flown_m is None else flown_m(route))
+                continue
+            pick = best
+            break
+        if pick is None:
+            if at + 1 < len(windows):
+                heapq.heappush(free, (windows[at + 1][0], base, drone))
+            continue
+        cand.left[pick] = False
+        route = pool.routes[cand.index[pick]]
+        filmed[filmed_cells(route, width)] = True
+        landing = takeoff + settings_.sortie_hours(float(flight_m[pick]))
+        count[base, drone] = count.get((base, drone), 0) + 1
+        rows.append(
+            {
+                "base": base,
+                "drone": drone,
+                "sortie": count[base, drone],
+                "candidate": int(pool.ids[cand.index[pick]]),
+                "takeoff_h": takeoff,
+                "landing_h": landing,
+                "takeoff_local": settings_.local(takeoff),
+                "landing_local": settings_.local(landing),
+                "length_km": float(pool.length_m[cand.index[pick]]) / 1000.0,
+                "flight_km": float(flight_m[pick]) / 1000.0,
+                "own_coverage": float(cand.own[cand.index[pick]]),
+                "new_coverage": float(gains[pick]),
+            }
+        )
+        flown.append(np.asarray(route, dtype=np.int64))
+        heapq.heappush(free, (landing + settings_.turnaround_min / 60.0, base, drone))
+    return pd.DataFrame(rows, columns=SCHEDULE_COLUMNS).astype(SCHEDULE_TYPES), flown
+
+
+@given(st.one_of(pools_and_drones(), windowed_pools()))
+@settings(max_examples=300, deadline=None)
+def test_without_deliveries_or_least_gain_the_schedule_is_the_one_before_them(case):
+    importance, pools, drones, settings_ = case
+
+    def flown(route):
+        return 1.1 * len(route) * 1000.0
+
+    expected, expected_routes = reference_schedule(
+        pools, drones, importance, 10**6, settings_, flown
+    )
+    for busy, least in ((None, None), ({}, {b: 0.0 for b in pools})):
+        got, routes = schedule_campaign(
+            pools, drones, importance, 10**6, settings_, flown, busy=busy, min_gain=least
+        )
+        pd.testing.assert_frame_equal(got, expected)
+        assert len(routes) == len(expected_routes)
+        assert all(np.array_equal(a, b) for a, b in zip(routes, expected_routes, strict=True))
+
+
+def test_the_campaign_flies_after_the_deliveries_of_its_drone_and_without_them(tmp_path):
+    from dronego.campaign.inputs import CampaignRunSettings
+    from dronego.campaign.run import CampaignOutputs, fly_campaign, run_campaign
+
+    field = two_loops()
+    write_field(field, tmp_path / "field.tif")
+    pd.DataFrame({"base": [1], "row": [BASE[0]], "col": [BASE[1]]}).to_csv(
+        tmp_path / "bases.csv", index=False
+    )
+    pd.DataFrame({"base": [1], "drone": ["B"], "count": [1], "role": ["reconnaissance"]}).to_csv(
+        tmp_path / "fleet.csv", index=False
+    )
+    paths = (tmp_path / "field.tif", tmp_path / "bases.csv", tmp_path / "fleet.csv")
+    sorties = SortieSettings(schedule=two_sorties(), planner=planner_settings(), method="joint")
+    run_sorties(1, *paths, sorties, tmp_path / "pool.parquet")
+    settings_ = CampaignRunSettings(
+        schedule=CampaignSettings(hours=6.0, turnaround_min=30.0, speed_kmh=SPEED),
+        budget_m=BUDGET,
+        drone="B",
+    )
+    # drone B 1 delivers from 0 to 1 h; drone F 1 of the same base (another type) from
+    # 1.5 to 3 h, which the campaign does not see
+    deliveries = pd.DataFrame(
+        {
+            "drone_type": ["B", "F"],
+            "base": [1, 1],
+            "drone": [1, 1],
+            "takeoff_h": [0.0, 1.5],
+            "landing_h": [1.0, 3.0],
+        }
+    )
+    deliveries.to_csv(tmp_path / "deliveries.csv", index=False)
+    shared = CampaignOutputs.in_folder(tmp_path / "shared")
+    table = run_campaign(
+        "planner",
+        [tmp_path / "pool.parquet"],
+        *paths,
+        settings_,
+        shared,
+        deliveries=tmp_path / "deliveries.csv",
+    )
+    alone = CampaignOutputs.in_folder(tmp_path / "alone")
+    without = run_campaign("planner", [tmp_path / "pool.parquet"], *paths, settings_, alone)
+    # the campaign starts after the delivery and its turnaround (1.5 h): every sortie a
+    # campaign without deliveries flies, 1.5 h later
+    assert len(table) == len(without) == 2
+    assert table["takeoff_h"].tolist() == pytest.approx((without["takeoff_h"] + 1.5).tolist())
+    assert table["candidate"].tolist() == without["candidate"].tolist()
+    curve = pd.read_csv(shared.curve)
+    no_deliveries = pd.read_csv(shared.curve_no_deliveries)
+    assert list(no_deliveries.columns) == list(curve.columns)
+    pd.testing.assert_frame_equal(no_deliveries, pd.read_csv(alone.curve))
+    pd.testing.assert_frame_equal(pd.read_csv(alone.curve_no_deliveries), pd.read_csv(alone.curve))
+    later = curve["hours"] > 0
+    assert curve.loc[later, "hours"].tolist() == pytest.approx(
+        (no_deliveries.loc[later, "hours"] + 1.5).tolist()
+    )
+    deliveries.drop(columns="landing_h").to_csv(tmp_path / "bad.csv", index=False)
+    with pytest.raises(InputDataError, match=r"bad\.csv: the delivery schedule lacks the columns"):
+        run_campaign(
+            "planner",
+            [tmp_path / "pool.parquet"],
+            *paths,
+            settings_,
+            CampaignOutputs.in_folder(tmp_path / "bad"),
+            deliveries=tmp_path / "bad.csv",
+        )
+    # a sortie filming less than min_new_share of its base's reach is not flown: the east
+    # loop is 1/3 of the reach's importance (weight 1 against the west's 2)
+    pool = read_pool(pd.read_parquet(tmp_path / "pool.parquet"))
+    for share, flown in ((0.3, 2), (0.4, 1)):
+        schedule, routes, _ = fly_campaign(
+            {1: pool}, {1: 1}, field, {1: BASE}, settings_.schedule, BUDGET, min_new_share=share
+        )
+        assert len(schedule) == flown
+        assert loop_cells(field, WEST) <= set(routes[0].tolist())
+
+
+def test_the_summary_puts_the_hours_without_deliveries_beside_those_with_them():
+    curve = pd.DataFrame(
+        {
+            "source": "planner",
+            "scope": "all",
+            "hours": [0.0, 2.0, 26.5, 30.0],
+            "filmed": [1.0, 5.0, 8.0, 9.5],
+            "total": 10.0,
+            "share": [0.1, 0.5, 0.8, 0.95],
+            "pool_share": 1.0,
+        }
+    )
+    # without the deliveries: 50 % at 1 h, 80 % at 25 h, 95 % never; the walk has no curve
+    alone = curve.assign(hours=[0.0, 1.0, 25.0, 28.0], share=[0.1, 0.5, 0.8, 0.9])
+    walk = curve.assign(source="walk")
+    schedules = pd.DataFrame({"source": ["planner"], "base": [1], "length_km": [40.0]})
+    both = pd.concat([curve, walk], ignore_index=True)
+    summary = campaign_summary(schedules, both, [0.5, 0.8, 0.95], 72.0, clock_at(), alone)
+    columns = list(summary.columns)
+    for t in ("50", "80", "95"):
+        assert columns.index(f"hours_to_{t}_no_deliveries") == columns.index(f"hours_to_{t}") + 1
+    row = summary.iloc[0]
+    assert [row["hours_to_50_no_deliveries"], row["hours_to_80_no_deliveries"]] == [1.0, 25.0]
+    assert math.isnan(row["hours_to_95_no_deliveries"])
+    assert [row["hours_to_50"], row["hours_to_80"], row["hours_to_95"]] == [2.0, 26.5, 30.0]
+    assert math.isnan(summary.iloc[1]["hours_to_50_no_deliveries"]), "no curve of the walk's"
+    assert "hours_to_50_no_deliveries" not in campaign_summary(schedules, curve, [0.5], 72.0)

@@ -1,7 +1,9 @@
 # The reconnaissance campaign over time (docs/model.md section 10): every reconnaissance drone
 # flies sorties back to back, each taking the candidate sortie of its base that films the most
-# road importance not filmed yet. The candidates of source "planner" are planned per base
-# (plan_sorties); those of source "walk" are the walks of campaign.walk_experiment.
+# road importance not filmed yet, in the time its medical deliveries leave when it flies both
+# (section 13; it is flown again without them, for the comparison). The candidates of source
+# "planner" are planned per base (plan_sorties); those of source "walk" are the walks of
+# campaign.walk_experiment.
 
 
 rule plan_sorties:
@@ -59,9 +61,11 @@ rule plan_campaign:
         fleet=rules.select_fleet.output.fleet,
         filmed=campaign_filmed,
         no_fly=no_fly_input,
+        deliveries=rules.plan_deliveries.output.schedule,
     output:
         schedule="results/campaign/{source}/schedule.csv",
         curve="results/campaign/{source}/curve.csv",
+        curve_no_deliveries="results/campaign/{source}/curve_no_deliveries.csv",
         sorties="results/campaign/{source}/sorties.parquet",
         geojson="results/campaign/{source}/sorties.geojson",
         kml="results/campaign/{source}/sorties.kml",
@@ -79,7 +83,15 @@ rule plan_campaign:
         planner={key: config["planner"][key] for key in ("routes", "reserve_share")},
         campaign={
             key: config["campaign"][key]
-            for key in ("hours", "turnaround_min", "targets", "start", "timezone", "windows")
+            for key in (
+                "hours",
+                "turnaround_min",
+                "targets",
+                "start",
+                "timezone",
+                "windows",
+                "min_new_share",
+            )
         },
         walk_experiment=CAMPAIGN_WALKS,
         missions=config["missions"],
@@ -94,6 +106,9 @@ rule summarise_campaigns:
     input:
         schedules=expand(rules.plan_campaign.output.schedule, source=CAMPAIGN_SOURCES),
         curves=expand(rules.plan_campaign.output.curve, source=CAMPAIGN_SOURCES),
+        curves_no_deliveries=expand(
+            rules.plan_campaign.output.curve_no_deliveries, source=CAMPAIGN_SOURCES
+        ),
         windows=expand(rules.plan_campaign.output.windows, source=CAMPAIGN_SOURCES),
     output:
         summary="results/campaign/summary.csv",

@@ -1,7 +1,8 @@
 """Schedule the reconnaissance campaign of one source (docs/model.md section 10): every
-reconnaissance drone of every base flies sorties back to back; the schedule, the coverage
-curve, the flying windows, the sorties as routes, GeoJSON, KML and one QGroundControl plan per
-sortie (:func:`dronego.campaign.run.run_campaign`)."""
+reconnaissance drone of every base flies sorties back to back, in the time its medical
+deliveries leave (section 13); the schedule, the coverage curve (and the one without the
+deliveries), the flying windows, the sorties as routes, GeoJSON, KML and one QGroundControl
+plan per sortie (:func:`dronego.campaign.run.run_campaign`)."""
 
 from dronego.campaign.inputs import CampaignRunSettings
 from dronego.campaign.run import CampaignOutputs, run_campaign
@@ -29,6 +30,7 @@ def main(snakemake) -> None:
         output.kml,
         output.missions,
         output.windows,
+        curve_no_deliveries=output.curve_no_deliveries,
     )
     run_campaign(
         snakemake.wildcards.source,
@@ -41,6 +43,7 @@ def main(snakemake) -> None:
         params.walk_experiment,
         filmed=list(inputs.filmed),
         no_fly=inputs.get("no_fly") or None,
+        deliveries=inputs.deliveries,
     )
 
 

@@ -1,4 +1,5 @@
-"""Compare the campaigns of every source (docs/model.md section 10): the summary table and the
+"""Compare the campaigns of every source (docs/model.md section 10): the summary table (with the
+hours to each target without the deliveries that share the drones, section 13) and the
 coverage curve of all of them on one plot, the nights (outside the flying windows) shaded."""
 
 import logging
@@ -6,7 +7,12 @@ import logging
 import pandas as pd
 
 from dronego.campaign.daylight import Clock, parse_start, resolve_timezone
-from dronego.campaign.summary import campaign_summary, clock_column, target_column
+from dronego.campaign.summary import (
+    campaign_summary,
+    clock_column,
+    no_deliveries_column,
+    target_column,
+)
 from dronego.files import atomic_path
 from dronego.logs import setup_logging
 from dronego.plots.campaign import plot_coverage_curve
@@ -18,15 +24,21 @@ def main(snakemake) -> None:
     params = snakemake.params
     schedules = pd.concat([pd.read_csv(p) for p in snakemake.input.schedules], ignore_index=True)
     curves = pd.concat([pd.read_csv(p) for p in snakemake.input.curves], ignore_index=True)
+    alone = pd.concat(
+        [pd.read_csv(p) for p in snakemake.input.curves_no_deliveries], ignore_index=True
+    )
     clock = Clock(parse_start(params.start, resolve_timezone(params.timezone, params.bbox)))
-    summary = campaign_summary(schedules, curves, params.targets, params.hours, clock)
+    summary = campaign_summary(schedules, curves, params.targets, params.hours, clock, alone)
     for r in summary[summary["scope"] == "all"].to_dict("records"):
         hours = ", ".join(
-            f"{100 * t:g} % in {h:.2f} h ({r[clock_column(t)]})"
-            if h == h
-            else f"{100 * t:g} % not reached"
+            (
+                f"{100 * t:g} % in {h:.2f} h ({r[clock_column(t)]})"
+                if h == h
+                else f"{100 * t:g} % not reached"
+            )
+            + (f" ({w:.2f} h without the deliveries)" if w == w else " (not without them)")
             for t in params.targets
-            for h in [r[target_column(t)]]
+            for h, w in [(r[target_column(t)], r[no_deliveries_column(t)])]
         )
         log.info(
             "%s: %.1f %% filmed before, %d sorties, %.1f %% filmed in %g h from %s; %s",

@@ -15,6 +15,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from dronego.campaign.schedule import CampaignSettings
+from dronego.errors import ConfigError
 from dronego.export.flight import MissionSettings
 from dronego.fleet.reconnaissance import sortie_budget_m
 from dronego.fleet.selection import reconnaissance_drone
@@ -93,8 +94,10 @@ class CampaignRunSettings:
     """The settings of a source's campaign: ``schedule``, ``budget_m`` (the longest sortie,
     m: a walk candidate must fit it, and the reach of every base is judged by it), ``drone``
     (the reconnaissance drone's name), ``routes`` (``planner.routes``), ``targets`` (shares of
-    the reach the log reports the hours to) and ``missions`` (how the flight plans are made,
-    config ``missions``)."""
+    the reach the log reports the hours to), ``missions`` (how the flight plans are made,
+    config ``missions``) and ``min_new_share`` (``campaign.min_new_share``: a sortie that
+    would film less than this share of its base's reach, the road importance within reach of
+    the base, is not flown)."""
 
     schedule: CampaignSettings
     budget_m: float
@@ -102,6 +105,13 @@ class CampaignRunSettings:
     routes: int | None = None
     targets: tuple[float, ...] = ()
     missions: MissionSettings = field(default_factory=MissionSettings)
+    min_new_share: float = 0.0
+
+    def __post_init__(self) -> None:
+        if not 0 <= self.min_new_share < 1:
+            raise ConfigError(
+                f"config key campaign.min_new_share: {self.min_new_share} is not in [0, 1)"
+            )
 
     @classmethod
     def from_config(
@@ -114,9 +124,9 @@ class CampaignRunSettings:
         bbox: Sequence[float] | None = None,
     ) -> CampaignRunSettings:
         """From the config's ``campaign`` keys (hours, turnaround_min, targets; start,
-        timezone, windows), ``planner`` keys (routes, reserve_share), ``walks.mfd_km``, the
-        fleet, the ``missions`` section (speed cap and flight plans) and ``region.bbox``
-        (daylight)."""
+        timezone, windows; min_new_share, 0 when absent), ``planner`` keys (routes,
+        reserve_share), ``walks.mfd_km``, the fleet, the ``missions`` section (speed cap and
+        flight plans) and ``region.bbox`` (daylight)."""
         schedule = CampaignSettings.from_config(campaign, fleet, missions, bbox)
         return cls(
             schedule=schedule,
@@ -125,4 +135,5 @@ class CampaignRunSettings:
             routes=planner["routes"],
             targets=tuple(float(t) for t in campaign["targets"]),
             missions=MissionSettings.from_config(missions),
+            min_new_share=float(campaign.get("min_new_share", 0.0)),
         )

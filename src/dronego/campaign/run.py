@@ -1,7 +1,8 @@
 """The campaign's entry points (docs/model.md section 10), with explicit paths: a base's
 candidate sorties (:func:`run_sorties`, rule plan_sorties) and a source's campaign
-(:func:`run_campaign`, rule plan_campaign). :func:`fly_campaign` is the campaign of given
-pools, in memory."""
+(:func:`run_campaign`, rule plan_campaign), flown on the drones' timeline shared with the
+medical deliveries (section 13). :func:`fly_campaign` is the campaign of given pools, in
+memory."""
 
 from __future__ import annotations
 
@@ -19,7 +20,9 @@ from dronego.campaign.inputs import CampaignRunSettings, SortieSettings
 from dronego.campaign.pools import Pool, PoolFacts, planner_pool, pool_table, read_pool, walk_pool
 from dronego.campaign.reach import campaign_scopes
 from dronego.campaign.schedule import (
+    Busy,
     CampaignSettings,
+    busy_intervals,
     coverage_curve,
     hours_to,
     pool_shares,
@@ -27,6 +30,7 @@ from dronego.campaign.schedule import (
 )
 from dronego.data.field import Field, read_field
 from dronego.data.no_fly import read_no_fly
+from dronego.errors import InputDataError
 from dronego.export.flight import flight_track
 from dronego.export.missions import PlanBuilder, kml_document
 from dronego.files import StrPath, atomic_path, write_geojson, write_json
@@ -105,6 +109,19 @@ def run_sorties(
     return table, pool, facts
 
 
+def min_gains(
+    field: Field, scopes: Mapping[str, np.ndarray], bases: Sequence[int], share: float
+) -> dict[int, float]:
+    """base -> the least new coverage (road importance) a sortie of the base must film to be
+    flown: ``share`` (campaign.min_new_share) of the road importance within its reach (the
+    scope ``base <b>`` of :func:`~dronego.campaign.reach.campaign_scopes`)."""
+    importance = field.importance.ravel().astype(float)
+    return {
+        int(b): float(share) * float(importance[np.asarray(scopes[f"base {b}"], int)].sum())
+        for b in bases
+    }
+
+
 def fly_campaign(
     pools: Mapping[int, Pool],
     drones: Mapping[int, int],
@@ -114,22 +131,68 @@ def fly_campaign(
     budget_m: float,
     flown_m: Callable[[np.ndarray], float] | None = None,
     before: np.ndarray | None = None,
+    busy: Mapping[tuple[int, int], Busy] | None = None,
+    min_new_share: float = 0.0,
+    scopes: Mapping[str, np.ndarray] | None = None,
 ) -> tuple[pd.DataFrame, list[np.ndarray], pd.DataFrame]:
     """The campaign of ``drones`` per base flying their base's pool: the schedule, its
     sorties' routes, and the coverage curve of every scope of
     :func:`~dronego.campaign.reach.campaign_scopes` (reach judged with sorties of at most
-    ``budget_m`` metres), with the share all the pools' candidates film (``pool_share``).
-    ``flown_m``: a route's flight-plan length (m; None: the pool's); ``before``: the cells
-    (bool, flat) filmed before the campaign."""
+    ``budget_m`` metres; ``scopes``: those scopes, when already made), with the share all the
+    pools' candidates film (``pool_share``). ``flown_m``: a route's flight-plan length (m;
+    None: the pool's); ``before``: the cells (bool, flat) filmed before the campaign;
+    ``busy``: (base, drone) -> the drone's delivery sorties (take-off, landing, h), which
+    the campaign flies around; ``min_new_share``: a sortie filming less than this share of
+    its base's reach is not flown (:func:`min_gains`)."""
     importance = field.importance.ravel().astype(float)
     width = field.grid.width
+    if scopes is None:
+        scopes = campaign_scopes(field, origins, budget_m)
+    least = min_gains(field, scopes, sorted(origins), min_new_share) if min_new_share else None
     schedule, routes = schedule_campaign(
-        pools, drones, importance, width, settings, flown_m, before
+        pools, drones, importance, width, settings, flown_m, before, busy, least
     )
-    scopes = campaign_scopes(field, origins, budget_m)
     curve = coverage_curve(schedule, routes, importance, width, scopes, before)
     curve["pool_share"] = curve["scope"].map(pool_shares(pools, importance, width, scopes, before))
     return schedule, routes, curve
+
+
+#: Columns the campaign reads from the delivery schedule (results/delivery/schedule.csv).
+DELIVERY_NEEDS = ["drone_type", "base", "drone", "takeoff_h", "landing_h"]
+
+
+def shared_deliveries(path: StrPath, drone: str) -> pd.DataFrame:
+    """The delivery sorties of the delivery schedule ``path`` (results/delivery/schedule.csv)
+    flown by drones of type ``drone`` (column ``drone_type``; the reconnaissance drone's):
+    those share their drone's timeline with the campaign. Raises :class:`InputDataError`
+    naming the file when a column the campaign reads is missing."""
+    table = pd.read_csv(path)
+    missing = [c for c in DELIVERY_NEEDS if c not in table.columns]
+    if missing:
+        raise InputDataError(f"{path}: the delivery schedule lacks the columns {missing}")
+    return table[table["drone_type"].astype(str) == str(drone)].reset_index(drop=True)
+
+
+def _log_shared(shared: pd.DataFrame, drones: Mapping[int, int], drone: str) -> None:
+    """Log how many delivery sorties fly on the campaign's drones."""
+    if shared.empty:
+        log.info("no delivery sortie flies a %s, the reconnaissance drone", drone)
+        return
+    on = shared[shared["drone"] <= shared["base"].map(drones).fillna(0)]
+    log.info(
+        "%d delivery sorties (%.1f drone-hours) fly %s on %d of the campaign's drones (%s): "
+        "the campaign flies in the time they leave; %d fly other %s",
+        len(on),
+        float((on["landing_h"] - on["takeoff_h"]).sum()),
+        drone,
+        len(on[["base", "drone"]].drop_duplicates()),
+        ", ".join(
+            f"base {b} drones {sorted(set(g['drone'].astype(int)))}" for b, g in on.groupby("base")
+        )
+        or "none",
+        len(shared) - len(on),
+        drone,
+    )
 
 
 def windows_table(settings: CampaignSettings) -> pd.DataFrame:
@@ -146,11 +209,18 @@ def windows_table(settings: CampaignSettings) -> pd.DataFrame:
     )
 
 
+def _after(settings: CampaignSettings, hours: float) -> str:
+    """Hours from the start with their local time, or past the horizon (NaN)."""
+    if hours != hours:
+        return f"more than {settings.hours:g} h"
+    return f"{hours:.2f} h ({settings.local(hours)})"
+
+
 @dataclass(frozen=True)
 class CampaignOutputs:
     """Where a campaign is written: the schedule and curve (CSV), the sorties with routes
-    (Parquet), GeoJSON and KML, a folder of QGroundControl plans and the flying windows
-    (CSV; None: not written)."""
+    (Parquet), GeoJSON and KML, a folder of QGroundControl plans, the flying windows and the
+    curve of the campaign flown without the deliveries (CSV; None: not written)."""
 
     schedule: StrPath
     curve: StrPath
@@ -159,6 +229,7 @@ class CampaignOutputs:
     kml: StrPath
     missions: StrPath
     windows: StrPath | None = None
+    curve_no_deliveries: StrPath | None = None
 
     @classmethod
     def in_folder(cls, folder: StrPath) -> CampaignOutputs:
@@ -172,34 +243,21 @@ class CampaignOutputs:
             kml=folder / "sorties.kml",
             missions=folder / "missions",
             windows=folder / "windows.csv",
+            curve_no_deliveries=folder / "curve_no_deliveries.csv",
         )
 
 
-def run_campaign(
+def _read_pools(
     source: str,
     candidates: Sequence[StrPath],
-    field_path: StrPath,
-    bases_path: StrPath,
-    fleet_path: StrPath,
-    settings: CampaignRunSettings,
-    outputs: CampaignOutputs,
-    walk_experiment: str = "",
-    filmed: Sequence[StrPath] = (),
-    no_fly: StrPath | None = None,
-) -> pd.DataFrame:
-    """Schedule the campaign of ``source`` (``planner``: ``candidates`` are the pools of
-    :func:`run_sorties`; ``walk``: the walk shards of ``walk_experiment``, whose feasible
-    routes within the budget are the candidates) for every base of results/bases/bases.csv
-    with its drones of results/fleet/fleet.csv, and write ``outputs`` (the plans fenced off
-    the zones of the ``no_fly`` polygon file, when given). The cells under the routes of
-    ``filmed`` (campaign.filmed) count as filmed before the campaign; a sortie is in the air
-    for its flight plan's length at the schedule's speed. Returns the schedule table."""
-    field = read_field(field_path)
-    before = filmed_before(field, filmed) if filmed else None
-    bases = pd.read_csv(bases_path)
-    fleet_table = pd.read_csv(fleet_path)
-    ids = [int(b) for b in bases["base"]]
-    drones = {b: base_drones(fleet_table, b, settings.routes) for b in ids}
+    ids: Sequence[int],
+    drones: Mapping[int, int],
+    budget_m: float,
+    walk_experiment: str,
+) -> tuple[dict[int, Pool], pd.DataFrame | None]:
+    """The candidate sorties of every base (``planner``: the pools of :func:`run_sorties`;
+    ``walk``: the feasible walks within ``budget_m`` metres) and the pools' facts (None for
+    the walk)."""
     if source == "planner":
         tables = [pd.read_parquet(p) for p in candidates]
         facts = pd.concat([t.drop(columns="route") for t in tables], ignore_index=True)
@@ -207,7 +265,7 @@ def run_campaign(
         described = f"the planner's pools ({facts['method'].iloc[0]})"
     else:
         walks = read_walks(candidates, routes=True)
-        pools = {b: walk_pool(walks[walks["base"] == b], settings.budget_m) for b in ids}
+        pools = {b: walk_pool(walks[walks["base"] == b], budget_m) for b in ids}
         facts = None
         described = f"the feasible walks of experiment {walk_experiment}"
     for b in ids:
@@ -218,61 +276,90 @@ def run_campaign(
             len(pools[b].routes) if b in pools else 0,
             described,
         )
-    origins = {b: base_origin(bases, b) for b in ids}
-    plan = settings.missions
-    windows = windows_table(settings.schedule)
-    log.info(
-        "sorties fly at %.1f m/s (%s, the flight plans' speed; missions.max_speed_ms %g) in "
-        "%d flying windows, %.1f h of the %g h from %s",
-        settings.schedule.speed_kmh / 3.6,
-        settings.drone,
-        plan.max_speed_ms,
-        len(windows),
-        float((windows["end_h"] - windows["start_h"]).sum()),
-        settings.schedule.hours,
-        settings.schedule.local(0.0) or "the start",
-    )
-    schedule, routes, curve = fly_campaign(
-        pools,
-        drones,
-        field,
-        origins,
-        settings.schedule,
-        settings.budget_m,
-        lambda route: flight_track(field, route, plan).length_m,
-        before,
-    )
-    curve.insert(0, "source", source)
-    if before is not None:
+    return pools, facts
+
+
+Flight = tuple[pd.DataFrame, list[np.ndarray], pd.DataFrame]
+
+
+def fly_with_and_without(
+    pools: Mapping[int, Pool],
+    drones: Mapping[int, int],
+    field: Field,
+    origins: Mapping[int, tuple[int, int]],
+    settings: CampaignRunSettings,
+    busy: Mapping[tuple[int, int], Busy],
+    before: np.ndarray | None,
+    bases: Sequence[int],
+) -> tuple[Flight, Flight]:
+    """The campaign (:func:`fly_campaign`) flown around the deliveries ``busy`` ((base,
+    drone) -> its delivery sorties, h) and without them (the same flight when ``busy`` is
+    empty), a sortie in the air for its flight plan's length (each plan measured once for
+    both) and one filming less than ``settings.min_new_share`` of its base's reach left."""
+    scopes = campaign_scopes(field, origins, settings.budget_m)
+    if settings.min_new_share:
+        least = min_gains(field, scopes, bases, settings.min_new_share)
         log.info(
-            "%d cells filmed before the campaign (campaign.filmed): %.1f %% of the road "
-            "importance within reach; new coverage counts only the rest",
-            int(before.sum()),
-            100 * float(curve.loc[curve["scope"] == "all", "share"].iloc[0]),
+            "a sortie filming less than %g %% of its base's reach is not flown: %s",
+            100 * settings.min_new_share,
+            ", ".join(f"base {b} under {v:.2f}" for b, v in least.items()),
         )
-    table = schedule_table(schedule, curve, source, settings.drone, facts)
-    for target in settings.targets:
-        hours = hours_to(curve, "all", target)
-        log.info(
-            "%d sorties; %g %% of the road importance within reach filmed after %s",
-            len(table),
-            100 * target,
-            f"{hours:.2f} h ({settings.schedule.local(hours)})"
-            if hours == hours
-            else f"more than {settings.schedule.hours:g} h",
+    lengths: dict[bytes, float] = {}
+
+    def flown_m(route: np.ndarray) -> float:
+        key = np.asarray(route, dtype=np.int64).tobytes()
+        if key not in lengths:
+            lengths[key] = flight_track(field, route, settings.missions).length_m
+        return lengths[key]
+
+    def fly(spans: Mapping[tuple[int, int], Busy] | None) -> Flight:
+        return fly_campaign(
+            pools,
+            drones,
+            field,
+            origins,
+            settings.schedule,
+            settings.budget_m,
+            flown_m,
+            before,
+            busy=spans,
+            min_new_share=settings.min_new_share,
+            scopes=scopes,
         )
-    # The plans first: one over missions.max_items stops the run before anything is written.
+
+    shared = fly(busy)
+    return shared, (fly(None) if busy else shared)
+
+
+def _write_campaign(
+    outputs: CampaignOutputs,
+    source: str,
+    field: Field,
+    settings: CampaignRunSettings,
+    table: pd.DataFrame,
+    routes: Sequence[np.ndarray],
+    tables: tuple[pd.DataFrame, pd.DataFrame, pd.DataFrame],
+    no_fly: StrPath | None,
+) -> None:
+    """Write a campaign's ``outputs``: its schedule ``table``, the curves with and without
+    the deliveries and the windows (``tables``), its sorties' ``routes``, GeoJSON, KML and
+    QGroundControl plans (fenced off the zones of ``no_fly``). The plans are made first: one
+    over missions.max_items stops the run before anything is written."""
+    curve, alone, windows = tables
     speed_ms = settings.missions.speed_ms(settings.schedule.speed_kmh)
     zones = read_no_fly(no_fly) if no_fly else None
     builder = PlanBuilder(field, settings.missions, zones)
     plans, records, placemarks, plan_table = campaign_records(builder, table, routes, speed_ms)
     with atomic_path(outputs.schedule) as tmp:
         table.to_csv(tmp, index=False)
-    with atomic_path(outputs.curve) as tmp:
-        curve.to_csv(tmp, index=False)
-    if outputs.windows is not None:
-        with atomic_path(outputs.windows) as tmp:
-            windows.to_csv(tmp, index=False)
+    for path, frame in (
+        (outputs.curve, curve),
+        (outputs.curve_no_deliveries, alone),
+        (outputs.windows, windows),
+    ):
+        if path is not None:
+            with atomic_path(path) as tmp:
+                frame.to_csv(tmp, index=False)
     write_campaign_routes(table, routes, outputs.sorties)
     write_geojson(records, outputs.geojson)
     with atomic_path(outputs.kml) as tmp:
@@ -295,4 +382,85 @@ def run_campaign(
             len(builder.fences),
         )
     log.info("wrote %d QGroundControl plans to %s", len(plans), out)
+
+
+def run_campaign(
+    source: str,
+    candidates: Sequence[StrPath],
+    field_path: StrPath,
+    bases_path: StrPath,
+    fleet_path: StrPath,
+    settings: CampaignRunSettings,
+    outputs: CampaignOutputs,
+    walk_experiment: str = "",
+    filmed: Sequence[StrPath] = (),
+    no_fly: StrPath | None = None,
+    deliveries: StrPath | None = None,
+) -> pd.DataFrame:
+    """Schedule the campaign of ``source`` (``planner``: ``candidates`` are the pools of
+    :func:`run_sorties`; ``walk``: the walk shards of ``walk_experiment``, whose feasible
+    routes within the budget are the candidates) for every base of results/bases/bases.csv
+    with its drones of results/fleet/fleet.csv, and write ``outputs`` (the plans fenced off
+    the zones of the ``no_fly`` polygon file, when given). The cells under the routes of
+    ``filmed`` (campaign.filmed) count as filmed before the campaign; a sortie is in the air
+    for its flight plan's length at the schedule's speed, and one that would film less than
+    ``settings.min_new_share`` of its base's reach is not flown.
+
+    The delivery sorties of ``deliveries`` (results/delivery/schedule.csv; None: none) flown
+    by the reconnaissance drone's type (column ``drone_type``) keep their drone, (base,
+    drone), busy: the campaign flies in the time they leave (docs/model.md section 13); those
+    of another type do not touch it. The campaign is flown a second time without them, and
+    its curve written to ``outputs.curve_no_deliveries``. Returns the schedule table."""
+    field = read_field(field_path)
+    before = filmed_before(field, filmed) if filmed else None
+    bases = pd.read_csv(bases_path)
+    fleet_table = pd.read_csv(fleet_path)
+    ids = [int(b) for b in bases["base"]]
+    drones = {b: base_drones(fleet_table, b, settings.routes) for b in ids}
+    pools, facts = _read_pools(source, candidates, ids, drones, settings.budget_m, walk_experiment)
+    origins = {b: base_origin(bases, b) for b in ids}
+    windows = windows_table(settings.schedule)
+    log.info(
+        "sorties fly at %.1f m/s (%s, the flight plans' speed; missions.max_speed_ms %g) in "
+        "%d flying windows, %.1f h of the %g h from %s",
+        settings.schedule.speed_kmh / 3.6,
+        settings.drone,
+        settings.missions.max_speed_ms,
+        len(windows),
+        float((windows["end_h"] - windows["start_h"]).sum()),
+        settings.schedule.hours,
+        settings.schedule.local(0.0) or "the start",
+    )
+    busy: dict[tuple[int, int], list[tuple[float, float]]] = {}
+    if deliveries is not None:
+        shared = shared_deliveries(deliveries, settings.drone)
+        _log_shared(shared, drones, settings.drone)
+        busy = busy_intervals(shared)
+    flights = fly_with_and_without(pools, drones, field, origins, settings, busy, before, ids)
+    schedule, routes, curve = flights[0]
+    alone = flights[1][2].copy()
+    curve.insert(0, "source", source)
+    alone.insert(0, "source", source)
+    if before is not None:
+        log.info(
+            "%d cells filmed before the campaign (campaign.filmed): %.1f %% of the road "
+            "importance within reach; new coverage counts only the rest",
+            int(before.sum()),
+            100 * float(curve.loc[curve["scope"] == "all", "share"].iloc[0]),
+        )
+    table = schedule_table(schedule, curve, source, settings.drone, facts)
+    for target in settings.targets:
+        hours, without = hours_to(curve, "all", target), hours_to(alone, "all", target)
+        log.info(
+            "%d sorties; %g %% of the road importance within reach filmed after %s (%s "
+            "without the deliveries, in %d sorties)",
+            len(table),
+            100 * target,
+            _after(settings.schedule, hours),
+            _after(settings.schedule, without),
+            len(flights[1][0]),
+        )
+    _write_campaign(
+        outputs, source, field, settings, table, routes, (curve, alone, windows), no_fly
+    )
     return table

@@ -14,6 +14,14 @@ window waits for the next window; it stops when no window is left.
 A route's cells are claimed when its sortie is planned (at take-off), so two drones in the air
 never film the same cells twice; the footage counts as filmed when the drone lands, so the
 coverage curve steps up at landings.
+
+A drone that also flies medical deliveries (docs/model.md section 13) shares one timeline with
+them: its delivery sorties come first (``busy`` intervals, take-off to landing at the base),
+and a reconnaissance sortie [a, b] keeps the turnaround from each of them, (s, e):
+b + turnaround <= s or e + turnaround <= a. A drone free at t with a delivery later in its
+window has room until min(window end, s - turnaround); when nothing fits there, it waits until
+e + turnaround. A candidate that would film less than its base's ``min_gain`` (road
+importance) adds nothing: it is not flown, as one that films nothing new.
 """
 
 from __future__ import annotations
@@ -33,7 +41,7 @@ from dronego.campaign.daylight import (
     parse_start,
     resolve_timezone,
 )
-from dronego.errors import ConfigError
+from dronego.errors import ConfigError, InputDataError
 from dronego.export.flight import MissionSettings
 from dronego.fleet.selection import reconnaissance_drone
 from dronego.fleet.tables import Fleet
@@ -208,6 +216,74 @@ def _window_at(windows: Sequence[Window], t: float) -> int | None:
     return None
 
 
+#: A drone's busy intervals: (start_h, end_h) of its other sorties, hours since the start.
+Busy = Sequence[tuple[float, float]]
+
+
+def busy_intervals(schedule: pd.DataFrame) -> dict[tuple[int, int], list[tuple[float, float]]]:
+    """(base, drone) -> the (takeoff_h, landing_h) of its sorties in ``schedule`` (a table
+    with columns base, drone, takeoff_h and landing_h, hours since the start, e.g. the
+    delivery schedule), sorted by take-off. Raises :class:`InputDataError` naming a missing
+    column or a row that lands before it takes off."""
+    needed = ["base", "drone", "takeoff_h", "landing_h"]
+    missing = [c for c in needed if c not in schedule.columns]
+    if missing:
+        raise InputDataError(f"a schedule of busy intervals lacks the columns {missing}")
+    busy: dict[tuple[int, int], list[tuple[float, float]]] = {}
+    for i, row in enumerate(schedule[needed].itertuples(index=False)):
+        takeoff, landing = float(row.takeoff_h), float(row.landing_h)
+        if not takeoff <= landing:
+            raise InputDataError(
+                f"schedule row {i} (base {row.base}, drone {row.drone}): landing_h {landing} "
+                f"is not at or after takeoff_h {takeoff}"
+            )
+        busy.setdefault((int(row.base), int(row.drone)), []).append((takeoff, landing))
+    return {key: sorted(spans) for key, spans in sorted(busy.items())}
+
+
+def _blocked_until(spans: Busy, t: float, turnaround: float) -> float | None:
+    """The end of a busy interval plus the turnaround when a take-off at ``t`` would be
+    within the turnaround of it (or during it); None when ``t`` is clear."""
+    for start, end in spans:
+        if start - turnaround + 1e-9 < t < end + turnaround - 1e-9:
+            return end + turnaround
+    return None
+
+
+def _room(spans: Busy, t: float, window_end: float, turnaround: float) -> tuple[float, float]:
+    """The latest landing of a sortie taking off at a clear ``t`` (h): the window's end or,
+    earlier, the next busy interval's start less the turnaround; and when the drone is free
+    again if nothing fits (that interval's end plus the turnaround; NaN: the next window)."""
+    for start, end in spans:
+        if start - turnaround >= t - 1e-9 and start - turnaround < window_end:
+            return start - turnaround, end + turnaround
+    return window_end, float("nan")
+
+
+def _pick(
+    pool: Pool,
+    cand: _Candidates,
+    gains: np.ndarray,
+    least: float,
+    flight_m: np.ndarray,
+    room_m: float,
+    flown_m: Callable[[np.ndarray], float] | None,
+) -> int | None:
+    """The kept candidate of most ``gains`` (ties: the first in pool order), at least
+    ``least`` and above 0, whose flight (``flight_m``, m: measured here with ``flown_m`` the
+    first time it is a best, NaN until then) fits ``room_m``; None: none."""
+    while True:
+        fits = (gains > 0) & (gains >= least) & ~(flight_m > room_m)  # NaN: may fit
+        if not fits.any():
+            return None
+        best = int(np.argmax(np.where(fits, gains, -1.0)))
+        if not np.isnan(flight_m[best]):
+            return best
+        route = pool.routes[cand.index[best]]
+        length = pool.length_m[cand.index[best]]
+        flight_m[best] = float(length if flown_m is None else flown_m(route))
+
+
 def schedule_campaign(
     pools: Mapping[int, Pool],
     drones: Mapping[int, int],
@@ -216,6 +292,8 @@ def schedule_campaign(
     settings: CampaignSettings,
     flown_m: Callable[[np.ndarray], float] | None = None,
     filmed_before: np.ndarray | None = None,
+    busy: Mapping[tuple[int, int], Busy] | None = None,
+    min_gain: Mapping[int, float] | None = None,
 ) -> tuple[pd.DataFrame, list[np.ndarray]]:
     """The campaign's sorties in take-off order (see the module docstring).
 
@@ -224,7 +302,11 @@ def schedule_campaign(
     (flat); ``width``: the field's width in cells; ``flown_m``: the length (m) of the flight
     plan of a route, its airborne time at ``settings.speed_kmh`` (None: the pool's length);
     it is called only for the candidates the scheduler picks, once each; ``filmed_before``:
-    the cells (bool, flat) filmed before the campaign, which add nothing. Returns the schedule
+    the cells (bool, flat) filmed before the campaign, which add nothing; ``busy``: (base,
+    drone) -> the drone's other sorties (take-off, landing: hours since the start, e.g. its
+    deliveries), which every sortie keeps the turnaround from (None: none); ``min_gain``:
+    base -> the least new coverage (road importance) a sortie of the base must film to be
+    flown (None: any above 0). Returns the schedule
     (columns :data:`SCHEDULE_COLUMNS`: ``sortie`` counts the drone's sorties from 1,
     ``candidate`` is the pool id of the route flown, ``length_km`` the route's length and
     ``flight_km`` its flight plan's, ``own_coverage`` what it films alone, ``new_coverage``
@@ -232,6 +314,8 @@ def schedule_campaign(
     settings.validate()
     importance = np.asarray(importance, dtype=float).ravel()
     windows = settings.flight_windows()
+    turnaround = settings.turnaround_min / 60.0
+    busy = {k: sorted((float(a), float(b)) for a, b in v) for k, v in (busy or {}).items()}
     candidates = {b: _Candidates(pools[b], importance, width) for b in sorted(pools)}
     flights = {b: np.full(len(candidates[b].index), np.nan) for b in candidates}
     filmed = np.zeros(importance.size, dtype=bool)
@@ -249,24 +333,21 @@ def schedule_campaign(
         if takeoff < windows[at][0]:
             heapq.heappush(free, (windows[at][0], base, drone))  # waits for the window
             continue
+        spans = busy.get((base, drone), ())
+        blocked = _blocked_until(spans, takeoff, turnaround)
+        if blocked is not None:
+            heapq.heappush(free, (blocked, base, drone))  # waits for its other sortie
+            continue
+        room_end, after = _room(spans, takeoff, windows[at][1], turnaround)
         pool, cand, flight_m = pools[base], candidates[base], flights[base]
-        room_m = (windows[at][1] - takeoff) * settings.speed_kmh * 1e3
+        room_m = (room_end - takeoff) * settings.speed_kmh * 1e3
         gains = np.where(cand.left, cand.gains(filmed), -1.0)
-        pick = None
-        while True:
-            fits = (gains > 0) & ~(flight_m > room_m)  # unknown (NaN): may fit
-            if not fits.any():
-                break
-            best = int(np.argmax(np.where(fits, gains, -1.0)))  # ties: first in pool order
-            if np.isnan(flight_m[best]):
-                route = pool.routes[cand.index[best]]
-                length = pool.length_m[cand.index[best]]
-                flight_m[best] = float(length if flown_m is None else flown_m(route))
-                continue
-            pick = best
-            break
+        least = float(min_gain.get(base, 0.0)) if min_gain is not None else 0.0
+        pick = _pick(pool, cand, gains, least, flight_m, room_m, flown_m)
         if pick is None:
-            if at + 1 < len(windows):  # nothing that adds fits this window: wait for the next
+            if after == after:  # nothing fits before its other sortie: free again after it
+                heapq.heappush(free, (after, base, drone))
+            elif at + 1 < len(windows):  # nothing that adds fits this window: the next one
                 heapq.heappush(free, (windows[at + 1][0], base, drone))
             continue
         cand.left[pick] = False
@@ -291,7 +372,7 @@ def schedule_campaign(
             }
         )
         flown.append(np.asarray(route, dtype=np.int64))
-        heapq.heappush(free, (landing + settings.turnaround_min / 60.0, base, drone))
+        heapq.heappush(free, (landing + turnaround, base, drone))
     return pd.DataFrame(rows, columns=SCHEDULE_COLUMNS).astype(SCHEDULE_TYPES), flown
 
 

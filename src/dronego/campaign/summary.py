@@ -1,6 +1,7 @@
 """The campaigns side by side (results/campaign/summary.csv): per source and scope, the share
 filmed before the campaign and at the horizon, and the hours (from campaign.start) and local
-clock times to each target share."""
+clock times to each target share, with the hours the same campaign takes without the medical
+deliveries that share its drones (docs/model.md section 13)."""
 
 from __future__ import annotations
 
@@ -18,6 +19,12 @@ def target_column(target: float) -> str:
     return f"hours_to_{100 * target:g}".replace(".", "_")
 
 
+def no_deliveries_column(target: float) -> str:
+    """The summary column of the hours to a target share of the campaign flown without the
+    deliveries, e.g. ``hours_to_95_no_deliveries``."""
+    return f"{target_column(target)}_no_deliveries"
+
+
 def clock_column(target: float) -> str:
     """The summary column of the local clock time a target share is reached, e.g.
     ``clock_to_95``."""
@@ -30,6 +37,7 @@ def campaign_summary(
     targets: Sequence[float],
     hours: float,
     clock: Clock | None = None,
+    curves_no_deliveries: pd.DataFrame | None = None,
 ) -> pd.DataFrame:
     """One row per (source, scope) of the curves (results/campaign/{source}/curve.csv, with
     ``source``): the scope's road importance, the sorties flown (from the scope's base, or
@@ -39,7 +47,11 @@ def campaign_summary(
     from the start to each of ``targets`` (NaN: not reached within the horizon), with their
     local ISO 8601 time ``clock_to_<t>`` when a ``clock`` is given (empty: not reached);
     ``hours_ratio_<t>``: this source's hours over the planner's for the same scope and target
-    (NaN when either did not reach it)."""
+    (NaN when either did not reach it). With ``curves_no_deliveries`` (the curves of the
+    campaigns flown without the deliveries, results/campaign/{source}/curve_no_deliveries.csv,
+    with ``source``), each hours column ``hours_to_<t>`` has beside it
+    ``hours_to_<t>_no_deliveries``, the same figure without them (NaN: not reached, or no such
+    curve for the source and scope)."""
     rows = []
     for (source, scope), curve in curves.groupby(["source", "scope"], sort=False):
         sorties = schedules[schedules["source"] == source]
@@ -58,8 +70,13 @@ def campaign_summary(
             "share": float(curve.loc[curve["hours"] <= hours + 1e-9, "share"].max()),
             "pool_share": float(curve["pool_share"].iloc[0]),
         }
+        alone = None
+        if curves_no_deliveries is not None:
+            alone = curves_no_deliveries[curves_no_deliveries["source"] == source]
         for target in targets:
             row[target_column(target)] = hours_to(curve, scope, target)
+            if alone is not None:
+                row[no_deliveries_column(target)] = hours_to(alone, scope, target)
         if clock is not None:
             for target in targets:
                 row[clock_column(target)] = clock.iso(row[target_column(target)])
