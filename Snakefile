@@ -24,6 +24,7 @@ include: "workflow/rules/bases.smk"
 include: "workflow/rules/walks.smk"
 include: "workflow/rules/analysis.smk"
 include: "workflow/rules/planner.smk"
+include: "workflow/rules/delivery.smk"
 include: "workflow/rules/campaign.smk"
 include: "workflow/rules/briefing.smk"
 include: "workflow/rules/learning.smk"
@@ -38,6 +39,8 @@ rule all:
         rules.cluster_bases.output,
         rules.select_fleet.output,
         rules.pack_containers.output,
+        rules.plan_deliveries.output,
+        rules.plot_timelines.output,
         expand(rules.collect_walks.output, experiment=EXPERIMENTS),
         expand(rules.export_best_routes.output, experiment=EXPERIMENTS),
         expand(rules.combine_routes.output, experiment=EXPERIMENTS),

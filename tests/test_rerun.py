@@ -51,28 +51,42 @@ def test_nothing_reruns_without_a_change(finished_run, tmp_path):
                 "all": 1,
             },
         ),
-        # The flight height of the missions: their exports, and the campaigns' flight plans
-        # (written by plan_campaign, whose sorties' GeoJSON the report's map reads, and the
-        # briefings that zip the planner's); no walk, no planning job.
+        # The flight height: the paths as flown to the destinations are flown at it (their 3-D
+        # length decides the bases: docs/model.md section 13), so the bases are placed again
+        # and everything after them is planned again (the checkpoint's jobs after it, the walk
+        # shards and the briefings, are known once it has run); nothing before the bases.
         (
             {"missions": {"height_m": 80}},
             {
+                "cluster_bases": 1,
+                "select_fleet": 1,
+                "pack_containers": 1,
+                "plan_deliveries": 1,
+                "collect_walks": 4,
+                "export_best_routes": 4,
+                "combine_routes": 4,
                 "export_missions": 4,
+                "fit_sensitivity": 1,
+                "compare_learning": 1,
+                "summarise_plans": 1,
+                "export_planned_routes": 1,
                 "export_planned_missions": 1,
                 "plan_campaign": 2,
+                "plot_timelines": 1,
                 "summarise_campaigns": 1,
-                "write_briefing": "bases",
                 "render_report": 1,
                 "all": 1,
             },
         ),
         # The campaign planner's solver time: the planner's candidate sorties, the planner's
-        # campaign and its briefings, not the walk's campaign nor the planner's own plans.
+        # campaign, its briefings and the drones' timelines, not the walk's campaign, the
+        # deliveries nor the planner's own plans.
         (
             {"campaign": {"time_limit_s": 20}},
             {
                 "plan_sorties": "bases",
                 "plan_campaign": 1,
+                "plot_timelines": 1,
                 "summarise_campaigns": 1,
                 "write_briefing": "bases",
                 "render_report": 1,

@@ -152,7 +152,7 @@ def test_corrupt_mirror_fails_before_copying(tmp_path, mirror):
 def download_run(tmp_path_factory, make_httpserver, mirror):
     """The working directory of one finished run of two variants of the test config merged:
     data.source = download, with tiles, Overpass and a land file all served on 127.0.0.1; and a
-    destination that no drone can serve (T1's daily MED3 demand raised to 9) with one
+    destination that no drone can serve in one sortie (T1's daily MED3 demand raised to 9) with one
     reweighting of the bases. Each test of it checks what its own change makes: the downloads
     the field's data and provenance, the raised demand the drones' plans and the assignment."""
     tmp_path = tmp_path_factory.mktemp("download")
@@ -278,18 +278,33 @@ def test_bases_outputs(shared_run):
     assert assignment["status"].str.startswith("reachable").all()
     by_k = pd.read_csv(shared_run / "results/bases/bases_by_k.csv")
     assert by_k["chosen"].sum() == 1
-    # Every margin is the one of the drone that delivers there (docs/model.md section 5), from its
-    # plan's D(l): round trip 2 r <= D, paper r <= D; the fleet flies that same drone.
-    plans = pd.read_csv(shared_run / "results/fleet/drone_plans.csv").set_index(
-        ["destination", "drone"]
-    )
+    # Every margin is the one of the drone that delivers there (docs/model.md sections 5 and
+    # 13): the fewest sorties of its load splits whose heaviest load reaches the path as flown,
+    # D(l) at the flown speed (72 km/h at most), 10 % of the battery kept; round trip 2 r <= D,
+    # paper r <= D. The fleet flies that same drone.
+    splits = pd.read_csv(shared_run / "results/fleet/load_splits.csv")
+    drones = pd.read_csv(ROOT / "config/fleet/drones.csv").set_index("drone")
     fleet = pd.read_csv(shared_run / "results/fleet/fleet.csv")
     delivery = fleet[fleet["role"].str.contains("delivery")].set_index("base")["drone"]
     for row in assignment.itertuples():
         assert row.delivery_drone == delivery.loc[row.base]
-        d_km = plans.loc[(row.destination, row.delivery_drone), "D_km"]
-        assert row.margin_round_trip_km == pytest.approx(d_km / 2 - row.distance_km, abs=2e-4)
-        assert row.margin_paper_km == pytest.approx(d_km - row.distance_km, abs=2e-4)
+        assert row.distance_km >= row.straight_km - 0.15  # cell centre to cell centre
+        d = drones.loc[row.delivery_drone]
+        mdc = 1.3 * d["payload_lb"]
+        speed = min(d["speed_kmh"], 20 * 3.6)
+        mine = splits[
+            (splits["destination"] == row.destination)
+            & (splits["drone"] == row.delivery_drone)
+            & splits["feasible"]
+        ].sort_values("sorties")
+        loads = mine["max_load_lb"].to_numpy()
+        reach = (loads - mdc) / (loads - 2 * mdc) * speed * d["flight_time_min"] / 30 * 0.9
+        for model, radius in (("round_trip", reach / 2), ("paper", reach)):
+            first = np.flatnonzero(radius >= row.distance_km)[0]
+            margin = getattr(row, f"margin_{model}_km")
+            assert margin == pytest.approx(radius[first] - row.distance_km, abs=2e-4)
+            if model == "round_trip":
+                assert row.sorties == mine["sorties"].iloc[first]
         assert bool(row.tight) == (row.margin_round_trip_km < 1.0)  # fleet.tight_margin_km
 
 
@@ -316,15 +331,21 @@ def test_k_max_above_destinations_stops_the_run(tmp_path):
     assert not (tmp_path / "results").exists()
 
 
-def test_unservable_destination_is_reported_and_the_run_finishes(download_run):
-    """T1's daily demand (MED3 = 9) fits no drone: its plans are infeasible, its assignment
-    says so, and the run finishes (download_run) with the containers packed."""
+def test_a_day_no_drone_carries_in_one_sortie_is_split_and_delivered(download_run):
+    """T1's daily demand (MED3 = 9, 27 lb) fits no drone in one sortie: its one-sortie plans
+    are infeasible, but split into sorties it is reached (docs/model.md section 13), and the run
+    finishes (download_run) with the containers packed and T1's 9 MED3 delivered every day."""
     plans = pd.read_csv(download_run / "results/fleet/drone_plans.csv")
     assert not plans.loc[plans["destination"] == "T1", "feasible"].any()
     assignment = pd.read_csv(download_run / "results/bases/base_destinations.csv").set_index(
         "destination"
     )
-    assert assignment.loc["T1", "status"] == "no drone can carry its daily demand"
+    assert assignment.loc["T1", "status"].startswith("reachable")
+    assert assignment.loc["T1", "sorties"] >= 2
+    schedule = pd.read_csv(download_run / "results/delivery/schedule.csv")
+    to_t1 = schedule[schedule["destination"] == "T1"]
+    counts = to_t1["packages"].str.extract(r"MED3:(\d+)")[0].astype(int)
+    assert counts.groupby(to_t1["day"]).sum().eq(9).all()
     assert (download_run / "results/containers/containers.csv").is_file()
 
 
@@ -769,10 +790,21 @@ def test_briefings_of_every_base(shared_run):
         page2 = reader.pages[1].extract_text()
         assert page2.count(".plan") == min(len(on_day), ROWS_PER_PAGE - 3)
         plans = schedule.loc[schedule["base"] == base, "plan"].tolist()
+        deliveries = pd.read_csv(shared_run / "results/delivery/schedule.csv")
+        own = deliveries[deliveries["base"] == base]
+        delivery = set(own["out_plan"]) | set(own["back_plan"])
+        assert len(reader.pages) >= 3 if len(own) else 2
+        if len(own):  # the delivery timetable page names every sortie's destination
+            text = "".join(page.extract_text() for page in reader.pages[2:])
+            assert all(d in text for d in own["destination"])
         with zipfile.ZipFile(shared_run / f"results/briefings/base_{base}.zip") as archive:
             names = set(archive.namelist())
             kml = archive.read(f"base_{base}.kml").decode()
-        assert names == {f"plans/{p}" for p in plans} | {f"base_{base}.kml", pdf.name}
+        assert names == (
+            {f"plans/{p}" for p in plans}
+            | {f"delivery/{p}" for p in delivery}
+            | {f"base_{base}.kml", pdf.name}
+        )
         assert kml.count("<Placemark>") == len(plans)
 
 

@@ -52,6 +52,11 @@ Both read the run from ``--results`` (default ``<root>/results``) and its config
 ``--config`` (default ``<results>/report/config.yaml``, else ``<root>/config/config.yaml``),
 and write their plans to ``--out`` (default a temporary folder, removed afterwards).
 
+``delivery``: the delivery stage (:mod:`dronego.bench.delivery`) on the run in ``--results``:
+the time of the paths as flown from every road cell to each destination (the bases stage's
+part, per destination), each base's path to each of its destinations, and the whole stage
+(:func:`dronego.delivery.run.run_deliveries`; target: at most 30 s added to the default run).
+
 ``data``: data.source files (:mod:`dronego.bench.data`): a generated OpenStreetMap extract
 of at least 50 MB read by GDAL's OSM driver (the workflow's reader) and by pyosmium, time and
 peak memory each, and the time from the roads file to the field of the San Juan test region.
@@ -69,6 +74,7 @@ import sys
 from pathlib import Path
 
 from dronego.bench.data import bench_data
+from dronego.bench.delivery import bench_delivery
 from dronego.bench.fleet import bench_packing
 from dronego.bench.scale import CASES, bench_planner_scale
 from dronego.bench.solvers import bench_campaign, bench_planner
@@ -193,6 +199,9 @@ def main(argv: list[str] | None = None) -> int:
         "--results", type=Path, default=None, help="a run's results folder (<root>/results)"
     )
     missions.add_argument("--walkers", type=int, default=2000, help="walks per K")
+    delivery = sub.add_parser("delivery", help="paths as flown and the delivery stage: time")
+    delivery.add_argument("--root", type=Path, default=ROOT, help="project root")
+    _run_options(delivery)
     data = sub.add_parser("data", help="reading a large .osm.pbf; roads file to field")
     data.add_argument("--root", type=Path, default=ROOT, help="project root")
     data.add_argument("--ways", type=int, default=900_000, help="ways of the extract")
@@ -239,6 +248,8 @@ def main(argv: list[str] | None = None) -> int:
             args.memory_cap,
             tuple(args.cases),
         )
+    elif args.command == "delivery":
+        bench_delivery(args.root, results, args.config, args.out)
     elif args.command == "missions":
         bench_missions(args.root, results, args.walkers)
     elif args.command == "campaign":

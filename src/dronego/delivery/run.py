@@ -1,0 +1,265 @@
+"""The delivery stage's entry point (docs/model.md section 13, rule plan_deliveries), with
+explicit paths: every base's delivery paths as flown, the day's sorties split to reach, the
+schedule over the campaign's horizon, the surge capacity and stock, and the flight plans."""
+
+from __future__ import annotations
+
+import logging
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+import pandas as pd
+
+from dronego.data.destinations import locate_destinations, read_destinations
+from dronego.data.field import read_field
+from dronego.data.no_fly import read_no_fly
+from dronego.delivery.plans import RECORD_COLUMNS, delivery_plans, plan_file
+from dronego.delivery.schedule import (
+    DeliverySortie,
+    delivery_days,
+    delivery_windows,
+    schedule_deliveries,
+)
+from dronego.delivery.settings import DeliverySettings
+from dronego.delivery.summary import summary_table
+from dronego.delivery.trips import Path as FlownPath
+from dronego.delivery.trips import Shortfall, base_sorties
+from dronego.errors import InputDataError
+from dronego.export.missions import PlanBuilder
+from dronego.files import StrPath, atomic_path, write_geojson, write_json
+from dronego.fleet.bases import geodesic_km
+from dronego.fleet.loads import range_speeds_kmh
+from dronego.fleet.run import reach_by_model
+from dronego.fleet.selection import reconnaissance_drone
+from dronego.fleet.tables import Fleet
+from dronego.routes.flown import FlownPaths
+
+log = logging.getLogger(__name__)
+
+
+@dataclass(frozen=True)
+class DeliveryOutputs:
+    """Where the delivery stage writes (results/delivery/): the schedule and summary (CSV),
+    the paths (GeoJSON, KML) and the folder of QGroundControl plans with plans.csv."""
+
+    schedule: StrPath
+    summary: StrPath
+    geojson: StrPath
+    kml: StrPath
+    missions: StrPath
+
+
+def flying_delivery_drones(fleet_table: pd.DataFrame, base: int, spares_factor: int) -> int:
+    """The delivery drones of ``base`` that fly (results/fleet/fleet.csv): its delivery row's
+    count for the delivery role (a row serving several roles counts for each in equal parts)
+    without the spares (divided by ``fleet.spares_factor``), at least 1; 0 without one."""
+    rows = fleet_table[(fleet_table["base"] == base) & fleet_table["role"].str.contains("delivery")]
+    if rows.empty:
+        return 0
+    r = rows.iloc[0]
+    return max(1, round(float(r["count"]) / (str(r["role"]).count("+") + 1) / spares_factor))
+
+
+def base_paths(
+    field, base: pd.Series, mine: pd.DataFrame, settings: DeliverySettings
+) -> tuple[dict[str, FlownPath], dict[str, object]]:
+    """The path of ``base`` (its row of bases.csv) to each of its destinations (``mine``: rows
+    of base_destinations.csv with row, col, lon, lat): the
+    :class:`~dronego.delivery.trips.Path` and the flight track out
+    (:class:`~dronego.routes.flown.FlownPaths`). Under ``delivery.path: straight`` the range
+    is checked on the geodesic, the plans still fly the path."""
+    width = field.grid.width
+    start = int(base["row"]) * width + int(base["col"])
+    paths, tracks = {}, {}
+    for r in mine.itertuples():
+        track = FlownPaths(field, int(r.row) * width + int(r.col), settings.missions).track(start)
+        km = track.length_m / 1000.0
+        reach_km = km
+        if settings.reach.path == "straight":
+            reach_km = float(geodesic_km(base["lon"], base["lat"], r.lon, r.lat))
+        paths[r.destination] = FlownPath(out_km=km, back_km=km, reach_km=reach_km)
+        tracks[r.destination] = track
+    return paths, tracks
+
+
+def run_deliveries(
+    field_path: StrPath,
+    bases_path: StrPath,
+    assignment_path: StrPath,
+    fleet_path: StrPath,
+    splits_path: StrPath,
+    containers_path: StrPath,
+    destinations_path: StrPath,
+    fleet: Fleet,
+    settings: DeliverySettings,
+    outputs: DeliveryOutputs,
+    no_fly: StrPath | None = None,
+) -> tuple[pd.DataFrame, pd.DataFrame]:
+    """Plan every base's deliveries (module docstring) and write ``outputs``. Inputs: the field
+    GeoTIFF, results/bases/bases.csv and base_destinations.csv, results/fleet/fleet.csv and
+    load_splits.csv, results/containers/containers.csv, the destinations CSV (located on the
+    field: a destination in a no-fly zone is an error naming it), the fleet tables, and the
+    no-fly zones' file (fenced in the plans). Returns the schedule and the summary."""
+    started = time.perf_counter()
+    field = read_field(field_path)
+    destinations = locate_destinations(
+        read_destinations(destinations_path),
+        field.grid,
+        field.land,
+        source=str(destinations_path),
+        no_fly=field.no_fly,
+    )
+    bases = pd.read_csv(bases_path)
+    assignment = pd.read_csv(assignment_path).merge(
+        destinations[["id", "row", "col", "lon", "lat"]], left_on="destination", right_on="id"
+    )
+    fleet_table = pd.read_csv(fleet_path)
+    splits = pd.read_csv(splits_path)
+    containers = pd.read_csv(containers_path).set_index("base")
+    reach = reach_by_model(splits, fleet, settings.reach)[settings.reach.range_model]
+    if not settings.reach.split_loads:
+        splits = splits[splits["sorties"] == 1]
+    range_speeds = range_speeds_kmh(fleet, settings.reach.max_speed_ms)
+    recon = reconnaissance_drone(fleet)
+    sorties: dict[int, list[DeliverySortie]] = {}
+    shortfalls: dict[int, list[Shortfall]] = {}
+    drones, types, shared, tracks = {}, {}, {}, {}
+    for base in [int(b) for b in bases["base"]]:
+        mine = assignment[assignment["base"] == base]
+        drone = str(mine["delivery_drone"].iloc[0]) if len(mine) else ""
+        drones[base] = flying_delivery_drones(fleet_table, base, settings.spares_factor)
+        if not len(mine) or not drone or drone == "nan" or drones[base] == 0:
+            continue
+        types[base], shared[base] = drone, drone == recon
+        t0 = time.perf_counter()
+        row = bases.set_index("base").loc[base].copy()
+        paths, tracks[base] = base_paths(field, row, mine, settings)
+        speed = settings.speed_kmh(float(fleet.drones.loc[drone, "speed_kmh"]))
+        sorties[base], shortfalls[base] = base_sorties(
+            base, mine, paths, splits, reach, fleet,
+            k=settings.reach.mdc_factor, range_speed_kmh=float(range_speeds[drone]),
+            plan_speed_kmh=speed, range_model=settings.reach.range_model,
+            reserve=settings.reach.reserve_share,
+        )  # fmt: skip
+        for d, p in paths.items():
+            log.info(
+                "base %d -> %s: %.2f km as flown (straight %.2f km), %d sortie(s) of drone %s",
+                base,
+                d,
+                p.out_km,
+                float(mine.loc[mine["destination"] == d, "straight_km"].iloc[0])
+                if "straight_km" in mine.columns
+                else float("nan"),
+                sum(s.destination == d for s in sorties[base]),
+                drone,
+            )
+        log.info("base %d: paths and sorties in %.2f s", base, time.perf_counter() - t0)
+    report_shortfalls(shortfalls, settings.on_shortfall)
+    schedule_settings = settings.schedule
+    windows = delivery_windows(
+        settings.windows,
+        schedule_settings.clock,
+        schedule_settings.hours,
+        schedule_settings.windows,
+        settings.bbox,
+    )
+    days = delivery_days(schedule_settings.clock, schedule_settings.hours, windows)
+    sorties = {
+        b: [
+            _with_plans(s, plan_file(b, s.destination, "out"), plan_file(b, s.destination, "back"))
+            for s in own
+        ]
+        for b, own in sorties.items()
+        if own
+    }
+    schedule = schedule_deliveries(
+        sorties,
+        drones,
+        days,
+        settings.unload_min,
+        schedule_settings.turnaround_min,
+        schedule_settings.clock,
+    )
+    schedule.insert(
+        schedule.columns.get_loc("drone") + 1, "drone_type", schedule["base"].map(types)
+    )
+    summary = summary_table(
+        schedule,
+        days,
+        sorties,
+        {b: drones[b] for b in types},
+        types,
+        shared,
+        shortfalls,
+        {b: float(containers.loc[b, "supporting_days"]) for b in types if b in containers.index},
+        schedule_settings.clock.start if schedule_settings.clock else None,
+        settings.unload_min,
+        schedule_settings.turnaround_min,
+    )
+    zones = read_no_fly(no_fly) if no_fly else None
+    builder = PlanBuilder(field, settings.missions, zones)
+    pairs = schedule[["base", "destination"]].drop_duplicates()
+    plans, records, kml, plan_table = delivery_plans(
+        builder,
+        pairs,
+        {},
+        {b: settings.missions.speed_ms(fleet.drones.loc[t, "speed_kmh"]) for b, t in types.items()},
+        types,
+        tracks={(b, d): tracks[b][d] for b, d in pairs.itertuples(index=False)},
+    )
+    write_outputs(outputs, schedule, summary, plans, records, kml, plan_table)
+    log.info(
+        "%d delivery sorties over %d day(s) at %d base(s); %d plans; %.1f s",
+        len(schedule),
+        len(days),
+        len(sorties),
+        len(plans),
+        time.perf_counter() - started,
+    )
+    return schedule, summary
+
+
+def _with_plans(sortie: DeliverySortie, out_plan: str, back_plan: str) -> DeliverySortie:
+    """``sortie`` with the names of its plans out and back."""
+    from dataclasses import replace
+
+    return replace(sortie, out_plan=out_plan, back_plan=back_plan)
+
+
+def report_shortfalls(shortfalls: dict[int, list[Shortfall]], on_shortfall: str) -> None:
+    """Warn of every delivery no split brings within range (``warn``) or stop the run naming
+    the destination, the path km and the range km (``error``)."""
+    for base, items in shortfalls.items():
+        for s in items:
+            text = (
+                f"base {base}: {s.destination} is out of reach of drone {s.drone} as flown: "
+                f"path {s.path_km:.2f} km, range {s.range_km:.2f} km (short by "
+                f"{s.shortfall_km:.2f} km); its deliveries are left out of the schedule"
+            )
+            if on_shortfall == "error":
+                raise InputDataError(text + " (config key delivery.on_shortfall: error)")
+            log.warning("%s", text)
+
+
+def write_outputs(outputs, schedule, summary, plans, records, kml, plan_table) -> None:
+    """Write the delivery stage's files (plans first: they were checked when made)."""
+    out = Path(outputs.missions)
+    out.mkdir(parents=True, exist_ok=True)
+    for name, plan in plans.items():
+        write_json(out / name, plan)
+    with atomic_path(out / "plans.csv") as tmp:
+        plan_table.round(4).to_csv(tmp, index=False)
+    import geopandas as gpd
+
+    columns = [*RECORD_COLUMNS, "geometry"]
+    write_geojson(
+        gpd.GeoDataFrame(records, columns=columns, geometry="geometry", crs="EPSG:4326"),
+        outputs.geojson,
+    )
+    with atomic_path(outputs.kml) as tmp:
+        tmp.write_text(kml)
+    with atomic_path(outputs.schedule) as tmp:
+        schedule.round(4).to_csv(tmp, index=False)
+    with atomic_path(outputs.summary) as tmp:
+        summary.round(4).to_csv(tmp, index=False)
