@@ -1,6 +1,7 @@
-"""The per-base flight briefings (issue 23): a toy campaign of two bases over two flying days,
-written by the campaign's own writers; each base's PDF is read back with pypdf (not the code
-that wrote it) and its zip with zipfile."""
+"""The per-base flight briefings (issues 23, 28): a toy campaign of two bases over two flying
+days, written by the campaign's own writers, and a hand-made delivery schedule and summary;
+each base's PDF is read back with pypdf (not the code that wrote it) and its zip with
+zipfile."""
 
 from __future__ import annotations
 
@@ -48,6 +49,10 @@ WINDOWS = ((0.0, 0.1), (24.0, 24.1))
 def lonlat(grid, x, y):
     back = Transformer.from_crs(CRS.from_user_input(grid.crs), "EPSG:4326", always_xy=True)
     return back.transform(x, y)
+
+
+#: (base, drone, day) of each delivery sortie of :data:`DELIVERIES`, which names its plans.
+DELIVERY_KEYS = [(1, 1, 1), (1, 2, 1), (1, 1, 2), (1, 2, 2), (2, 1, 1), (2, 1, 2)]
 
 
 def write_toy_campaign(folder):
@@ -131,7 +136,84 @@ def write_toy_campaign(folder):
             "supporting_days": [300, 0],
         }
     ).to_csv(folder / "containers.csv", index=False)
+    write_toy_deliveries(folder)
     return table
+
+
+#: The hand-made delivery schedule: base 1 (drone B, shared with the reconnaissance) flies
+#: NORTH's day in two sorties each day, base 2 (drone F) SOUTH's in one.
+DELIVERIES = pd.DataFrame(
+    {
+        "day": [1, 1, 2, 2, 1, 2],
+        "date": [f"2017-09-2{d}" for d in (1, 1, 2, 2, 1, 2)],
+        "base": [1, 1, 1, 1, 2, 2],
+        "drone": [1, 2, 1, 2, 1, 1],
+        "drone_type": ["B", "B", "B", "B", "F", "F"],
+        "sortie": [1, 1, 2, 2, 1, 2],
+        "destination": ["NORTH", "NORTH", "NORTH", "NORTH", "SOUTH", "SOUTH"],
+        "packages": ["MED1:1", "MED3:2", "MED1:1", "MED3:2", "MED1:1;MED3:2", "MED1:1;MED3:2"],
+        "load_lb": [2.0, 4.5, 2.0, 4.5, 6.5, 6.5],
+        "takeoff_h": [0.0, 0.0, 24.0, 24.0, 0.25, 24.25],
+        "arrival_h": [0.1, 0.1, 24.1, 24.1, 0.4, 24.4],
+        "departure_h": [0.27, 0.27, 24.27, 24.27, 0.57, 24.57],
+        "landing_h": [0.37, 0.37, 24.37, 24.37, 0.72, 24.72],
+        "takeoff_local": [
+            "2017-09-21T06:00:00-04:00",
+            "2017-09-21T06:00:00-04:00",
+            "2017-09-22T06:00:00-04:00",
+            "2017-09-22T06:00:00-04:00",
+            "2017-09-21T06:15:00-04:00",
+            "2017-09-22T06:15:00-04:00",
+        ],
+        "landing_local": [
+            "2017-09-21T06:22:12-04:00",
+            "2017-09-21T06:22:12-04:00",
+            "2017-09-22T06:22:12-04:00",
+            "2017-09-22T06:22:12-04:00",
+            "2017-09-21T06:43:12-04:00",
+            "2017-09-22T06:43:12-04:00",
+        ],
+        "path_km": [1.234, 1.234, 1.234, 1.234, 1.987, 1.987],
+        "back_km": [1.25, 1.25, 1.25, 1.25, 2.004, 2.004],
+        "margin_km": [20.456, 15.0, 20.456, 15.0, 0.4, 0.4],
+        "out_plan": [f"b{b}_d{d}_day{n}_out.plan" for b, d, n in DELIVERY_KEYS],
+        "back_plan": [f"b{b}_d{d}_day{n}_back.plan" for b, d, n in DELIVERY_KEYS],
+    }
+)
+#: Base 1's two flying days, then base 2's: EAST (a third destination) is out of its reach.
+DELIVERY_SUMMARY = pd.DataFrame(
+    {
+        "base": [1, 1, 2, 2],
+        "day": [1, 2, 1, 2],
+        "date": ["2017-09-21", "2017-09-22", "2017-09-21", "2017-09-22"],
+        "delivery_drone": ["B", "B", "F", "F"],
+        "drones": [2, 2, 1, 1],
+        "sorties": [2, 2, 1, 1],
+        "drone_hours": [0.74, 0.74, 0.47, 0.47],
+        "first_takeoff_local": ["2017-09-21T06:00:00-04:00", "2017-09-22T06:00:00-04:00"] * 2,
+        "latest_landing_local": [
+            "2017-09-21T06:22:12-04:00",
+            "2017-09-22T06:22:12-04:00",
+            "2017-09-21T06:43:12-04:00",
+            "2017-09-22T06:43:12-04:00",
+        ],
+        "worst_margin_km": [15.0, 15.0, 0.4, 0.4],
+        "surge_multiple": [7, 6, 3, 3],
+        "supporting_days": [300, 300, 0, 0],
+        "stock_out_date": ["2018-07-18", "2018-07-18", "2017-09-21", "2017-09-21"],
+        "shortfalls": ["", "", "EAST:1.234", "EAST:1.234"],
+        "shared": [True, True, False, False],
+    }
+)
+
+
+def write_toy_deliveries(folder):
+    """The delivery stage's files: schedule.csv, summary.csv and a missions folder holding
+    one small JSON document per plan named (its own name inside, so that each is told apart)."""
+    DELIVERIES.to_csv(folder / "delivery_schedule.csv", index=False)
+    DELIVERY_SUMMARY.to_csv(folder / "delivery_summary.csv", index=False)
+    for name in [*DELIVERIES["out_plan"], *DELIVERIES["back_plan"]]:
+        write_json(folder / "delivery_missions" / name, {"fileType": "Plan", "name": name})
 
 
 def inputs_in(folder):
@@ -147,6 +229,9 @@ def inputs_in(folder):
         sorties=folder / "sorties.parquet",
         kml=folder / "sorties.kml",
         missions=folder / "missions",
+        delivery_schedule=folder / "delivery_schedule.csv",
+        delivery_summary=folder / "delivery_summary.csv",
+        delivery_missions=folder / "delivery_missions",
     )
 
 
@@ -175,7 +260,8 @@ def test_the_pdf_names_the_base_and_lists_the_first_days_sorties_on_page_2(brief
     _, table, out = briefings
     for base, (pdf, _) in out.items():
         reader = pypdf.PdfReader(pdf)
-        assert len(reader.pages) == 2  # the map, then every (short) table on page 2
+        # the map, every (short) campaign table on page 2, the deliveries on a page of their own
+        assert len(reader.pages) == 3
         assert reader.pages[0].mediabox.width > reader.pages[0].mediabox.height  # landscape
         first = reader.pages[0].extract_text()
         assert f"Base {base} —" in first
@@ -196,9 +282,17 @@ def test_the_zip_holds_every_plan_of_the_base_its_kml_and_the_pdf(briefings):
     folder, table, out = briefings
     for base, (pdf, bundle) in out.items():
         plans = table.loc[table["base"] == base, "plan"].tolist()
+        own = DELIVERIES[DELIVERIES["base"] == base]
+        delivered = {*own["out_plan"], *own["back_plan"]}
+        assert len(delivered) == 2 * len(own) > 0
         with zipfile.ZipFile(bundle) as archive:
             names = set(archive.namelist())
-            assert names == {f"plans/{p}" for p in plans} | {f"base_{base}.kml", pdf.name}
+            assert names == {f"plans/{p}" for p in plans} | {f"delivery/{p}" for p in delivered} | {
+                f"base_{base}.kml",
+                pdf.name,
+            }
+            for p in delivered:
+                assert json.loads(archive.read(f"delivery/{p}")) == {"fileType": "Plan", "name": p}
             for p in plans:
                 assert json.loads(archive.read(f"plans/{p}")) == json.loads(
                     (folder / "missions" / p).read_text()
@@ -226,6 +320,108 @@ def test_a_plan_missing_from_the_missions_folder_is_an_error_naming_it(briefings
     with pytest.raises(InputDataError, match=plans[0]):
         run_briefing(1, inputs, tmp_path / "base_1.pdf", tmp_path / "base_1.zip")
     assert not (tmp_path / "base_1.zip").exists()
+
+
+def delivery_page(pdf) -> tuple[int, str]:
+    """(number, text) of the one page of ``pdf`` whose text holds the delivery timetable."""
+    pages = [(i + 1, page.extract_text()) for i, page in enumerate(pypdf.PdfReader(pdf).pages)]
+    found = [(i, text) for i, text in pages if "delivery timetable" in text]
+    assert len(found) == 1, [i for i, _ in found]
+    return found[0]
+
+
+def test_the_pdf_has_a_delivery_timetable_page_of_the_bases_sorties(briefings):
+    _, _, out = briefings
+    # what each base's page must say, written out by hand from DELIVERIES and DELIVERY_SUMMARY
+    expected = {
+        1: [
+            "Base 1 — ",
+            "delivery timetable (4 sorties)",
+            "21 Sep 06:00",
+            "21 Sep 06:22",
+            "22 Sep 06:00",
+            "B #1",
+            "B #2",
+            "1 MED1",
+            "2 MED3",
+            "4.5",
+            "1.23",
+            "1.25",
+            "20.46",
+            "15.00",
+            "b1_d1_day1_out.plan b1_d1_day1_back.plan",
+            "b1_d2_day2_out.plan b1_d2_day2_back.plan",
+            "Deliveries per day",
+            "0.74",
+            "7x",
+            "6x",
+            "B (also the reconnaissance drone)",
+            "2018-07-18 (300.0 days of demand from campaign.start)",
+            "6x the daily demand",
+        ],
+        2: [
+            "delivery timetable (2 sorties)",
+            "21 Sep 06:15",
+            "22 Sep 06:43",
+            "F #1",
+            "1 MED1, 2 MED3",
+            "6.5",
+            "1.99",
+            "2.00",
+            "0.40",
+            "b2_d1_day2_out.plan b2_d1_day2_back.plan",
+            "3x the daily demand",
+            "2017-09-21 (0.0 days of demand",
+            "EAST 1.23 km short",
+        ],
+    }
+    for base, (pdf, _) in out.items():
+        number, text = delivery_page(pdf)
+        assert number == 3  # a page of its own, after the campaign's tables
+        flat = " ".join(text.split())
+        for piece in expected[base]:
+            assert piece in flat, (base, piece)
+        # every sortie's two plans listed, once, and none of the other base's
+        assert flat.count(".plan") == 2 * (DELIVERIES["base"] == base).sum()
+        other = DELIVERIES.loc[DELIVERIES["base"] != base, "out_plan"]
+        assert not any(p in flat for p in other)
+        assert "Container contents" not in flat
+    assert "out of reach as flown none" in " ".join(delivery_page(out[1][0])[1].split())
+
+
+def test_a_missing_delivery_plan_fails_naming_it_before_anything_is_written(briefings, tmp_path):
+    folder, _, _ = briefings
+    missions = tmp_path / "delivery_missions"
+    missions.mkdir()
+    own = DELIVERIES[DELIVERIES["base"] == 2]
+    for name in [*own["out_plan"], *own["back_plan"]]:
+        if name != "b2_d1_day2_back.plan":
+            (missions / name).write_bytes((folder / "delivery_missions" / name).read_bytes())
+    inputs = BriefingInputs(**{**inputs_in(folder).__dict__, "delivery_missions": missions})
+    with pytest.raises(InputDataError, match=r"delivery schedule names .*b2_d1_day2_back\.plan"):
+        run_briefing(2, inputs, tmp_path / "base_2.pdf", tmp_path / "base_2.zip")
+    assert not (tmp_path / "base_2.pdf").exists() and not (tmp_path / "base_2.zip").exists()
+
+
+def test_a_delivery_sortie_without_a_plan_name_is_named(briefings, tmp_path):
+    folder, _, _ = briefings
+    broken = DELIVERIES.copy()
+    broken.loc[4, "back_plan"] = ""
+    broken.to_csv(tmp_path / "schedule.csv", index=False)
+    inputs = BriefingInputs(
+        **{**inputs_in(folder).__dict__, "delivery_schedule": tmp_path / "schedule.csv"}
+    )
+    with pytest.raises(InputDataError, match=r"row 1 \(SOUTH, day 1\) has no back_plan"):
+        run_briefing(2, inputs, tmp_path / "base_2.pdf", tmp_path / "base_2.zip")
+
+
+def test_a_section_marked_new_page_starts_one_though_it_fits():
+    short = pd.DataFrame({"item": ["a", "b"]})
+    pages = layout([Section("one", short), Section("two", short, new_page=True)])
+    assert [[h for h, _, _ in page] for page in pages] == [["one"], ["two"]]
+    # first of all, it opens no empty page
+    alone = layout([Section("two", short, new_page=True), Section("three", short)])
+    assert [[h for h, _, _ in page] for page in alone] == [["two", "three"]]
 
 
 def test_long_tables_go_on_over_pages_and_the_first_starts_page_2():
@@ -333,3 +529,10 @@ def test_the_briefings_budget_is_the_campaigns():
         budgets.append(briefing_budget_m(fleet, mfd_km, share, cap))
         assert budgets[-1] == pytest.approx(expected)
     assert budgets[1] < budgets[0]
+
+
+def test_the_stock_out_text_says_unknown_without_a_date():
+    from dronego.briefing.tables import stock_text
+
+    assert stock_text("2017-10-05", 14.24) == "2017-10-05 (14.2 days of demand from campaign.start)"
+    assert stock_text(float("nan"), float("nan")) == "unknown" == stock_text("", 3.0)

@@ -1107,3 +1107,151 @@ def test_operation_warnings_only_where_they_apply():
     )
     assert none == []
     assert report.warnings_text(none).startswith("**Warnings: none.**")
+
+
+def delivery_schedule() -> pd.DataFrame:
+    """A results/delivery/schedule.csv of two days: base 1 (drone B, shared with the
+    reconnaissance) flies HPA and CMC with one sortie each, base 3 (drone F) HIMA's day in two
+    sorties of one drone."""
+    rows = []
+    for day, date in ((1, "2017-09-21"), (2, "2017-09-22")):
+        base_h = 24.0 * (day - 1)
+        for base, drone, kind, sortie, dest, packages, load, t0, t1, margin in (
+            (3, 1, "F", 2, "HIMA", "MED3:1", 2.0, 1.5, 2.3, 0.8),
+            (1, 2, "B", 1, "CMC", "MED1:1;MED3:1", 4.0, 0.0, 1.1, 0.6 if day == 1 else 0.55),
+            (1, 1, "B", 1, "HPA", "MED1:2", 4.0, 0.0, 0.9, 3.2),
+            (3, 1, "F", 1, "HIMA", "MED1:1;MED2:1", 5.0, 0.5, 1.25, 0.35),
+        ):
+            start = pd.Timestamp(f"{date}T06:00:00-04:00")
+            rows.append(
+                {
+                    "day": day,
+                    "date": date,
+                    "base": base,
+                    "drone": drone,
+                    "drone_type": kind,
+                    "sortie": sortie,
+                    "destination": dest,
+                    "packages": packages,
+                    "load_lb": load,
+                    "takeoff_h": base_h + t0,
+                    "arrival_h": base_h + t0 + 0.3,
+                    "departure_h": base_h + t0 + 0.47,
+                    "landing_h": base_h + t1,
+                    "takeoff_local": (start + pd.Timedelta(hours=t0)).isoformat(),
+                    "landing_local": (start + pd.Timedelta(hours=t1)).isoformat(),
+                    "path_km": 10.123,
+                    "back_km": 10.5,
+                    "margin_km": margin,
+                    "out_plan": f"b{base}_{dest}_d{day}_s{sortie}_out.plan",
+                    "back_plan": f"b{base}_{dest}_d{day}_s{sortie}_back.plan",
+                }
+            )
+    return pd.DataFrame(rows)
+
+
+def delivery_summary() -> pd.DataFrame:
+    """A results/delivery/summary.csv of the two bases over the two days: base 3 leaves PRCH
+    and HPS out of reach and runs out of stock on the second day."""
+    return pd.DataFrame(
+        {
+            "base": [3, 3, 1, 1],
+            "day": [1, 2, 2, 1],
+            "date": ["2017-09-21", "2017-09-22", "2017-09-22", "2017-09-21"],
+            "delivery_drone": ["F", "F", "B", "B"],
+            "drones": [1, 1, 2, 2],
+            "sorties": [2, 2, 2, 2],
+            "drone_hours": [1.55, 1.55, 2.0, 2.0],
+            "first_takeoff_local": [
+                "2017-09-21T06:30:00-04:00",
+                "2017-09-22T06:30:00-04:00",
+                "2017-09-22T06:00:00-04:00",
+                "2017-09-21T06:00:00-04:00",
+            ],
+            "latest_landing_local": [
+                "2017-09-21T08:18:00-04:00",
+                "2017-09-22T08:18:00-04:00",
+                "2017-09-22T07:06:00-04:00",
+                "2017-09-21T07:06:00-04:00",
+            ],
+            "worst_margin_km": [0.35, 0.35, 0.55, 0.6],
+            "surge_multiple": [1, 1, 3, 4],
+            "supporting_days": [1, 1, 29, 29],
+            "stock_out_date": ["2017-09-22", "2017-09-22", "2017-10-20", "2017-10-20"],
+            "shortfalls": ["PRCH:1.234;HPS:0.4", "PRCH:1.234;HPS:0.4", "", ""],
+            "shared": [False, False, True, True],
+        }
+    )
+
+
+def test_delivery_timetable_is_one_bases_day_in_take_off_order():
+    schedule = delivery_schedule()
+    table = report.delivery_timetable(schedule, 1)
+    assert list(table["drone"]) == ["B #1", "B #2"]  # both at 06:00: by drone
+    assert list(table["destination"]) == ["HPA", "CMC"]
+    assert list(table["packages"]) == ["2 MED1", "1 MED1, 1 MED3"]
+    assert list(table["take-off (local)"]) == ["21 Sep 06:00", "21 Sep 06:00"]
+    assert list(table["landing (local)"]) == ["21 Sep 06:54", "21 Sep 07:06"]
+    assert list(table["margin km"]) == [3.2, 0.6]
+    assert list(table["out km"]) == [10.123, 10.123] and list(table["back km"]) == [10.5, 10.5]
+    assert table["plans"].iloc[1] == "b1_CMC_d1_s1_out.plan, b1_CMC_d1_s1_back.plan"
+    later = report.delivery_timetable(schedule, 3, day=2)
+    assert list(later["sortie"]) == [1, 2]
+    assert list(later["take-off (local)"]) == ["22 Sep 06:30", "22 Sep 07:30"]
+    assert list(later["load (lb)"]) == [5.0, 2.0]
+    assert report.delivery_timetable(schedule, 2).empty  # no such base
+
+
+def test_deliveries_table_takes_the_first_day_and_the_worst_of_all_days():
+    table = report.deliveries_table(delivery_summary())
+    assert list(table["base"]) == [1, 3]
+    one, three = table.iloc[0], table.iloc[1]
+    assert one["delivery drone"] == "B (also films)" and three["delivery drone"] == "F"
+    assert one["first take-off"] == "21 Sep 06:00" and three["latest landing"] == "21 Sep 08:18"
+    # the worst margin and the surge of every day: base 1's second day
+    assert one["worst margin as flown (km)"] == 0.55
+    assert one["surge capacity (x daily demand)"] == 3
+    assert (one["stock runs out"], one["supporting days"]) == ("2017-10-20", 29)
+    assert one["out of reach as flown"] == ""
+    assert three["out of reach as flown"] == "PRCH (1.23 km short), HPS (0.40 km short)"
+
+
+def test_delivery_sentence_names_the_tightest_sortie_surge_and_stock_out():
+    text = report.delivery_sentence(delivery_schedule(), delivery_summary())
+    assert "Every day of the horizon (2 days)" in text
+    assert "within range as flown (2 out of reach as flown: see the warnings)" in text
+    assert "on the first day **4 sorties** to 3 destinations, from 21 Sep 06:00" in text
+    assert "until the last lands at 21 Sep 08:18 (base 3)" in text
+    assert "**0.35 km** of range as flown (HIMA from base 3)" in text
+    assert "base 3's delivery drones fly at most **1x**" in text
+    assert "base 3's, on **2017-09-22**" in text
+    empty = report.delivery_sentence(delivery_schedule().iloc[:0], delivery_summary())
+    assert empty.startswith("**No delivery is flown:**")
+    reached = delivery_summary().assign(shortfalls="")
+    assert "out of reach" not in report.delivery_sentence(delivery_schedule(), reached)
+    # a summary read back from CSV without stock-out dates (no supporting days known)
+    undated = delivery_summary().assign(stock_out_date=float("nan"), supporting_days=float("nan"))
+    assert "run out" not in report.delivery_sentence(delivery_schedule(), undated)
+    assert list(report.deliveries_table(undated)["stock runs out"]) == ["", ""]
+    assert report.delivery_warnings(undated.assign(shortfalls=""), delivery_schedule(), 0.1) == []
+
+
+def test_delivery_warnings_only_where_they_apply():
+    found = report.delivery_warnings(delivery_summary(), delivery_schedule(), 1.0)
+    assert len(found) == 3
+    assert found[0].startswith("**Out of reach as flown:** PRCH from base 3 (1.23 km short), ")
+    assert "HPS from base 3 (0.40 km short)" in found[0]
+    # the smallest margin per base and destination under 1 km; HPA's 3.2 km is not tight
+    assert found[1] == (
+        "**Tight delivery margins as flown** (under `fleet.tight_margin_km` = 1 km): "
+        "CMC from base 1 with drone B (0.55 km to spare), "
+        "HIMA from base 3 with drone F (0.35 km to spare)."
+    )
+    assert found[2] == "**Stock runs out within the horizon:** base 3 on 2017-09-22."
+    calm = delivery_summary()
+    calm["shortfalls"] = ""
+    calm["stock_out_date"] = "2017-12-31"
+    assert report.delivery_warnings(calm, delivery_schedule(), 0.3) == []
+    text = report.files_text([1], "m", "s.kml", "s.geojson", "results/delivery")
+    assert "`results/delivery/schedule.csv`" in text and "`results/delivery/missions/`" in text
+    assert "`results/delivery/paths.kml` (KML)" in text

@@ -2,6 +2,9 @@
 # the first flying day's sorties, the sortie table, the container's contents, the delivery
 # drone's reach) and a zip for its team with the base's QGroundControl plans of every day, its
 # KML and the PDF. They read the first campaign source's outputs (the planner's when it runs).
+# Each PDF also gets the base's delivery timetable page (results/delivery/schedule.csv and
+# summary.csv: every delivery sortie, surge multiple, stock-out date, shortfalls) and its zip
+# the delivery plans named in the base's rows (results/delivery/missions, under delivery/).
 
 rule write_briefing:
     input:
@@ -17,6 +20,9 @@ rule write_briefing:
         sorties=briefing_campaign("sorties"),
         kml=briefing_campaign("kml"),
         missions=briefing_campaign("missions"),
+        delivery_schedule="results/delivery/schedule.csv",
+        delivery_summary="results/delivery/summary.csv",
+        delivery_missions="results/delivery/missions",
     output:
         pdf="results/briefings/base_{base}.pdf",
         bundle="results/briefings/base_{base}.zip",

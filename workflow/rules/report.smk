@@ -9,7 +9,8 @@
 # sorties of the map, per source (REPORT_PER_SOURCE, as {source: path}); every export's
 # flight plans (missions folders) those of 05_campaign, section "Flight plans". The Answer part
 # (the first cells of 01_field_and_fleet) reads the bases, containers and fleet, the field's summary, the campaign's
-# summary and its first source's (the planner's) schedule, windows, missions, KML and GeoJSON;
+# summary and its first source's (the planner's) schedule, windows, missions, KML and GeoJSON,
+# and the deliveries' schedule, summary and timelines (results/delivery, section "Deliveries");
 # it names the briefings (results/briefings, another rule's) without depending on them.
 
 REPORT_NOTEBOOKS = ["01_field_and_fleet", "02_routes", "03_analyses", "04_planner", "05_campaign"]
@@ -79,6 +80,9 @@ rule render_report:
         planner_routes_png=rules.export_planned_routes.output.figure,
         planner_progress_png=rules.export_planned_routes.output.progress,
         planned_routes_geojson=rules.export_planned_routes.output.geojson,
+        delivery_schedule_csv="results/delivery/schedule.csv",
+        delivery_summary_csv="results/delivery/summary.csv",
+        delivery_timelines_dir="results/delivery/timelines",
         campaign_summary_csv=rules.summarise_campaigns.output.summary,
         campaign_curve_png=rules.summarise_campaigns.output.figure,
         campaign_schedule_csv=expand(

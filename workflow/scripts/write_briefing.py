@@ -1,5 +1,6 @@
-"""Write a base's flight briefing (issue 23): results/briefings/base_{n}.pdf and the zip
-beside it (:func:`dronego.briefing.run.run_briefing`)."""
+"""Write a base's flight briefing (issues 23, 28): results/briefings/base_{n}.pdf, with its
+delivery timetable page, and the zip beside it with its reconnaissance and delivery plans
+(:func:`dronego.briefing.run.run_briefing`)."""
 
 from dronego.briefing.run import BriefingInputs, briefing_budget_m, run_briefing
 from dronego.fleet.tables import read_fleet
@@ -22,6 +23,9 @@ def main(snakemake) -> None:
         sorties=i.sorties,
         kml=i.kml,
         missions=i.missions,
+        delivery_schedule=i.delivery_schedule,
+        delivery_summary=i.delivery_summary,
+        delivery_missions=i.delivery_missions,
     )
     run_briefing(
         int(snakemake.wildcards.base),

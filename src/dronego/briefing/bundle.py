@@ -1,5 +1,6 @@
 """The zip a base's team loads (results/briefings/base_{n}.zip): the base's QGroundControl
-plans named by the schedule, its sorties' KML and the briefing PDF."""
+plans named by the campaign's schedule (under plans/) and by the delivery schedule (under
+delivery/), its sorties' KML and the briefing PDF."""
 
 from __future__ import annotations
 
@@ -7,9 +8,11 @@ import os
 import xml.etree.ElementTree as ET
 import zipfile
 from collections.abc import Sequence
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
+import pandas as pd
 
 from dronego.errors import InputDataError
 from dronego.export.missions import kml_document
@@ -44,31 +47,73 @@ def base_kml(kml: str, plans: Sequence[str], name: str) -> str:
     return kml_document(name, [marks[p.removesuffix(".plan")] for p in plans])
 
 
+#: Folder in the zip of the campaign's reconnaissance plans, and of the delivery plans.
+RECONNAISSANCE_FOLDER = "plans"
+DELIVERY_FOLDER = "delivery"
+
+
+@dataclass(frozen=True)
+class PlanSet:
+    """Plan files to zip: their names ``plans`` in the folder ``missions``, zipped under
+    ``folder/``; ``what`` names the table that lists them in an error."""
+
+    missions: str | os.PathLike[str]
+    plans: Sequence[str]
+    folder: str = RECONNAISSANCE_FOLDER
+    what: str = "the schedule"
+
+
+def check_plans(plan_sets: Sequence[PlanSet]) -> None:
+    """An :class:`~dronego.errors.InputDataError` naming every plan of ``plan_sets`` missing
+    from its missions folder (and the folder and the table that names it); None when all
+    are there."""
+    for plan_set in plan_sets:
+        folder = Path(plan_set.missions)
+        missing = [p for p in plan_set.plans if not (folder / p).is_file()]
+        if missing:
+            raise InputDataError(
+                f"{folder}: {plan_set.what} names plan(s) missing from the missions folder: "
+                + ", ".join(missing)
+            )
+
+
+def delivery_plan_names(sorties: pd.DataFrame, what: str) -> list[str]:
+    """The plan files of delivery sorties (rows of results/delivery/schedule.csv: out_plan
+    and back_plan), each once, in the sorties' order, out before back. A sortie without a
+    plan name is an :class:`~dronego.errors.InputDataError` naming ``what`` and its row."""
+    names = []
+    for i, row in enumerate(sorties.to_dict("records")):
+        for column in ("out_plan", "back_plan"):
+            name = row.get(column)
+            if not isinstance(name, str) or not name:
+                raise InputDataError(
+                    f"{what}: row {i + 1} ({row.get('destination')}, day {row.get('day')}) "
+                    f"has no {column}"
+                )
+            names.append(name)
+    return list(dict.fromkeys(names))
+
+
 def write_bundle(
     path: str | os.PathLike[str],
-    missions: str | os.PathLike[str],
-    plans: Sequence[str],
+    plan_sets: Sequence[PlanSet],
     kml_name: str,
     kml: str,
     pdf: str | os.PathLike[str],
 ) -> list[str]:
-    """Write the zip ``path`` atomically: the plan files ``plans`` of the folder ``missions``
-    under ``plans/``, the KML text ``kml`` as ``kml_name`` and the PDF ``pdf`` under its own
-    name. A plan named but missing from ``missions`` is an
-    :class:`~dronego.errors.InputDataError` naming it (and no zip is written). Returns the
-    names in the zip."""
-    folder = Path(missions)
-    missing = [p for p in plans if not (folder / p).is_file()]
-    if missing:
-        raise InputDataError(
-            f"{folder}: the schedule names plan(s) missing from the missions folder: "
-            + ", ".join(missing)
-        )
+    """Write the zip ``path`` atomically: the plan files of each of ``plan_sets`` under its
+    folder (:class:`PlanSet`), the KML text ``kml`` as ``kml_name`` and the PDF ``pdf`` under
+    its own name. A plan named but missing from its missions folder is an
+    :class:`~dronego.errors.InputDataError` naming it (:func:`check_plans`; no zip is
+    written). Returns the names in the zip."""
+    check_plans(plan_sets)
     names = []
     with atomic_path(path) as tmp, zipfile.ZipFile(tmp, "w", zipfile.ZIP_DEFLATED) as archive:
-        for plan in plans:
-            archive.write(folder / plan, f"plans/{plan}")
-            names.append(f"plans/{plan}")
+        for plan_set in plan_sets:
+            for plan in plan_set.plans:
+                name = f"{plan_set.folder}/{plan}"
+                archive.write(Path(plan_set.missions) / plan, name)
+                names.append(name)
         archive.writestr(kml_name, kml)
         archive.write(pdf, Path(pdf).name)
         names += [kml_name, Path(pdf).name]

@@ -24,25 +24,31 @@ ROWS_PER_PAGE = 30
 
 @dataclass(frozen=True)
 class Section:
-    """A table of the briefing: its heading, the table (strings) and a note under it."""
+    """A table of the briefing: its heading, the table (strings), a note under it, and
+    whether it starts a new page (``new_page``)."""
 
     heading: str
     table: pd.DataFrame
     note: str = ""
+    new_page: bool = False
 
 
 def layout(sections: Sequence[Section], rows_per_page: int = ROWS_PER_PAGE) -> list[list[tuple]]:
     """The table pages: each a list of (heading, rows of the table, note) blocks, filled top
     to bottom; a block takes its rows (an empty table: one, "none") plus 3 (heading, column
     names, gap) and 1 for its note.
-    A section starts on the page of the one before when it fits there whole; otherwise on
-    a new page, and when it is longer than a page it starts where at least two of its rows
-    fit and goes on over the next pages ("(continued)"). An empty table is a block too."""
+    A section starts on the page of the one before when it fits there whole and is not
+    marked ``new_page``; otherwise on a new page, and when it is longer than a page it starts
+    where at least two of its rows fit and goes on over the next pages ("(continued)"). An
+    empty table is a block too."""
     pages: list[list[tuple]] = [[]]
     used = 0
     for section in sections:
         rows = section.table
         start, first = 0, True
+        if section.new_page and pages[-1]:
+            pages.append([])
+            used = 0
         while first or start < len(rows):
             room = rows_per_page - used - 3
             left = len(rows) - start

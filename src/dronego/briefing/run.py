@@ -1,6 +1,7 @@
 """A base's flight briefing with explicit paths (:func:`run_briefing`, rule write_briefings):
 the PDF (:mod:`dronego.briefing.pdf`, page 1 :mod:`dronego.briefing.map`, tables
-:mod:`dronego.briefing.tables`) and the zip beside it (:mod:`dronego.briefing.bundle`)."""
+:mod:`dronego.briefing.tables`, the delivery timetable on a page of its own) and the zip
+beside it (:mod:`dronego.briefing.bundle`)."""
 
 from __future__ import annotations
 
@@ -13,14 +14,26 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from dronego.briefing.bundle import base_kml, write_bundle
+from dronego.briefing.bundle import (
+    DELIVERY_FOLDER,
+    PlanSet,
+    base_kml,
+    check_plans,
+    delivery_plan_names,
+    write_bundle,
+)
 from dronego.briefing.map import map_page, reach_box
 from dronego.briefing.pdf import A4_LANDSCAPE_IN, Section, write_briefing_pdf
 from dronego.briefing.tables import (
+    base_deliveries,
     base_sorties,
     base_title,
     clock_text,
     container_table,
+    delivery_day_table,
+    delivery_facts_table,
+    delivery_plans_table,
+    delivery_table,
     reach_table,
     sortie_table,
 )
@@ -42,7 +55,9 @@ class BriefingInputs:
     """What a briefing reads: the field GeoTIFF, results/bases/bases.csv and
     base_destinations.csv, the config's destinations CSV, results/fleet/fleet.csv,
     results/containers/containers.csv, and a campaign's schedule.csv, windows.csv,
-    sorties.parquet (routes), sorties.kml and missions folder (results/campaign/{source}/)."""
+    sorties.parquet (routes), sorties.kml and missions folder (results/campaign/{source}/),
+    and the delivery stage's schedule.csv, summary.csv and missions folder
+    (results/delivery/)."""
 
     field: StrPath
     bases: StrPath
@@ -55,6 +70,9 @@ class BriefingInputs:
     sorties: StrPath
     kml: StrPath
     missions: StrPath
+    delivery_schedule: StrPath
+    delivery_summary: StrPath
+    delivery_missions: StrPath
 
 
 def briefing_budget_m(
@@ -66,6 +84,85 @@ def briefing_budget_m(
     drone = fleet.drones.loc[reconnaissance_drone(fleet)]
     speed_kmh = MissionSettings(max_speed_ms=float(max_speed_ms)).speed_ms(drone["speed_kmh"])
     return sortie_budget_m(mfd_km, fleet, reserve_share, 3.6 * speed_kmh)
+
+
+def map_subtitle(
+    source: str,
+    windows: pd.DataFrame,
+    day: pd.DataFrame,
+    sorties: int,
+    destinations: list[str],
+    deliveries: int,
+) -> str:
+    """The map page's subtitle: the campaign ``source``, its first flying window (windows.csv),
+    the first day's sorties ``day`` and drones, the base's ``sorties`` in all, its
+    ``destinations`` and its ``deliveries`` (delivery sorties of every day)."""
+    if len(windows):
+        first = windows.sort_values("start_h").iloc[0]
+        when = f"{clock_text(first['start_local'])} to {clock_text(first['end_local'])}"
+    else:
+        when = "no flying window"
+    drones = day["drone"].nunique() if len(day) else 0
+    return textwrap.fill(
+        f"{source.capitalize()} campaign. First flying day ({when}): {len(day)} sorties by "
+        f"{drones} reconnaissance drones; "
+        f"the campaign flies {sorties} from this base (all in the zip). "
+        f"Destinations: {', '.join(destinations) or 'none'}; {deliveries} delivery sorties "
+        "over the horizon (timetable after the tables).",
+        140,
+    )
+
+
+def campaign_sections(
+    title: str, day: pd.DataFrame, container: pd.DataFrame, reach: pd.DataFrame
+) -> list[Section]:
+    """The briefing's first tables: the sorties of the first flying day (``day``,
+    :func:`~dronego.briefing.tables.sortie_table`), the container's contents (``container``)
+    and the delivery drone's reach to each destination (``reach``)."""
+    return [
+        Section(
+            f"{title}: sorties of the first flying day ({len(day)})",
+            sortie_table(day),
+            "Times are local. new importance: road importance no earlier sortie films; reach "
+            "filmed: share of the road importance within reach of all bases filmed once it "
+            "has landed. Plans: plans/ in the zip.",
+        ),
+        Section("Container contents", container),
+        Section(
+            "Delivery drone's reach to each destination",
+            reach,
+            "margin: the drone's round-trip reach less twice the distance (km).",
+        ),
+    ]
+
+
+def delivery_sections(
+    deliveries: pd.DataFrame, summary: pd.DataFrame, base: int, title: str
+) -> list[Section]:
+    """The briefing's delivery page: the timetable of every delivery sortie of ``base``
+    (``deliveries``: its rows of results/delivery/schedule.csv,
+    :func:`~dronego.briefing.tables.delivery_table`), starting a new page, then its days
+    (results/delivery/summary.csv, :func:`~dronego.briefing.tables.delivery_day_table`)
+    and its stock-out date, surge multiple and shortfalls
+    (:func:`~dronego.briefing.tables.delivery_facts_table`), then the sorties' plan files
+    (:func:`~dronego.briefing.tables.delivery_plans_table`)."""
+    return [
+        Section(
+            f"{title}: delivery timetable ({len(deliveries)} sorties)",
+            delivery_table(deliveries),
+            "Local times, take-off from and landing back at the base. out km: the path as "
+            "flown, loaded; back km: empty; margin km: range left on the sortie.",
+            new_page=True,
+        ),
+        Section("Deliveries per day", delivery_day_table(summary, base)),
+        Section("Stock, surge capacity and reach as flown", delivery_facts_table(summary, base)),
+        Section(
+            "Delivery plans",
+            delivery_plans_table(deliveries),
+            "QGroundControl plans: delivery/ in the zip. The plan out ends in a landing at the "
+            "destination; the plan back starts from it.",
+        ),
+    ]
 
 
 def run_briefing(
@@ -80,8 +177,11 @@ def run_briefing(
     campaign of ``source`` (its files in ``inputs``): the PDF
     lists and maps the sorties of the campaign's first flying day
     (:func:`~dronego.campaign.summary.first_day`); the zip holds the plans of every sortie
-    of the base in the schedule (every day), their KML and the PDF. Returns facts for the
-    log: pages, sorties on the first day and in all, the map's box (m, grid CRS), seconds.
+    of the base in the schedule (every day), their KML and the PDF. The PDF's delivery page
+    (:func:`delivery_sections`) lists the base's delivery sorties of every day, and the zip
+    holds their plans under delivery/. A plan named but missing is an InputDataError naming
+    it, before anything is written. Returns facts for the log: pages, sorties on the first
+    day and in all, delivery sorties, the map's box (m, grid CRS), seconds.
     The map shows the road cells within reach of the base for sorties of ``budget_m`` metres
     (:func:`briefing_budget_m`; None: only what its sorties film), its sorties, the base and
     its destinations."""
@@ -97,6 +197,17 @@ def run_briefing(
     routes = pd.read_parquet(inputs.sorties, columns=["plan", "route"]).set_index("plan")["route"]
     everything = base_sorties(schedule, base)
     day = base_sorties(first_day(schedule, windows), base)
+    deliveries = base_deliveries(pd.read_csv(inputs.delivery_schedule), base)
+    plan_sets = [
+        PlanSet(inputs.missions, list(everything["plan"]), what="the campaign's schedule"),
+        PlanSet(
+            inputs.delivery_missions,
+            delivery_plan_names(deliveries, str(inputs.delivery_schedule)),
+            DELIVERY_FOLDER,
+            "the delivery schedule",
+        ),
+    ]
+    check_plans(plan_sets)
     row = bases.set_index("base").loc[int(base)]
     here = pd.Series({"base": int(base), "x": float(row["x"]), "y": float(row["y"])}, dtype=object)
     mine = destinations[
@@ -109,18 +220,8 @@ def run_briefing(
         cells.append(reach_cells(field, base_origin(bases, base), budget_m))
     box = reach_box(field, cells, points)
     title = base_title(bases, base)
-    if len(windows):
-        first = windows.sort_values("start_h").iloc[0]
-        when = f"{clock_text(first['start_local'])} to {clock_text(first['end_local'])}"
-    else:
-        when = "no flying window"
-    drones = day["drone"].nunique() if len(day) else 0
-    subtitle = textwrap.fill(
-        f"{source.capitalize()} campaign. First flying day ({when}): {len(day)} sorties by "
-        f"{drones} reconnaissance drones; "
-        f"the campaign flies {len(everything)} from this base (all in the zip). "
-        f"Destinations: {', '.join(mine['id']) or 'none'}.",
-        140,
+    subtitle = map_subtitle(
+        source, windows, day, len(everything), list(mine["id"]), len(deliveries)
     )
     first_page = map_page(
         field,
@@ -133,22 +234,14 @@ def run_briefing(
         subtitle,
         A4_LANDSCAPE_IN,
     )
-    containers = pd.read_csv(inputs.containers)
-    fleet = pd.read_csv(inputs.fleet)
     sections = [
-        Section(
-            f"{title}: sorties of the first flying day ({len(day)})",
-            sortie_table(day),
-            "Times are local. new importance: road importance no earlier sortie films; reach "
-            "filmed: share of the road importance within reach of all bases filmed once it "
-            "has landed. Plans: plans/ in the zip.",
-        ),
-        Section("Container contents", container_table(containers, fleet, base)),
-        Section(
-            "Delivery drone's reach to each destination",
+        *campaign_sections(
+            title,
+            day,
+            container_table(pd.read_csv(inputs.containers), pd.read_csv(inputs.fleet), base),
             reach_table(assignment, destinations, base),
-            "margin: the drone's round-trip reach less twice the distance (km).",
         ),
+        *delivery_sections(deliveries, pd.read_csv(inputs.delivery_summary), base, title),
     ]
     pages = write_briefing_pdf(
         pdf_path, first_page, sections, footer=f"DroneGo flight briefing, {title}"
@@ -158,18 +251,12 @@ def run_briefing(
         list(everything["plan"]),
         f"DroneGo {source} campaign, base {int(base)}",
     )
-    names = write_bundle(
-        zip_path,
-        inputs.missions,
-        list(everything["plan"]),
-        f"base_{int(base)}.kml",
-        kml,
-        pdf_path,
-    )
+    names = write_bundle(zip_path, plan_sets, f"base_{int(base)}.kml", kml, pdf_path)
     facts = {
         "pages": pages,
         "first_day_sorties": len(day),
         "sorties": len(everything),
+        "delivery_sorties": len(deliveries),
         "zip_entries": len(names),
         "box_m": box,
         "seconds": time.perf_counter() - began,

@@ -18,6 +18,10 @@ from dronego.report.analyses import (
 )
 from dronego.report.answer import (
     answer_bases_table,
+    deliveries_table,
+    delivery_sentence,
+    delivery_timetable,
+    delivery_warnings,
     files_text,
     first_day_sentence,
     first_day_table,
@@ -100,6 +104,10 @@ __all__ = [
     "campaign_table",
     "clock_sentence",
     "compact_image",
+    "deliveries_table",
+    "delivery_sentence",
+    "delivery_timetable",
+    "delivery_warnings",
     "field_background",
     "field_key_figures",
     "figure_html",

@@ -1,7 +1,8 @@
 """Tables and computed sentences of the report's "Answer" part (the first cells of
 notebooks/01_field_and_fleet.ipynb, so that it costs no kernel start of its own): what
 to fly, from where and when, read from the run's results (bases, containers, fleet, the
-campaign's first day, summary.csv and the flight plans), before the paper's replication."""
+deliveries' schedule and summary, the campaign's first day, summary.csv and the flight
+plans), before the paper's replication."""
 
 from __future__ import annotations
 
@@ -228,17 +229,195 @@ def plan_files_table(day: pd.DataFrame, missions_dir: str) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
-def files_text(bases: Sequence[int], missions_dir: str, kml: str, geojson: str) -> str:
+def files_text(
+    bases: Sequence[int],
+    missions_dir: str,
+    kml: str,
+    geojson: str,
+    delivery_dir: str | None = None,
+) -> str:
     """The other files to load (markdown list): every sortie's plan in ``missions_dir``, the
-    campaign's KML and GeoJSON, and each base's briefing and zip (:data:`BRIEFING_PDF`,
+    campaign's KML and GeoJSON, with ``delivery_dir`` (results/delivery) the delivery
+    timetable, plans and paths, and each base's briefing and zip (:data:`BRIEFING_PDF`,
     :data:`BRIEFING_ZIP`, written by the briefing rule)."""
     lines = [
         f"- every sortie's QGroundControl plan: `{missions_dir}/` (`plans.csv` lists them)",
         f"- the whole campaign for Google Earth or a GIS: `{kml}` (KML) and `{geojson}` (GeoJSON)",
     ]
+    if delivery_dir is not None:
+        lines += [
+            f"- the delivery timetable of every day: `{delivery_dir}/schedule.csv`, and its "
+            f"plans out and back of every sortie: `{delivery_dir}/missions/`",
+            f"- the delivery paths as flown: `{delivery_dir}/paths.kml` (KML) and "
+            f"`{delivery_dir}/paths.geojson` (GeoJSON)",
+        ]
     for b in bases:
         lines.append(
-            f"- base {b}'s printable briefing and its zip of plans, KML and briefing: "
-            f"`{BRIEFING_PDF.format(base=b)}`, `{BRIEFING_ZIP.format(base=b)}`"
+            f"- base {b}'s printable briefing (with its delivery timetable) and its zip of "
+            f"plans, KML and briefing: `{BRIEFING_PDF.format(base=b)}`, "
+            f"`{BRIEFING_ZIP.format(base=b)}`"
         )
     return "\n".join(lines)
+
+
+def _packages(packages: object) -> str:
+    """``MED1:2;MED3:1`` (results/delivery/schedule.csv) as ``2 MED1, 1 MED3``."""
+    if not isinstance(packages, str) or not packages:
+        return ""
+    return ", ".join(f"{n} {p}" for p, n in (item.split(":") for item in packages.split(";")))
+
+
+def _shortfalls(text: object) -> list[tuple[str, float]]:
+    """``PRCH:1.23;HPS:0.40`` (results/delivery/summary.csv) as [(destination, km short)]."""
+    if not isinstance(text, str) or not text:
+        return []
+    return [(d, float(km)) for d, km in (item.split(":") for item in text.split(";"))]
+
+
+def delivery_timetable(schedule: pd.DataFrame, base: int, day: int | None = None) -> pd.DataFrame:
+    """The delivery timetable of ``base`` on ``day`` (default the schedule's first day;
+    results/delivery/schedule.csv), in take-off order: drone (type and number within the
+    base), its sortie, destination, packages, load (lb), take-off from and landing back at
+    the base (local time), the path as flown out loaded and back empty (km), the sortie's
+    range margin as flown (km) and its out and back plan files."""
+    if day is None:
+        day = int(schedule["day"].min()) if len(schedule) else 1
+    own = schedule[(schedule["base"] == int(base)) & (schedule["day"] == int(day))]
+    own = own.sort_values(["takeoff_h", "drone"], kind="stable")
+    return pd.DataFrame(
+        {
+            "drone": [
+                f"{t} #{int(d)}" for t, d in zip(own["drone_type"], own["drone"], strict=True)
+            ],
+            "sortie": own["sortie"].astype(int).to_numpy(),
+            "destination": own["destination"].astype(str).to_numpy(),
+            "packages": [_packages(p) for p in own["packages"]],
+            "load (lb)": own["load_lb"].astype(float).to_numpy(),
+            "take-off (local)": [clock(t) for t in own["takeoff_local"]],
+            "landing (local)": [clock(t) for t in own["landing_local"]],
+            "out km": own["path_km"].astype(float).to_numpy(),
+            "back km": own["back_km"].astype(float).to_numpy(),
+            "margin km": own["margin_km"].astype(float).to_numpy(),
+            "plans": [f"{o}, {b}" for o, b in zip(own["out_plan"], own["back_plan"], strict=True)],
+        }
+    )
+
+
+def deliveries_table(summary: pd.DataFrame) -> pd.DataFrame:
+    """One row per base of results/delivery/summary.csv: its delivery drone (and whether it
+    also films), on the first day the drones flying, sorties, drone-hours, first take-off
+    and latest landing (local); over every day the worst range margin as flown (km) and the
+    surge capacity (the smallest whole multiple of the daily demand its delivery drones fly
+    inside a day's windows); the supporting days, the stock-out date and the destinations out
+    of reach as flown (km short)."""
+    rows = []
+    for base, own in summary.sort_values(["base", "day"]).groupby("base", sort=True):
+        first = own.iloc[0]
+        short = dict(s for text in own["shortfalls"] for s in _shortfalls(text))
+        rows.append(
+            {
+                "base": int(base),
+                "delivery drone": str(first["delivery_drone"])
+                + (" (also films)" if bool(first["shared"]) else ""),
+                "drones": int(first["drones"]),
+                "sorties a day": int(first["sorties"]),
+                "drone-hours a day": float(first["drone_hours"]),
+                "first take-off": clock(first["first_takeoff_local"]),
+                "latest landing": clock(first["latest_landing_local"]),
+                "worst margin as flown (km)": float(own["worst_margin_km"].min()),
+                "surge capacity (x daily demand)": int(own["surge_multiple"].min()),
+                "supporting days": float(first["supporting_days"]),
+                "stock runs out": first["stock_out_date"]
+                if isinstance(first["stock_out_date"], str)
+                else "",
+                "out of reach as flown": ", ".join(
+                    f"{d} ({km:.2f} km short)" for d, km in short.items()
+                ),
+            }
+        )
+    return pd.DataFrame(rows)
+
+
+def delivery_sentence(schedule: pd.DataFrame, summary: pd.DataFrame) -> str:
+    """How the deliveries go (results/delivery/schedule.csv and summary.csv): the days of the
+    horizon, how many destinations are out of reach as flown, the first day's sorties and
+    destinations, when its last delivery drone lands,
+    the worst margin as flown (where), the smallest surge capacity and the first stock-out."""
+    if schedule.empty:
+        return "**No delivery is flown:** no destination is within range as flown."
+    day = schedule[schedule["day"] == schedule["day"].min()]
+    worst = schedule.loc[schedule["margin_km"].idxmin()]
+    last = day.loc[day["landing_h"].idxmax()]
+    dated = summary[[isinstance(d, str) and bool(d) for d in summary["stock_out_date"]]]
+    surge = summary.sort_values(["surge_multiple", "base"], kind="stable").iloc[0]
+    short = {d for text in summary["shortfalls"] for d, _ in _shortfalls(text)}
+    left = f" ({len(short)} out of reach as flown: see the warnings)" if short else ""
+    return (
+        f"Every day of the horizon ({schedule['day'].nunique()} days), the bases' delivery "
+        f"drones carry the day's demand of every destination within range as flown{left}: "
+        f"on the first day **{len(day)} sorties** "
+        f"to {day['destination'].nunique()} destinations, from "
+        f"{clock(day.sort_values('takeoff_h')['takeoff_local'].iloc[0])} until the last "
+        f"lands at {clock(last['landing_local'])} (base {int(last['base'])}). The tightest "
+        f"sortie leaves **{float(worst['margin_km']):.2f} km** of range as flown "
+        f"({worst['destination']} from base {int(worst['base'])}). Surge: base "
+        f"{int(surge['base'])}'s delivery drones fly at most "
+        f"**{int(surge['surge_multiple'])}x** its daily demand inside a day's windows, the "
+        f"least of the bases.{stock_out_sentence(dated)}"
+    )
+
+
+def stock_out_sentence(summary: pd.DataFrame) -> str:
+    """`` The first container to run out is base <b>'s, on **<date>**.`` of the summary rows
+    that have a stock-out date; '' when none has."""
+    if summary.empty:
+        return ""
+    out = summary.sort_values(["stock_out_date", "base"], kind="stable").iloc[0]
+    return (
+        f" The first container to run out is base {int(out['base'])}'s, on "
+        f"**{out['stock_out_date']}**."
+    )
+
+
+def delivery_warnings(
+    summary: pd.DataFrame, schedule: pd.DataFrame, tight_margin_km: float
+) -> list[str]:
+    """The delivery warnings (markdown, one each), those that apply only: destinations no load
+    split brings within range as flown (results/delivery/summary.csv ``shortfalls``: left out
+    of the schedule), sorties flown with a margin under ``tight_margin_km``
+    (fleet.tight_margin_km; results/delivery/schedule.csv ``margin_km``, the smallest per
+    base and destination) and containers whose stock runs out within the summary's days."""
+    out = []
+    short: dict[tuple[int, str], float] = {}
+    for row in summary.itertuples():
+        for destination, km in _shortfalls(row.shortfalls):
+            short[(int(row.base), destination)] = km
+    if short:
+        out.append(
+            "**Out of reach as flown:** "
+            + ", ".join(f"{d} from base {b} ({km:.2f} km short)" for (b, d), km in short.items())
+            + "; no load split brings them within range, so the delivery schedule leaves them "
+            "out (`delivery.on_shortfall: warn`)."
+        )
+    tight = schedule[schedule["margin_km"] < float(tight_margin_km)]
+    if len(tight):
+        worst = tight.groupby(["base", "destination", "drone_type"], sort=True)["margin_km"].min()
+        out.append(
+            f"**Tight delivery margins as flown** (under `fleet.tight_margin_km` = "
+            f"{float(tight_margin_km):g} km): "
+            + ", ".join(
+                f"{d} from base {int(b)} with drone {t} ({km:.2f} km to spare)"
+                for (b, d, t), km in worst.items()
+            )
+            + "."
+        )
+    last = str(summary["date"].max()) if len(summary) else ""
+    dated = summary[[isinstance(d, str) and bool(d) for d in summary["stock_out_date"]]]
+    runs_out = dated[dated["stock_out_date"].astype(str) <= last].drop_duplicates("base")
+    if len(runs_out):
+        out.append(
+            "**Stock runs out within the horizon:** "
+            + ", ".join(f"base {int(r.base)} on {r.stock_out_date}" for r in runs_out.itertuples())
+            + "."
+        )
+    return out

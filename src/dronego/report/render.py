@@ -27,6 +27,7 @@ PARTS: tuple[str, ...] = ("Answer", "Reproducing the paper")
 #: The sections of the Answer part, in order.
 ANSWER_SECTIONS: tuple[str, ...] = (
     "Bases and containers",
+    "Deliveries",
     "First day's reconnaissance",
     "Time to film the roads",
     "Warnings",
