@@ -39,7 +39,8 @@ slurm-init-seconds-before-status-checks: 40
 # after another anyway (snakemake-executor-plugin-slurm issue #469). Jobs that could run side
 # by side are left out of the groups: a group job asks for their sum but would still run them
 # one by one, holding CPUs that idle. The exceptions are the report group (its last job
-# waits for everything else; it also draws the drones' timelines), and the plans group, whose two exports of the planner's routes
+# waits for everything else; it also draws the drones' timelines), and the plans group, whose
+# two exports of the planner's routes
 # (export_planned_routes, export_planned_missions) both follow summarise_plans: with
 # export_planned_missions a job of its own, Snakemake 9.27 once submitted the report group
 # while it had not run (render_report reads its folder of plans), and the group failed

@@ -131,7 +131,8 @@ def campaign_sections(
         Section(
             "Delivery drone's reach to each destination",
             reach,
-            "margin: the drone's round-trip reach less twice the distance (km).",
+            "distance: the path as flown (km); margin: how far the delivery sorties' reach (half "
+            "their round trip at their load, the battery reserve kept) exceeds it (km).",
         ),
     ]
 

@@ -93,9 +93,10 @@ def container_table(containers: pd.DataFrame, fleet: pd.DataFrame, base: int) ->
 def reach_table(assignment: pd.DataFrame, destinations: pd.DataFrame, base: int) -> pd.DataFrame:
     """The delivery drone's reach to each destination of ``base``
     (results/bases/base_destinations.csv; ``destinations``: the config's destinations table,
-    id and name): destination, name, distance (km, geodesic), delivery drone, round-trip
-    margin (km: the drone's round-trip reach less twice the distance) and status (reachable,
-    tight or unreachable)."""
+    id and name): destination, name, distance (km: the path as flown, or the geodesic under
+    ``delivery.path: straight``), delivery drone, margin (km: the reach of the load split flown,
+    half its round trip with the battery reserve kept, less the distance; round-trip model) and
+    status (reachable, tight or unreachable)."""
     own = assignment[assignment["base"] == int(base)]
     names = destinations.set_index("id")["name"] if len(destinations) else pd.Series(dtype=str)
     return pd.DataFrame(

@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import logging
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 import pandas as pd
@@ -222,8 +222,6 @@ def run_deliveries(
 
 def _with_plans(sortie: DeliverySortie, out_plan: str, back_plan: str) -> DeliverySortie:
     """``sortie`` with the names of its plans out and back."""
-    from dataclasses import replace
-
     return replace(sortie, out_plan=out_plan, back_plan=back_plan)
 
 
@@ -242,8 +240,17 @@ def report_shortfalls(shortfalls: dict[int, list[Shortfall]], on_shortfall: str)
             log.warning("%s", text)
 
 
-def write_outputs(outputs, schedule, summary, plans, records, kml, plan_table) -> None:
-    """Write the delivery stage's files (plans first: they were checked when made)."""
+def write_outputs(
+    outputs: DeliveryOutputs,
+    schedule: pd.DataFrame,
+    summary: pd.DataFrame,
+    plans: dict,
+    records: list,
+    kml: str,
+    plan_table: pd.DataFrame,
+) -> None:
+    """Write the delivery stage's files: the plans first (each was checked when made), then
+    the paths and the tables."""
     out = Path(outputs.missions)
     out.mkdir(parents=True, exist_ok=True)
     for name, plan in plans.items():

@@ -161,7 +161,7 @@ def operation_warnings(
             "**Tight delivery margins** (under `fleet.tight_margin_km`): "
             + ", ".join(
                 f"{r.destination} from base {r.base} with drone {r.delivery_drone} "
-                f"({getattr(r, margin):.2f} km to spare on the round trip)"
+                f"({getattr(r, margin):.2f} km to spare on the path as flown)"
                 for r in tight.itertuples()
             )
             + "."
