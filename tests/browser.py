@@ -162,7 +162,11 @@ def expected_hours(summary: pd.DataFrame, source: str) -> tuple[list[str], list[
     """The Answer's table of hours as summary.csv gives it for ``source``: header cells and
     rows (all bases first, then each base; hours to 2 decimals or "not reached", local clock
     time as "21 Sep 12:17")."""
-    targets = [c.removeprefix("hours_to_") for c in summary.columns if c.startswith("hours_to_")]
+    targets = [  # hours_to_<t>, not the campaign's without the deliveries (_no_deliveries)
+        c.removeprefix("hours_to_")
+        for c in summary.columns
+        if c.startswith("hours_to_") and c.removeprefix("hours_to_").isdigit()
+    ]
     header = ["scope"] + [f"{t} %: {what}" for t in targets for what in ("hours", "local time")]
     rows = []
     mine = summary[(summary["source"] == source) & (summary["scope"] != "island")]
