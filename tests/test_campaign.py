@@ -685,8 +685,9 @@ def test_airborne_time_is_the_flight_plans_length_over_its_speed():
         assert row.landing_h <= settings_.hours + 1e-9
 
 
-def test_hours_to_targets_count_from_the_start_with_local_clock_times():
-    curve = pd.DataFrame(
+def four_point_curve() -> pd.DataFrame:
+    """A planner's curve of all bases reaching 50, 80 and 95 % at 2.0, 26.5 and 30.0 h."""
+    return pd.DataFrame(
         {
             "source": "planner",
             "scope": "all",
@@ -697,6 +698,10 @@ def test_hours_to_targets_count_from_the_start_with_local_clock_times():
             "pool_share": 1.0,
         }
     )
+
+
+def test_hours_to_targets_count_from_the_start_with_local_clock_times():
+    curve = four_point_curve()
     schedules = pd.DataFrame({"source": ["planner"], "base": [1], "length_km": [40.0]})
     summary = campaign_summary(schedules, curve, [0.5, 0.8, 0.95], 72.0, clock_at())
     row = summary.iloc[0]
@@ -1088,17 +1093,7 @@ def test_the_campaign_flies_after_the_deliveries_of_its_drone_and_without_them(t
 
 
 def test_the_summary_puts_the_hours_without_deliveries_beside_those_with_them():
-    curve = pd.DataFrame(
-        {
-            "source": "planner",
-            "scope": "all",
-            "hours": [0.0, 2.0, 26.5, 30.0],
-            "filmed": [1.0, 5.0, 8.0, 9.5],
-            "total": 10.0,
-            "share": [0.1, 0.5, 0.8, 0.95],
-            "pool_share": 1.0,
-        }
-    )
+    curve = four_point_curve()
     # without the deliveries: 50 % at 1 h, 80 % at 25 h, 95 % never; the walk has no curve
     alone = curve.assign(hours=[0.0, 1.0, 25.0, 28.0], share=[0.1, 0.5, 0.8, 0.9])
     walk = curve.assign(source="walk")

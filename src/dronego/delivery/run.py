@@ -30,7 +30,7 @@ from dronego.export.missions import PlanBuilder
 from dronego.files import StrPath, atomic_path, write_geojson, write_json
 from dronego.fleet.bases import geodesic_km
 from dronego.fleet.loads import range_speeds_kmh
-from dronego.fleet.run import reach_by_model
+from dronego.fleet.run import reach_by_model, usable_splits
 from dronego.fleet.selection import reconnaissance_drone
 from dronego.fleet.tables import Fleet
 from dronego.routes.flown import FlownPaths
@@ -117,44 +117,13 @@ def run_deliveries(
     fleet_table = pd.read_csv(fleet_path)
     splits = pd.read_csv(splits_path)
     containers = pd.read_csv(containers_path).set_index("base")
-    reach = reach_by_model(splits, fleet, settings.reach)[settings.reach.range_model]
-    if not settings.reach.split_loads:
-        splits = splits[splits["sorties"] == 1]
-    range_speeds = range_speeds_kmh(fleet, settings.reach.max_speed_ms)
-    recon = reconnaissance_drone(fleet)
-    sorties: dict[int, list[DeliverySortie]] = {}
-    shortfalls: dict[int, list[Shortfall]] = {}
-    drones, types, shared, tracks = {}, {}, {}, {}
-    for base in [int(b) for b in bases["base"]]:
-        mine = assignment[assignment["base"] == base]
-        drone = str(mine["delivery_drone"].iloc[0]) if len(mine) else ""
-        drones[base] = flying_delivery_drones(fleet_table, base, settings.spares_factor)
-        if not len(mine) or not drone or drone == "nan" or drones[base] == 0:
-            continue
-        types[base], shared[base] = drone, drone == recon
-        t0 = time.perf_counter()
-        row = bases.set_index("base").loc[base].copy()
-        paths, tracks[base] = base_paths(field, row, mine, settings)
-        speed = settings.speed_kmh(float(fleet.drones.loc[drone, "speed_kmh"]))
-        sorties[base], shortfalls[base] = base_sorties(
-            base, mine, paths, splits, reach, fleet,
-            k=settings.reach.mdc_factor, range_speed_kmh=float(range_speeds[drone]),
-            plan_speed_kmh=speed, range_model=settings.reach.range_model,
-            reserve=settings.reach.reserve_share,
-        )  # fmt: skip
-        for d, p in paths.items():
-            log.info(
-                "base %d -> %s: %.2f km as flown (straight %.2f km), %d sortie(s) of drone %s",
-                base,
-                d,
-                p.out_km,
-                float(mine.loc[mine["destination"] == d, "straight_km"].iloc[0])
-                if "straight_km" in mine.columns
-                else float("nan"),
-                sum(s.destination == d for s in sorties[base]),
-                drone,
-            )
-        log.info("base %d: paths and sorties in %.2f s", base, time.perf_counter() - t0)
+    planned = plan_bases(field, bases, assignment, fleet_table, splits, fleet, settings)
+    sorties, shortfalls, drones, types = (
+        planned.sorties,
+        planned.shortfalls,
+        planned.drones,
+        planned.types,
+    )
     report_shortfalls(shortfalls, settings.on_shortfall)
     schedule_settings = settings.schedule
     windows = delivery_windows(
@@ -165,14 +134,6 @@ def run_deliveries(
         settings.bbox,
     )
     days = delivery_days(schedule_settings.clock, schedule_settings.hours, windows)
-    sorties = {
-        b: [
-            _with_plans(s, plan_file(b, s.destination, "out"), plan_file(b, s.destination, "back"))
-            for s in own
-        ]
-        for b, own in sorties.items()
-        if own
-    }
     schedule = schedule_deliveries(
         sorties,
         drones,
@@ -190,7 +151,7 @@ def run_deliveries(
         sorties,
         {b: drones[b] for b in types},
         types,
-        shared,
+        planned.shared,
         shortfalls,
         {b: float(containers.loc[b, "supporting_days"]) for b in types if b in containers.index},
         schedule_settings.clock.start if schedule_settings.clock else None,
@@ -206,7 +167,7 @@ def run_deliveries(
         {},
         {b: settings.missions.speed_ms(fleet.drones.loc[t, "speed_kmh"]) for b, t in types.items()},
         types,
-        tracks={(b, d): tracks[b][d] for b, d in pairs.itertuples(index=False)},
+        tracks={(b, d): planned.tracks[b][d] for b, d in pairs.itertuples(index=False)},
     )
     write_outputs(outputs, schedule, summary, plans, records, kml, plan_table)
     log.info(
@@ -220,9 +181,79 @@ def run_deliveries(
     return schedule, summary
 
 
-def _with_plans(sortie: DeliverySortie, out_plan: str, back_plan: str) -> DeliverySortie:
-    """``sortie`` with the names of its plans out and back."""
-    return replace(sortie, out_plan=out_plan, back_plan=back_plan)
+@dataclass
+class PlannedBases:
+    """What :func:`plan_bases` found per base: its day's delivery sorties (with their plans'
+    names; only bases with some), the destinations no split reaches, its flying delivery
+    drones, their type, whether that type is also its reconnaissance drone, and the flight
+    track out to each destination."""
+
+    sorties: dict[int, list[DeliverySortie]]
+    shortfalls: dict[int, list[Shortfall]]
+    drones: dict[int, int]
+    types: dict[int, str]
+    shared: dict[int, bool]
+    tracks: dict[int, dict[str, object]]
+
+
+def plan_bases(
+    field,
+    bases: pd.DataFrame,
+    assignment: pd.DataFrame,
+    fleet_table: pd.DataFrame,
+    splits: pd.DataFrame,
+    fleet: Fleet,
+    settings: DeliverySettings,
+) -> PlannedBases:
+    """Every base's paths as flown (:func:`base_paths`) and its day's sorties split to reach
+    (:func:`dronego.delivery.trips.base_sorties`), from bases.csv, base_destinations.csv with
+    the destinations' cells (``assignment``), fleet.csv and load_splits.csv; a base without a
+    delivery drone or destination plans none."""
+    reach = reach_by_model(splits, fleet, settings.reach)[settings.reach.range_model]
+    splits = usable_splits(splits, settings.reach)
+    range_speeds = range_speeds_kmh(fleet, settings.reach.max_speed_ms)
+    recon = reconnaissance_drone(fleet)
+    out = PlannedBases({}, {}, {}, {}, {}, {})
+    for base in [int(b) for b in bases["base"]]:
+        mine = assignment[assignment["base"] == base]
+        drone = str(mine["delivery_drone"].iloc[0]) if len(mine) else ""
+        out.drones[base] = flying_delivery_drones(fleet_table, base, settings.spares_factor)
+        if not len(mine) or not drone or drone == "nan" or out.drones[base] == 0:
+            continue
+        out.types[base], out.shared[base] = drone, drone == recon
+        t0 = time.perf_counter()
+        row = bases.set_index("base").loc[base].copy()
+        paths, out.tracks[base] = base_paths(field, row, mine, settings)
+        speed = settings.speed_kmh(float(fleet.drones.loc[drone, "speed_kmh"]))
+        own, out.shortfalls[base] = base_sorties(
+            base, mine, paths, splits, reach, fleet,
+            k=settings.reach.mdc_factor, range_speed_kmh=float(range_speeds[drone]),
+            plan_speed_kmh=speed, range_model=settings.reach.range_model,
+            reserve=settings.reach.reserve_share,
+        )  # fmt: skip
+        if own:
+            out.sorties[base] = [
+                replace(
+                    s,
+                    out_plan=plan_file(base, s.destination, "out"),
+                    back_plan=plan_file(base, s.destination, "back"),
+                )
+                for s in own
+            ]
+        for d, p in paths.items():
+            log.info(
+                "base %d -> %s: %.2f km as flown (straight %.2f km), %d sortie(s) of drone %s",
+                base,
+                d,
+                p.out_km,
+                float(mine.loc[mine["destination"] == d, "straight_km"].iloc[0])
+                if "straight_km" in mine.columns
+                else float("nan"),
+                sum(s.destination == d for s in own),
+                drone,
+            )
+        log.info("base %d: paths and sorties in %.2f s", base, time.perf_counter() - t0)
+    return out
 
 
 def report_shortfalls(shortfalls: dict[int, list[Shortfall]], on_shortfall: str) -> None:

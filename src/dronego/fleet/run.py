@@ -68,12 +68,17 @@ class BasesRun:
     sample: pd.DataFrame
 
 
+def usable_splits(splits: pd.DataFrame, settings: BaseSettings) -> pd.DataFrame:
+    """The load splits (results/fleet/load_splits.csv) a delivery may fly: all of them, or
+    only one sortie per day's demand without ``settings.split_loads``."""
+    return splits if settings.split_loads else splits[splits["sorties"] == 1]
+
+
 def reach_by_model(splits: pd.DataFrame, fleet: Fleet, settings: BaseSettings) -> dict:
     """Range model -> reach table of the load ``splits`` (results/fleet/load_splits.csv) at
     the ranges' speed, with the delivery reserve (:func:`dronego.fleet.loads.reach_options`);
     without ``settings.split_loads`` only the one-sortie plans."""
-    if not settings.split_loads:
-        splits = splits[splits["sorties"] == 1]
+    splits = usable_splits(splits, settings)
     speeds = range_speeds_kmh(fleet, settings.max_speed_ms)
     return {
         model: reach_options(
