@@ -26,6 +26,7 @@ include: "workflow/rules/analysis.smk"
 include: "workflow/rules/planner.smk"
 include: "workflow/rules/delivery.smk"
 include: "workflow/rules/campaign.smk"
+include: "workflow/rules/tradeoffs.smk"
 include: "workflow/rules/briefing.smk"
 include: "workflow/rules/learning.smk"
 include: "workflow/rules/report.smk"
@@ -51,6 +52,9 @@ rule all:
         rules.export_planned_missions.output,
         expand(rules.plan_campaign.output, source=CAMPAIGN_SOURCES),
         rules.summarise_campaigns.output,
+        rules.summarise_tradeoffs.output,
+        rules.plot_tradeoffs.output,
+        rules.write_memo.output,
         briefing_targets,
         rules.render_report.output,
         rules.compare_learning.output,

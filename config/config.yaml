@@ -84,6 +84,9 @@ fleet:
   tight_margin_km: 1.0
   spares_factor: 2
   tethered_per_base: 2
+  # What each container ships (docs/model.md section 14): paper, the fewest drones and then
+  # medicine until full; recommended, results/tradeoffs/recommendation.csv's mix per base.
+  fill: paper
 
 # Base placement (docs/model.md section 5).
 bases:
@@ -178,3 +181,14 @@ delivery:
   windows: campaign
   unload_min: 10
   on_shortfall: warn
+
+# The trade-offs (docs/model.md section 14): container mixes with more reconnaissance drones
+# and less stock, k bases compared, the recommended mix and the memo to HELP, Inc.'s CEO.
+tradeoff:
+  min_supporting_days: 30
+  step_drones: 2
+  max_drones: 4
+  target: 0.8
+  time_limit_s: 5
+  iteration_limit: null
+  k: [1, 2, 3]

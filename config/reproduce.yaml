@@ -19,3 +19,6 @@ planner:
 campaign:
   iteration_limit: 5000
   hours: 72
+
+tradeoff:
+  iteration_limit: 5000

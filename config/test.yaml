@@ -31,3 +31,8 @@ planner:
 # sorties are deterministic and quick.
 campaign:
   iteration_limit: 500
+
+# The trade-off sweep's pools stopped by an iteration limit too, so that the sweep is
+# deterministic (the cluster test compares it with the local run).
+tradeoff:
+  iteration_limit: 500

@@ -15,14 +15,13 @@ from dronego.data.field import Field, close_no_fly, write_field
 from dronego.data.grid import Grid
 from dronego.errors import ConfigError
 from dronego.fleet.base_settings import BaseSettings
+from dronego.fleet.base_tables import base_distances, bases_table, layouts_table
 from dronego.fleet.bases import (
     BaseLayout,
-    base_distances,
-    bases_table,
     best_layout,
     choose_bases,
     geodesic_km,
-    layouts_table,
+    layout_for_k,
     road_cells,
     unreachable_text,
 )
@@ -95,6 +94,25 @@ def test_bases_reach_every_destination(pr_field, located, fleet, model):
         prch = chosen.assignment.set_index("destination").loc["PRCH"]
         assert prch["distance_km"] <= 11.61
     assert base_distances(bases)["distance_km"].gt(0).all() or chosen.k == 1
+
+
+def test_layout_for_k_is_the_layout_the_search_places(pr_field, located, fleet):
+    """The trade-offs' k comparison places k bases by layout_for_k: the layout of every k the
+    search tried, and one more k beyond it."""
+    field, _ = pr_field
+    plans = plans_for(located, fleet)
+    settings = BaseSettings(range_model="round_trip", **SETTINGS)
+    _, layouts, _ = choose_bases(field=field, destinations=located, plans=plans, settings=settings)
+    for tried in layouts:
+        again = layout_for_k(
+            tried.k, field=field, destinations=located, plans=plans, settings=settings
+        )
+        pd.testing.assert_frame_equal(again.bases, tried.bases)
+        pd.testing.assert_frame_equal(again.assignment, tried.assignment)
+    beyond = layout_for_k(
+        layouts[-1].k + 1, field=field, destinations=located, plans=plans, settings=settings
+    )
+    assert len(beyond.bases) == layouts[-1].k + 1
 
 
 def check_delivery_margins(layout, plans, tight_margin_km=1.0):

@@ -58,7 +58,12 @@ CLUSTER_LIMIT_S = 1800
 LOCAL_RULES = local_rules() | {"all"}
 # Outputs that record how long the solver took (wall_s, prepare_s): compared without those
 # columns. The planner's progress is sampled at wall-clock times, so it is not compared.
-TIMED_TABLES = ("plans/*.parquet", "plans/summary.csv", "campaign/planner/pool/*.parquet")
+TIMED_TABLES = (
+    "plans/*.parquet",
+    "plans/summary.csv",
+    "campaign/planner/pool/*.parquet",
+    "tradeoffs/pools/*.parquet",
+)
 #: Columns of seconds measured on the clock: every timed table has the first two; the
 #: planner's plans also the time of each phase (docs/outputs.md).
 TIMING_COLUMNS = ["wall_s", "prepare_s"]
@@ -231,6 +236,9 @@ def test_results_are_identical_to_the_local_run(cluster_run, local_run):
         "combine/modified/pairs.csv",
         "sensitivity/lognormal_fits.csv",
         "plans/1.parquet",
+        "tradeoffs/container_mix.csv",
+        "tradeoffs/recommendation.csv",
+        "tradeoffs/bases_k.csv",
     ):
         assert required in files
     assert any(name.startswith("walks/modified/1/shard_") for name in files)

@@ -185,6 +185,9 @@ def test_select_fleet_counts(plans, fleet):
     assert counts[(2, "F")] == ("delivery", 2)  # F serves HIMA and PRCH with the best margin
     assert counts[(2, "B")] == ("reconnaissance", 2)
     assert reconnaissance_drone(fleet) == "B"
+    # one flies per role, the others are spares; every tethered drone flies
+    flying = {(r.base, r.drone): r.flying for r in table.itertuples()}
+    assert flying == {(1, "B"): 2, (1, "H"): 2, (2, "F"): 1, (2, "B"): 1, (2, "H"): 2}
 
 
 def test_delivery_drone_falling_short_is_visible_in_the_fleet_table(plans, fleet):

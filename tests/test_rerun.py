@@ -74,13 +74,19 @@ def test_nothing_reruns_without_a_change(finished_run, tmp_path):
                 "plan_campaign": 2,
                 "plot_timelines": 1,
                 "summarise_campaigns": 1,
+                "list_container_mixes": 1,
+                "evaluate_bases": 3,
+                "summarise_tradeoffs": 1,
+                "plot_tradeoffs": 1,
+                "write_memo": 1,
                 "render_report": 1,
                 "all": 1,
             },
         ),
         # The campaign planner's solver time: the planner's candidate sorties, the planner's
-        # campaign, its briefings and the drones' timelines, not the walk's campaign, the
-        # deliveries nor the planner's own plans.
+        # campaign, its briefings and the drones' timelines, the trade-offs that fly those
+        # pools (the chosen k's row; the sweep's pools start from them), not the walk's
+        # campaign, the deliveries nor the planner's own plans.
         (
             {"campaign": {"time_limit_s": 20}},
             {
@@ -89,6 +95,12 @@ def test_nothing_reruns_without_a_change(finished_run, tmp_path):
                 "plot_timelines": 1,
                 "summarise_campaigns": 1,
                 "write_briefing": "bases",
+                "plan_sweep_sorties": "bases",
+                "evaluate_container_mix": 2,
+                "evaluate_bases": 1,
+                "summarise_tradeoffs": 1,
+                "plot_tradeoffs": 1,
+                "write_memo": 1,
                 "render_report": 1,
                 "all": 1,
             },

@@ -45,7 +45,9 @@ slurm-init-seconds-before-status-checks: 40
 # export_planned_missions a job of its own, Snakemake 9.27 once submitted the report group
 # while it had not run (render_report reads its folder of plans), and the group failed
 # waiting for it. The walk shards and the heavy rules (build_field, compute_distances,
-# plan_routes, plan_sorties, learn_experience) stay jobs of their own. Submitting the shards as one SLURM
+# plan_routes, plan_sorties, learn_experience) stay jobs of their own, as do the trade-offs'
+# mixes, k evaluations and sweep pools (each a job that the sweep spreads over the nodes);
+# the trade-offs' table and its figures are a chain (summarise_tradeoffs, plot_tradeoffs). Submitting the shards as one SLURM
 # array job (slurm-array-jobs: simulate_walks, plugin 2.8.0) was tried and not kept: each task
 # still starts its own Snakemake, and the test config's cluster run took 329 s against 317 s
 # without (one run each, load average 1.5; 4.0 against 3.7 s per Snakemake job beyond the
@@ -60,6 +62,8 @@ groups:
   summarise_plans: plans
   export_planned_routes: plans
   export_planned_missions: plans
+  summarise_tradeoffs: tradeoffs
+  plot_tradeoffs: tradeoffs
   compare_learning: report
   summarise_campaigns: report
   plot_timelines: report

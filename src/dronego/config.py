@@ -10,6 +10,7 @@ from pathlib import Path
 from typing import Any
 
 import jsonschema
+import numpy as np
 import yaml
 
 from dronego.errors import ConfigError
@@ -89,9 +90,12 @@ def check_consistency(config: Mapping[str, Any], root: str | os.PathLike[str]) -
     ``planner.compare_experiment`` and ``campaign.walk_experiment`` name experiments that run
     (ones of ``walks.run``);
     ``bases.k_max`` may exceed neither the number of destinations nor
-    the number of containers available (``max_count`` of the container table)."""
+    the number of containers available (``max_count`` of the container table); the
+    ``tradeoff`` keys (:func:`~dronego.tradeoff.settings.check_tradeoff`), and one step of
+    the sweep's drones fits a container."""
     from dronego.data.destinations import read_destinations
     from dronego.fleet.tables import read_container
+    from dronego.tradeoff.settings import check_tradeoff
 
     for key, experiment in (
         ("learning.experiment", config["learning"]["experiment"]),
@@ -117,6 +121,28 @@ def check_consistency(config: Mapping[str, Any], root: str | os.PathLike[str]) -
         raise ConfigError(
             f"config key bases.k_max: {k_max} bases but {container_path} allows "
             f"{available} container(s) (max_count)"
+        )
+    check_tradeoff(config, n_dest)
+    _check_step_fits(config, root)
+
+
+def _check_step_fits(config: Mapping[str, Any], root: str | os.PathLike[str]) -> None:
+    """``tradeoff.step_drones`` reconnaissance drones with their spares must fit an empty
+    container by volume, or no mix beyond the paper's fill could be packed."""
+    from dronego.fleet.selection import reconnaissance_drone
+    from dronego.fleet.tables import SIZE, read_fleet
+
+    paths = [Path(root) / config["fleet"][k] for k in ("drones", "bays", "packages", "container")]
+    fleet = read_fleet(*paths)
+    drone = reconnaissance_drone(fleet)
+    box = float(np.prod([fleet.drones.loc[drone, c] for c in SIZE]))
+    volume = float(np.prod([fleet.container[c] for c in SIZE]))
+    boxes = int(config["tradeoff"]["step_drones"]) * int(config["fleet"]["spares_factor"])
+    if boxes * box > volume:
+        raise ConfigError(
+            f"config key tradeoff.step_drones: {boxes} boxes of drone {drone} "
+            f"({boxes * box:.0f} cubic in) do not fit a container ({volume:.0f} cubic in): "
+            "no mix beyond the paper's fill can be packed"
         )
 
 

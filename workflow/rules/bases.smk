@@ -45,6 +45,12 @@ rule select_fleet:
         placements=rules.pack_cargo_bays.output.placements,
         bases=rules.cluster_bases.output.bases,
         assignment=rules.cluster_bases.output.assignment,
+        # fleet.fill: recommended ships each base's recommended container mix (tradeoffs.smk)
+        recommendation=lambda wildcards: (
+            ["results/tradeoffs/recommendation.csv"]
+            if config["fleet"]["fill"] == "recommended"
+            else []
+        ),
     output:
         fleet="results/fleet/fleet.csv",
         transfers="results/fleet/transfers.csv",
@@ -59,12 +65,11 @@ rule select_fleet:
     params:
         reach=asdict(BaseSettings.from_config(config)),
         mdc_factor=config["fleet"]["mdc_factor"],
-        range_model=config["fleet"]["range_model"],
-        tight_margin_km=config["fleet"]["tight_margin_km"],
         spares_factor=config["fleet"]["spares_factor"],
         tethered_per_base=config["fleet"]["tethered_per_base"],
+        fill=config["fleet"]["fill"],
     message:
-        "Selecting the drones of each base"
+        "Selecting the drones of each base ({params.fill} fill)"
     script:
         "../scripts/select_fleet.py"
 

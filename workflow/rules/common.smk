@@ -3,6 +3,7 @@
 # Rules pass each job only the config keys its script reads, so that editing another key does
 # not rerun it (Snakemake's params rerun trigger).
 import re
+from dataclasses import asdict
 
 from dronego.campaign.filmed import filmed_paths
 from dronego.config import (
@@ -13,6 +14,7 @@ from dronego.config import (
     validate_config,
 )
 from dronego.data.retrieve import manifest_entries
+from dronego.fleet.base_settings import BaseSettings
 from dronego.walk.shards import shard_walkers
 
 ROOT = workflow.basedir
@@ -41,6 +43,8 @@ wildcard_constraints:
     shard=r"\d+",
     source="planner|walk",
     layer="land|contours",
+    mix=r"\d+",
+    k=r"\d+",
 
 
 def project_path(path):
@@ -220,3 +224,95 @@ def report_data(wildcards):
 def report_manifest(wildcards):
     """The mirror's MANIFEST.csv when the data come from the mirror."""
     return [os.path.join(MIRROR, "MANIFEST.csv")] if DATA_SOURCE == "mirror" else []
+
+
+# The trade-offs (tradeoffs.smk, docs/model.md section 14).
+def tradeoff_keys(*keys):
+    """The ``tradeoff`` keys a rule reads."""
+    return {key: config["tradeoff"][key] for key in keys}
+
+
+def planner_keys(*keys):
+    """The ``planner`` keys a rule reads."""
+    return {key: config["planner"][key] for key in keys}
+
+
+def sortie_campaign(time_limit_s, iteration_limit):
+    """The ``campaign`` keys a pool of candidate sorties reads, with the solver's limits
+    (the campaign's, or the sweep's tradeoff.time_limit_s and iteration_limit)."""
+    keys = ("hours", "turnaround_min", "method", "start", "timezone", "windows")
+    return {
+        **{key: config["campaign"][key] for key in keys},
+        "time_limit_s": time_limit_s,
+        "iteration_limit": iteration_limit,
+    }
+
+
+def system_inputs(wildcards):
+    """The inputs of a system the trade-offs fly: the fleet tables, the field, the
+    destinations, the load splits and campaign.filmed's files."""
+    return {
+        **fleet_inputs(wildcards),
+        "field": rules.build_field.output.field,
+        "destinations": project_path(config["destinations"]),
+        "splits": rules.pack_cargo_bays.output.splits,
+        "filmed": campaign_filmed(wildcards),
+    }
+
+
+# What a system the trade-offs fly reads: the reach (bases), the deliveries and the campaign.
+SYSTEM_PARAMS = {
+    "reach": asdict(BaseSettings.from_config(config)),
+    "delivery": config["delivery"],
+    "delivery_campaign": {
+        key: config["campaign"][key]
+        for key in ("hours", "turnaround_min", "start", "timezone", "windows")
+    },
+    "campaign": {
+        key: config["campaign"][key]
+        for key in (
+            "hours",
+            "turnaround_min",
+            "targets",
+            "start",
+            "timezone",
+            "windows",
+            "min_new_share",
+        )
+    },
+    "planner": planner_keys("routes", "reserve_share", "exact_radius_m"),
+    "mfd_km": config["walks"]["mfd_km"],
+    "missions": config["missions"],
+    "spares_factor": config["fleet"]["spares_factor"],
+    "bbox": config["region"]["bbox"],
+}
+
+
+def sweep_given_pool(wildcards):
+    """The pool whose routes start a base's sweep pool: the main campaign's (plan_sorties)
+    when the containers ship the paper's fill, the same system with fewer drones, so that its
+    starts are not built twice; none under fleet.fill: recommended (the main pool then
+    follows the recommendation, which follows the sweep)."""
+    if config["fleet"]["fill"] != "paper":
+        return []
+    return expand(rules.plan_sorties.output.pool, base=wildcards.base)
+
+
+def mix_rows(wildcards):
+    """The row of every container mix (list_container_mixes, a checkpoint)."""
+    import pandas as pd
+
+    mixes = pd.read_csv(checkpoints.list_container_mixes.get().output.mixes)
+    return [
+        expand(rules.evaluate_container_mix.output.row, base=int(b), mix=int(m))[0]
+        for b, m in zip(mixes["base"], mixes["mix"])
+    ]
+
+
+def bases_k_pools(wildcards):
+    """The pools evaluate_bases flies for ``wildcards.k``: the main campaign's when k is the
+    number of bases chosen and the containers ship the paper's fill (the same system);
+    otherwise none (planned in the job)."""
+    if config["fleet"]["fill"] != "paper" or int(wildcards.k) != len(base_ids()):
+        return []
+    return expand(rules.plan_sorties.output.pool, base=base_ids())

@@ -10,8 +10,11 @@
 # flight plans (missions folders) those of 05_campaign, section "Flight plans". The Answer part
 # (the first cells of 01_field_and_fleet) reads the bases, containers and fleet, the field's summary, the campaign's
 # summary and its first source's (the planner's) schedule, windows, missions, KML and GeoJSON,
-# and the deliveries' schedule, summary and timelines (results/delivery, section "Deliveries");
-# it names the briefings (results/briefings, another rule's) without depending on them.
+# and the deliveries' schedule, summary and timelines (results/delivery, section "Deliveries"),
+# and the trade-offs' recommendation beside the paper's fill (results/tradeoffs, section "Bases
+# and containers"); it names the briefings (results/briefings, another rule's) without depending
+# on them. The trade-offs' tables and figures (results/tradeoffs, tradeoffs.smk; named by path,
+# like the deliveries') are those of 05_campaign, section "Trade-offs".
 
 REPORT_NOTEBOOKS = ["01_field_and_fleet", "02_routes", "03_analyses", "04_planner", "05_campaign"]
 
@@ -83,6 +86,11 @@ rule render_report:
         delivery_schedule_csv="results/delivery/schedule.csv",
         delivery_summary_csv="results/delivery/summary.csv",
         delivery_timelines_dir="results/delivery/timelines",
+        container_mix_csv="results/tradeoffs/container_mix.csv",
+        recommendation_csv="results/tradeoffs/recommendation.csv",
+        bases_k_csv="results/tradeoffs/bases_k.csv",
+        tradeoff_figures_dir="results/tradeoffs/container_mix",
+        bases_k_png="results/tradeoffs/bases_k.png",
         campaign_summary_csv=rules.summarise_campaigns.output.summary,
         campaign_curve_png=rules.summarise_campaigns.output.figure,
         campaign_schedule_csv=expand(
@@ -121,6 +129,10 @@ rule render_report:
         sources=CAMPAIGN_SOURCES,
         per_source=list(REPORT_PER_SOURCE),
         kernel_name="python3",
+        # Read by the notebooks from the run's config (config_file); params here so that a
+        # change reruns the report.
+        fill=config["fleet"]["fill"],
+        min_supporting_days=config["tradeoff"]["min_supporting_days"],
     message:
         "Rendering the report of {params.run_name} into {output.html}"
     script:

@@ -9,7 +9,7 @@ description: >-
 type: object
 additionalProperties: false
 required: [run, seed, region, destinations, data, field, fleet, bases, walks, analysis, learning,
-           planner, campaign, delivery, missions]
+           planner, campaign, delivery, tradeoff, missions]
 properties:
   seed:
     description: >-
@@ -284,7 +284,7 @@ properties:
     type: object
     additionalProperties: false
     required: [drones, bays, packages, container, mdc_factor, range_model, range_speed,
-               tight_margin_km, spares_factor, tethered_per_base]
+               tight_margin_km, spares_factor, tethered_per_base, fill]
     properties:
       drones:
         description: CSV of the drone types (default config/fleet/drones.csv).
@@ -336,6 +336,15 @@ properties:
           doubling).
         type: integer
         minimum: 1
+      fill:
+        description: >-
+          What each container ships (docs/model.md section 14): paper (default), the paper's
+          fill (the fewest drones, then medicine until full); recommended, each base's
+          recommended mix of results/tradeoffs/recommendation.csv (more reconnaissance
+          drones, less stock): the containers, fleet, campaign, deliveries and briefings then
+          follow it.
+        type: string
+        enum: [paper, recommended]
       tethered_per_base:
         description: Tethered communications drones (H) per base (default 2).
         type: integer
@@ -788,6 +797,66 @@ properties:
           (the run stops, naming the destination, the path km and the range km).
         type: string
         enum: [warn, error]
+  tradeoff:
+    description: >-
+      The trade-offs (docs/model.md section 14): per base, container mixes from the paper's
+      fill to more reconnaissance drones, each flown (deliveries and campaign) as its own job;
+      k bases compared; the recommended mix. Outputs under results/tradeoffs/ and the memo
+      under results/memo/.
+    type: object
+    additionalProperties: false
+    required: [min_supporting_days, step_drones, max_drones, target, time_limit_s,
+               iteration_limit, k]
+    properties:
+      min_supporting_days:
+        description: >-
+          The stock floor: days of medicine (the container's supporting days) a mix must keep
+          (default 30); the sweep of a base ends before the first mix below it.
+        type: number
+        minimum: 0
+      step_drones:
+        description: >-
+          Flying reconnaissance drones added per step of the sweep (default 2), each shipped
+          with its spares (fleet.spares_factor).
+        type: integer
+        minimum: 1
+      max_drones:
+        description: >-
+          The most flying reconnaissance drones a base's sweep goes to (default 4, so that the
+          default run stays short; null: up to the stock floor or a full container).
+        oneOf:
+          - {type: integer, minimum: 1}
+          - {type: "null"}
+      target:
+        description: >-
+          The share of a base's reach (road importance within reach) the recommended mix
+          films soonest (default 0.8); one of campaign.targets.
+        type: number
+        exclusiveMinimum: 0
+        maximum: 1
+      time_limit_s:
+        description: >-
+          Solver time (s) of every pool the trade-offs plan: each base's sweep pool (the
+          candidate sorties every mix of the base flies, planned once for its largest mix)
+          and the pools of the k compared that are not the run's own (default 5).
+        type: number
+        exclusiveMinimum: 0
+      iteration_limit:
+        description: >-
+          Solver iterations of every pool the trade-offs plan (null: the time limit decides;
+          set, the pools are the same on any machine and the time limit is ignored).
+        oneOf:
+          - {type: integer, minimum: 1}
+          - {type: "null"}
+      k:
+        description: >-
+          The numbers of bases compared (default [1, 2, 3]), each at most bases.k_max and the
+          number of destinations: each placed as the bases stage does, flown with the
+          paper's fill.
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items: {type: integer, minimum: 1}
   missions:
     description: The exported flight plans (GeoJSON, KML, QGroundControl).
     type: object

@@ -8,12 +8,13 @@ import pandas as pd
 
 from dronego.files import atomic_path
 from dronego.fleet.base_settings import BaseSettings
-from dronego.fleet.bases import base_distances
-from dronego.fleet.run import reach_by_model
-from dronego.fleet.selection import fleet_warnings, medicine_transfers, select_fleet
+from dronego.fleet.base_tables import base_distances
+from dronego.fleet.run import paper_fleet
+from dronego.fleet.selection import fleet_warnings, medicine_transfers
 from dronego.fleet.tables import read_fleet
 from dronego.logs import setup_logging
 from dronego.plots.fleet import delivery_packing_panels, plot_bay_packings
+from dronego.tradeoff.mixes import recommended_fleet
 
 
 def main(snakemake) -> None:
@@ -24,17 +25,17 @@ def main(snakemake) -> None:
     bases = pd.read_csv(inputs.bases)
     assignment = pd.read_csv(inputs.assignment)
     settings = BaseSettings(**params.reach)
-    reach = reach_by_model(pd.read_csv(inputs.splits), fleet, settings)[settings.range_model]
-    table = select_fleet(
-        assignment,
+    table = paper_fleet(
         bases,
-        reach,
+        assignment,
+        pd.read_csv(inputs.splits),
         fleet,
-        params.range_model,
+        settings,
         params.spares_factor,
         params.tethered_per_base,
-        params.tight_margin_km,
     )
+    if params.fill == "recommended":
+        table = recommended_fleet(table, inputs.recommendation[0], fleet, params.spares_factor)
     transfers = medicine_transfers(bases, table, fleet, params.mdc_factor, base_distances(bases))
     for base, group in table.groupby("base"):
         log.info(
@@ -42,7 +43,7 @@ def main(snakemake) -> None:
             base,
             ", ".join(f"{r.drone} x {r.count} ({r.role})" for r in group.itertuples()),
         )
-    for message in fleet_warnings(table, params.range_model):
+    for message in fleet_warnings(table, settings.range_model):
         log.warning(message)
     log.info(
         "%d feasible base-to-base transfers of %d checked",

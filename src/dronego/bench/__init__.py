@@ -57,6 +57,11 @@ the time of the paths as flown from every road cell to each destination (the bas
 part, per destination), each base's path to each of its destinations, and the whole stage
 (:func:`dronego.delivery.run.run_deliveries`; target: at most 30 s added to the default run).
 
+``tradeoffs``: the trade-offs (:mod:`dronego.bench.tradeoffs`) on the run in ``--results``:
+the time of one container mix flown by its entry point (:func:`dronego.tradeoff.run.run_mix`,
+``--repeat`` times) and the whole sweep's jobs from the run's benchmarks/ files (wall and CPU
+seconds per rule, and in all).
+
 ``data``: data.source files (:mod:`dronego.bench.data`): a generated OpenStreetMap extract
 of at least 50 MB read by GDAL's OSM driver (the workflow's reader) and by pyosmium, time and
 peak memory each, and the time from the roads file to the field of the San Juan test region.
@@ -78,6 +83,7 @@ from dronego.bench.delivery import bench_delivery
 from dronego.bench.fleet import bench_packing
 from dronego.bench.scale import CASES, bench_planner_scale
 from dronego.bench.solvers import bench_campaign, bench_planner
+from dronego.bench.tradeoffs import bench_tradeoffs
 from dronego.bench.walks import bench_missions, bench_walks
 
 ROOT = Path(__file__).resolve().parents[3]
@@ -202,6 +208,10 @@ def main(argv: list[str] | None = None) -> int:
     delivery = sub.add_parser("delivery", help="paths as flown and the delivery stage: time")
     delivery.add_argument("--root", type=Path, default=ROOT, help="project root")
     _run_options(delivery)
+    tradeoffs = sub.add_parser("tradeoffs", help="one container mix flown; the sweep's jobs")
+    tradeoffs.add_argument("--root", type=Path, default=ROOT, help="project root")
+    tradeoffs.add_argument("--repeat", type=int, default=1, help="times the mix is flown")
+    _run_options(tradeoffs)
     data = sub.add_parser("data", help="reading a large .osm.pbf; roads file to field")
     data.add_argument("--root", type=Path, default=ROOT, help="project root")
     data.add_argument("--ways", type=int, default=900_000, help="ways of the extract")
@@ -250,6 +260,8 @@ def main(argv: list[str] | None = None) -> int:
         )
     elif args.command == "delivery":
         bench_delivery(args.root, results, args.config, args.out)
+    elif args.command == "tradeoffs":
+        bench_tradeoffs(args.root, results, args.config, args.out, args.repeat)
     elif args.command == "missions":
         bench_missions(args.root, results, args.walkers)
     elif args.command == "campaign":

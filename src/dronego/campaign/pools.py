@@ -18,6 +18,7 @@ drone taking the candidate that adds the most.
 from __future__ import annotations
 
 import time
+from collections.abc import Sequence
 from dataclasses import dataclass, replace
 
 import numpy as np
@@ -80,11 +81,15 @@ def planner_pool(
     settings: PlannerSettings,
     field_size: int,
     method: str = "joint",
+    given: Sequence[Sequence[int]] = (),
 ) -> tuple[Pool, PoolFacts]:
     """``sorties`` candidate sorties from the base of ``prepared`` (module docstring), best
     first by their own coverage (joint) or in planning order (sequential). ``settings``:
     ``time_limit_s`` is the solver time of the whole pool; an iteration limit applies to each
-    solve. ``field_size``: the number of cells of the field (routes are flat field cells)."""
+    solve. ``field_size``: the number of cells of the field (routes are flat field cells).
+    ``given``: routes (flat field cells, e.g. another pool's) that start the joint solve's
+    first routes (:func:`given_visits`), their starts not built again (the sequential method
+    plans without them)."""
     if method not in METHODS:
         raise ConfigError(f"config key campaign.method: {method!r} is not one of {METHODS}")
     if sorties < 1:
@@ -95,7 +100,7 @@ def planner_pool(
         )
     start = time.perf_counter()
     if method == "joint":
-        planned = plan_routes(prepared, sorties, settings)
+        planned = plan_routes(prepared, sorties, settings, given_visits(prepared, given))
         routes, lengths = planned.routes, planned.distance_m
         facts = (planned.set_coverage, planned.start_coverage, planned.iterations)
     else:
@@ -129,6 +134,21 @@ def planner_pool(
         iterations=int(facts[2]),
         wall_s=time.perf_counter() - start,
     )
+
+
+def given_visits(prepared: Prepared, routes: Sequence[Sequence[int]]) -> list[list[int]]:
+    """The client visits (location indices of ``prepared``) of each of ``routes`` (flat field
+    cells): every client cell it flies over, in its order, once."""
+    graph = prepared.graph
+    location = {int(graph.cells[n]): i for i, n in enumerate(prepared.nodes) if i > 0}
+    out = []
+    for route in routes:
+        seen: dict[int, None] = {}
+        for cell in np.asarray(route, dtype=np.int64):
+            if int(cell) in location:
+                seen.setdefault(location[int(cell)], None)
+        out.append(list(seen))
+    return out
 
 
 def walk_pool(walks: pd.DataFrame, budget_m: float) -> Pool:

@@ -52,21 +52,52 @@ def run_sorties(
     pool_path: StrPath,
     filmed: Sequence[StrPath] = (),
     distances_path: StrPath | None = None,
+    drones: int | None = None,
+    given_path: StrPath | None = None,
 ) -> tuple[pd.DataFrame, Pool, PoolFacts]:
-    """Plan the candidate sorties of ``base``: as many as its reconnaissance drones can fly
-    within the flying windows of the horizon, by ``settings.method``, on the road importance
-    not filmed yet (the cells under the routes of ``filmed``, campaign.filmed, count as
-    filmed); write them to ``pool_path`` (Parquet, the walk shards' format). Inputs: the
-    field GeoTIFF, results/bases/bases.csv, results/fleet/fleet.csv and the base's distances
-    (results/plans/distances/{base}.npz of rule compute_distances, at the route budget: the
-    sorties' clients are a subset; None: computed here). Returns the pool's table, the pool
-    and how it was made."""
-    schedule, planner = settings.schedule, settings.planner
-    drones = base_drones(pd.read_csv(fleet_path), base, planner.routes)
-    sorties = drones * schedule.sorties_per_drone(planner.budget_m)
+    """Plan the candidate sorties of ``base`` (:func:`plan_pool`) and write them to
+    ``pool_path`` (Parquet, the walk shards' format). Inputs: the field GeoTIFF,
+    results/bases/bases.csv, results/fleet/fleet.csv (the base's reconnaissance drones;
+    ``drones``: so many instead, e.g. a trade-off sweep's largest fleet), the routes of
+    ``filmed`` (campaign.filmed: the cells under them count as filmed) and the base's
+    distances (results/plans/distances/{base}.npz of rule compute_distances, at the route
+    budget: the sorties' clients are a subset; None: computed here) and ``given_path``, a
+    pool of the base whose routes start the first sorties (None: none). Returns the pool's
+    table, the pool and how it was made."""
+    if drones is None:
+        drones = base_drones(pd.read_csv(fleet_path), base, settings.planner.routes)
     field = read_field(field_path)
-    if filmed:
-        before = filmed_before(field, filmed).reshape(field.grid.shape)
+    before = filmed_before(field, filmed).reshape(field.grid.shape) if filmed else None
+    origin = base_origin(pd.read_csv(bases_path), base)
+    distances = None
+    if distances_path is not None:
+        distances = read_distances(distances_path)
+        distances.check(base, origin, settings.planner.budget_m, settings.planner.exact_radius_m)
+    given = read_pool(pd.read_parquet(given_path)).routes if given_path is not None else ()
+    table, pool, facts = plan_pool(base, field, origin, drones, settings, before, distances, given)
+    write_plans(table, pool.routes, pool_path)
+    return table, pool, facts
+
+
+def plan_pool(
+    base: int,
+    field: Field,
+    origin: tuple[int, int],
+    drones: int,
+    settings: SortieSettings,
+    before: np.ndarray | None = None,
+    distances=None,
+    given: Sequence[np.ndarray] = (),
+) -> tuple[pd.DataFrame, Pool, PoolFacts]:
+    """The candidate sorties of ``base`` at ``origin`` (row, col): as many as its ``drones``
+    can fly within the flying windows of the horizon, by ``settings.method``, on the road
+    importance not filmed yet (``before``: bool cells of the field's shape filmed before,
+    None: none), with the base's ``distances`` (None: computed here), the first starting
+    from the ``given`` routes (flat field cells). Returns the pool's table
+    (:func:`~dronego.campaign.pools.pool_table`), the pool and how it was made."""
+    schedule, planner = settings.schedule, settings.planner
+    sorties = drones * schedule.sorties_per_drone(planner.budget_m)
+    if before is not None:
         log.info(
             "base %d: %d cells (%.1f road importance) filmed before, left out of the pool",
             base,
@@ -74,11 +105,6 @@ def run_sorties(
             float(field.importance[before].sum()),
         )
         field = replace(field, importance=np.where(before, 0, field.importance))
-    origin = base_origin(pd.read_csv(bases_path), base)
-    distances = None
-    if distances_path is not None:
-        distances = read_distances(distances_path)
-        distances.check(base, origin, planner.budget_m, planner.exact_radius_m)
     prepared = prepare(field, origin, planner, distances)
     log.info(
         "base %d: %d drones, %d sorties of at most %.0f m in the %d flying windows of %g h; "
@@ -95,7 +121,7 @@ def run_sorties(
         planner.time_limit_s,
     )
     pool, facts = planner_pool(
-        prepared, sorties, planner, field.grid.width * field.grid.height, settings.method
+        prepared, sorties, planner, field.grid.width * field.grid.height, settings.method, given
     )
     log.info("%s", ", ".join(f"{k} {v}" for k, v in asdict(facts).items()))
     table = pool_table(base, pool, facts, prepared, planner)
@@ -105,7 +131,6 @@ def run_sorties(
         facts.set_coverage,
         float(prepared.graph.importance[prepared.nodes].sum()),
     )
-    write_plans(table, pool.routes, pool_path)
     return table, pool, facts
 
 
@@ -157,19 +182,34 @@ def fly_campaign(
     return schedule, routes, curve
 
 
+def flight_lengths(field: Field, missions) -> Callable[[np.ndarray], float]:
+    """A route's flight-plan length (m; :func:`~dronego.export.flight.flight_track` with the
+    ``missions`` settings), each route measured once."""
+    lengths: dict[bytes, float] = {}
+
+    def flown_m(route: np.ndarray) -> float:
+        key = np.asarray(route, dtype=np.int64).tobytes()
+        if key not in lengths:
+            lengths[key] = flight_track(field, route, missions).length_m
+        return lengths[key]
+
+    return flown_m
+
+
 #: Columns the campaign reads from the delivery schedule (results/delivery/schedule.csv).
 DELIVERY_NEEDS = ["drone_type", "base", "drone", "takeoff_h", "landing_h"]
 
 
-def shared_deliveries(path: StrPath, drone: str) -> pd.DataFrame:
-    """The delivery sorties of the delivery schedule ``path`` (results/delivery/schedule.csv)
-    flown by drones of type ``drone`` (column ``drone_type``; the reconnaissance drone's):
-    those share their drone's timeline with the campaign. Raises :class:`InputDataError`
-    naming the file when a column the campaign reads is missing."""
-    table = pd.read_csv(path)
+def shared_deliveries(path: StrPath | pd.DataFrame, drone: str) -> pd.DataFrame:
+    """The delivery sorties of the delivery schedule ``path`` (results/delivery/schedule.csv,
+    or the table) flown by drones of type ``drone`` (column ``drone_type``; the
+    reconnaissance drone's): those share their drone's timeline with the campaign. Raises
+    :class:`InputDataError` naming the file when a column the campaign reads is missing."""
+    table = path if isinstance(path, pd.DataFrame) else pd.read_csv(path)
     missing = [c for c in DELIVERY_NEEDS if c not in table.columns]
     if missing:
-        raise InputDataError(f"{path}: the delivery schedule lacks the columns {missing}")
+        name = "the delivery schedule" if isinstance(path, pd.DataFrame) else str(path)
+        raise InputDataError(f"{name}: the delivery schedule lacks the columns {missing}")
     return table[table["drone_type"].astype(str) == str(drone)].reset_index(drop=True)
 
 
@@ -304,13 +344,7 @@ def fly_with_and_without(
             100 * settings.min_new_share,
             ", ".join(f"base {b} under {v:.2f}" for b, v in least.items()),
         )
-    lengths: dict[bytes, float] = {}
-
-    def flown_m(route: np.ndarray) -> float:
-        key = np.asarray(route, dtype=np.int64).tobytes()
-        if key not in lengths:
-            lengths[key] = flight_track(field, route, settings.missions).length_m
-        return lengths[key]
+    flown_m = flight_lengths(field, settings.missions)
 
     def fly(spans: Mapping[tuple[int, int], Busy] | None) -> Flight:
         return fly_campaign(

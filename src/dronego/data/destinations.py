@@ -105,3 +105,12 @@ def locate_destinations(
             f"(row {row[i]}, column {col[i]}); move it onto land"
         )
     return table.assign(x=x, y=y, row=row, col=col)
+
+
+def destinations_on(field, path) -> pd.DataFrame:
+    """The destinations CSV at ``path`` located on ``field`` (a
+    :class:`~dronego.data.field.Field`: its grid, land and no-fly cells) by
+    :func:`locate_destinations`, errors naming the file."""
+    return locate_destinations(
+        read_destinations(path), field.grid, field.land, source=str(path), no_fly=field.no_fly
+    )

@@ -15,7 +15,6 @@ import rasterio.fill
 import rasterio.merge
 import shapely
 from rasterio.warp import Resampling, reproject, transform_bounds
-from scipy.interpolate import LinearNDInterpolator, NearestNDInterpolator
 
 from dronego.data.grid import Grid
 from dronego.errors import InputDataError
@@ -148,6 +147,9 @@ def interpolate_points(points: np.ndarray, values: np.ndarray, targets: np.ndarr
     targets outside the points' convex hull take the nearest point's value."""
     if len(points) < 3:
         raise InputDataError("too few contour points inside the grid to interpolate elevation")
+    # here, not at the top: every job that reads the field imports this module
+    from scipy.interpolate import LinearNDInterpolator, NearestNDInterpolator
+
     result = LinearNDInterpolator(points, values)(targets)
     outside = np.isnan(result)
     if outside.any():

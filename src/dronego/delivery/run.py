@@ -6,12 +6,13 @@ from __future__ import annotations
 
 import logging
 import time
+from collections.abc import Mapping
 from dataclasses import dataclass, replace
 from pathlib import Path
 
 import pandas as pd
 
-from dronego.data.destinations import locate_destinations, read_destinations
+from dronego.data.destinations import destinations_on
 from dronego.data.field import read_field
 from dronego.data.no_fly import read_no_fly
 from dronego.delivery.plans import RECORD_COLUMNS, delivery_plans, plan_file
@@ -52,13 +53,15 @@ class DeliveryOutputs:
 
 def flying_delivery_drones(fleet_table: pd.DataFrame, base: int, spares_factor: int) -> int:
     """The delivery drones of ``base`` that fly (results/fleet/fleet.csv): its delivery row's
-    count for the delivery role (a row serving several roles counts for each in equal parts)
-    without the spares (divided by ``fleet.spares_factor``), at least 1; 0 without one."""
+    ``flying`` drones for the delivery role (a row serving several roles counts for each in
+    equal parts; without a ``flying`` column, its count divided by ``fleet.spares_factor``),
+    at least 1; 0 without one."""
     rows = fleet_table[(fleet_table["base"] == base) & fleet_table["role"].str.contains("delivery")]
     if rows.empty:
         return 0
     r = rows.iloc[0]
-    return max(1, round(float(r["count"]) / (str(r["role"]).count("+") + 1) / spares_factor))
+    flying = float(r["flying"]) if "flying" in r.index else float(r["count"]) / spares_factor
+    return max(1, round(flying / (str(r["role"]).count("+") + 1)))
 
 
 def base_paths(
@@ -83,6 +86,16 @@ def base_paths(
     return paths, tracks
 
 
+def with_cells(field, destinations_path: StrPath, assignment: pd.DataFrame) -> pd.DataFrame:
+    """``assignment`` (base_destinations.csv) with each destination's cell and coordinates
+    (row, col, lon, lat) on ``field``, from the destinations CSV (a destination at sea or in a
+    no-fly zone is an error naming it)."""
+    destinations = destinations_on(field, destinations_path)
+    return assignment.merge(
+        destinations[["id", "row", "col", "lon", "lat"]], left_on="destination", right_on="id"
+    )
+
+
 def run_deliveries(
     field_path: StrPath,
     bases_path: StrPath,
@@ -103,20 +116,58 @@ def run_deliveries(
     no-fly zones' file (fenced in the plans). Returns the schedule and the summary."""
     started = time.perf_counter()
     field = read_field(field_path)
-    destinations = locate_destinations(
-        read_destinations(destinations_path),
-        field.grid,
-        field.land,
-        source=str(destinations_path),
-        no_fly=field.no_fly,
-    )
     bases = pd.read_csv(bases_path)
-    assignment = pd.read_csv(assignment_path).merge(
-        destinations[["id", "row", "col", "lon", "lat"]], left_on="destination", right_on="id"
-    )
-    fleet_table = pd.read_csv(fleet_path)
-    splits = pd.read_csv(splits_path)
+    assignment = with_cells(field, destinations_path, pd.read_csv(assignment_path))
     containers = pd.read_csv(containers_path).set_index("base")
+    schedule, summary, planned = schedule_bases(
+        field,
+        bases,
+        assignment,
+        pd.read_csv(fleet_path),
+        pd.read_csv(splits_path),
+        fleet,
+        settings,
+        {int(b): float(containers.loc[b, "supporting_days"]) for b in containers.index},
+    )
+    types = planned.types
+    zones = read_no_fly(no_fly) if no_fly else None
+    builder = PlanBuilder(field, settings.missions, zones)
+    pairs = schedule[["base", "destination"]].drop_duplicates()
+    plans, records, kml, plan_table = delivery_plans(
+        builder,
+        pairs,
+        {},
+        {b: settings.missions.speed_ms(fleet.drones.loc[t, "speed_kmh"]) for b, t in types.items()},
+        types,
+        tracks={(b, d): planned.tracks[b][d] for b, d in pairs.itertuples(index=False)},
+    )
+    write_outputs(outputs, schedule, summary, plans, records, kml, plan_table)
+    log.info(
+        "%d delivery sorties over %d day(s) at %d base(s); %d plans; %.1f s",
+        len(schedule),
+        summary["day"].nunique(),
+        len(planned.sorties),
+        len(plans),
+        time.perf_counter() - started,
+    )
+    return schedule, summary
+
+
+def schedule_bases(
+    field,
+    bases: pd.DataFrame,
+    assignment: pd.DataFrame,
+    fleet_table: pd.DataFrame,
+    splits: pd.DataFrame,
+    fleet: Fleet,
+    settings: DeliverySettings,
+    supporting_days: Mapping[int, float],
+) -> tuple[pd.DataFrame, pd.DataFrame, PlannedBases]:
+    """Every base's deliveries over the horizon, in memory (:func:`plan_bases`, the
+    shortfalls reported, :func:`~dronego.delivery.schedule.schedule_deliveries` and
+    :func:`~dronego.delivery.summary.summary_table`): the schedule (with each sortie's
+    ``drone_type``), the summary per (base, day) with the stock of ``supporting_days``
+    (base -> days, the container's) and what :func:`plan_bases` found."""
     planned = plan_bases(field, bases, assignment, fleet_table, splits, fleet, settings)
     sorties, shortfalls, drones, types = (
         planned.sorties,
@@ -153,32 +204,12 @@ def run_deliveries(
         types,
         planned.shared,
         shortfalls,
-        {b: float(containers.loc[b, "supporting_days"]) for b in types if b in containers.index},
+        {b: supporting_days[b] for b in types if b in supporting_days},
         schedule_settings.clock.start if schedule_settings.clock else None,
         settings.unload_min,
         schedule_settings.turnaround_min,
     )
-    zones = read_no_fly(no_fly) if no_fly else None
-    builder = PlanBuilder(field, settings.missions, zones)
-    pairs = schedule[["base", "destination"]].drop_duplicates()
-    plans, records, kml, plan_table = delivery_plans(
-        builder,
-        pairs,
-        {},
-        {b: settings.missions.speed_ms(fleet.drones.loc[t, "speed_kmh"]) for b, t in types.items()},
-        types,
-        tracks={(b, d): planned.tracks[b][d] for b, d in pairs.itertuples(index=False)},
-    )
-    write_outputs(outputs, schedule, summary, plans, records, kml, plan_table)
-    log.info(
-        "%d delivery sorties over %d day(s) at %d base(s); %d plans; %.1f s",
-        len(schedule),
-        len(days),
-        len(sorties),
-        len(plans),
-        time.perf_counter() - started,
-    )
-    return schedule, summary
+    return schedule, summary, planned
 
 
 @dataclass

@@ -19,7 +19,6 @@ from dataclasses import dataclass, field
 import numpy as np
 import pandas as pd
 from pyproj import Geod, Transformer
-from sklearn.cluster import KMeans
 
 from dronego.data.field import Field
 from dronego.errors import ConfigError, InputDataError
@@ -142,6 +141,8 @@ class BaseLayout:
 
 def cluster(points: np.ndarray, weights: np.ndarray, k: int, seed: int, n_init: int) -> np.ndarray:
     """Weighted k-means centroids (m) of ``points`` (n x 2) with scikit-learn."""
+    from sklearn.cluster import KMeans  # here: scikit-learn takes seconds to import
+
     model = KMeans(n_clusters=k, n_init=n_init, random_state=seed)
     model.fit(points, sample_weight=weights)
     return model.cluster_centers_
@@ -364,6 +365,64 @@ def tight_text(layout: BaseLayout) -> str:
     )
 
 
+def _placer(
+    field: Field,
+    destinations: pd.DataFrame,
+    plans: pd.DataFrame,
+    settings: BaseSettings,
+    reach: dict[str, pd.DataFrame] | None,
+) -> tuple[Callable[[int], BaseLayout], pd.DataFrame]:
+    """k -> the layout of :func:`place_bases` for k, and the sampled road points. What it
+    needs whatever k is made once: the road cells, the sampled road points, each
+    destination's distance (km) from every road cell and, for paths as flown, the exact
+    flown distance of one cell (None: the geodesic)."""
+    roads = road_cells(field)
+    roads.attrs["crs"] = field.grid.crs
+    sample = sample_road_points(roads, settings.road_points, settings.seed)
+    exact = None
+    if settings.path == "flown":
+        table = reach_table(reach[settings.range_model] if reach else plans, settings.range_model)
+        cutoff = float(table["radius_km"].max()) + 1.0 if len(table) else 0.0
+        distances = flown_distances(field, roads, destinations, settings.missions(), cutoff)
+        by_id = destinations.set_index("id")
+
+        def exact(d: str, cell: pd.Series) -> float:
+            return flown_km(field, cell, by_id.loc[d], settings.missions())
+    else:
+        distances = geodesic_distances(roads, destinations)
+
+    def place(k: int) -> BaseLayout:
+        return place_bases(
+            k=k,
+            roads=roads,
+            road_sample=sample,
+            destinations=destinations,
+            plans=plans,
+            settings=settings,
+            reach=reach,
+            distances_km=distances,
+            exact_km=exact,
+        )
+
+    return place, sample
+
+
+def layout_for_k(
+    k: int,
+    *,
+    field: Field,
+    destinations: pd.DataFrame,
+    plans: pd.DataFrame,
+    settings: BaseSettings,
+    reach: dict[str, pd.DataFrame] | None = None,
+) -> BaseLayout:
+    """The bases :func:`choose_bases` places for ``k`` (the same inputs, seed and steps),
+    whether or not its search tries that k: the layouts the trade-offs compare
+    (docs/model.md section 14)."""
+    place, _ = _placer(field, destinations, plans, settings, reach)
+    return place(k)
+
+
 def choose_bases(
     *,
     field: Field,
@@ -388,33 +447,10 @@ def choose_bases(
             f"config key bases.k_max: {settings.k_max} bases for {len(destinations)} "
             "destination(s); k_max must not exceed the number of destinations"
         )
-    roads = road_cells(field)
-    roads.attrs["crs"] = field.grid.crs
-    sample = sample_road_points(roads, settings.road_points, settings.seed)
-    exact = None
-    if settings.path == "flown":
-        table = reach_table(reach[settings.range_model] if reach else plans, settings.range_model)
-        cutoff = float(table["radius_km"].max()) + 1.0 if len(table) else 0.0
-        distances = flown_distances(field, roads, destinations, settings.missions(), cutoff)
-        by_id = destinations.set_index("id")
-
-        def exact(d: str, cell: pd.Series) -> float:
-            return flown_km(field, cell, by_id.loc[d], settings.missions())
-    else:
-        distances = geodesic_distances(roads, destinations)
+    place, sample = _placer(field, destinations, plans, settings, reach)
     layouts = []
     for k in range(1, settings.k_max + 1):
-        layout = place_bases(
-            k=k,
-            roads=roads,
-            road_sample=sample,
-            destinations=destinations,
-            plans=plans,
-            settings=settings,
-            reach=reach,
-            distances_km=distances,
-            exact_km=exact,
-        )
+        layout = place(k)
         log.info(
             "k=%d: delivery drones %s, unreachable %s (shortfall km %s) after %d reweighting "
             "round(s)",
@@ -474,118 +510,3 @@ def flown_km(field: Field, cell: pd.Series, destination: pd.Series, missions: Mi
     width = field.grid.width
     paths = FlownPaths(field, int(destination["row"]) * width + int(destination["col"]), missions)
     return float(paths.lengths_km(np.array([int(cell["row"]) * width + int(cell["col"])]))[0])
-
-
-def shortfall_text(shortfalls_km: dict[str, float]) -> str:
-    """``"CMC:4.34;T1:no plan"``: destinations with their shortfall (km; no plan when NaN)."""
-    return ";".join(
-        f"{d}:{s:.2f}" if np.isfinite(s) else f"{d}:no plan" for d, s in shortfalls_km.items()
-    )
-
-
-BASE_COLUMNS = (
-    "base",
-    "lat",
-    "lon",
-    "x",
-    "y",
-    "k",
-    "delivery_drone",
-    "worst_margin_km",
-    "destinations",
-    "margins_round_trip_km",
-    "margins_paper_km",
-    "tight_destinations",
-    "unreachable_destinations",
-    "row",
-    "col",
-    "centroid_x",
-    "centroid_y",
-    "snap_km",
-)
-
-
-def bases_table(layout: BaseLayout) -> pd.DataFrame:
-    """bases.csv of a layout: one row per base with its delivery drone, the worst margin (km,
-    the layout's range model) of that drone, per-destination margins of that drone under
-    both models (``"HPS:0.07;PRCH:0.30"``, km), and its tight and unreachable destinations."""
-    a = layout.assignment
-    bases = layout.bases.assign(k=layout.k)
-
-    def joined(rows: pd.DataFrame, value: str | None = None) -> pd.Series:
-        text = {
-            base: ";".join(
-                str(r["destination"]) if value is None else f"{r['destination']}:{r[value]:.2f}"
-                for _, r in group.iterrows()
-            )
-            for base, group in rows.groupby("base")
-        }
-        return bases["base"].map(lambda b: text.get(b, ""))
-
-    bases["destinations"] = joined(a)
-    for model in RANGE_MODELS:
-        bases[f"margins_{model}_km"] = joined(a, f"margin_{model}_km")
-    bases["tight_destinations"] = joined(a[a["tight"].astype(bool)])
-    bases["unreachable_destinations"] = joined(a[a["destination"].isin(layout.unreachable)])
-    return bases[list(BASE_COLUMNS)]
-
-
-def layouts_table(layouts: list[BaseLayout], chosen: BaseLayout) -> pd.DataFrame:
-    """bases_by_k.csv: per k tried, reweighting rounds, final destination weight, delivery
-    drone per base (``"1:B;2:C"``), unreachable destinations, their number, total shortfall
-    (km, finite ones), each shortfall (``"CMC:4.34"``), tight destinations and the bases."""
-    return pd.DataFrame(
-        [
-            {
-                "k": lay.k,
-                "reweight_rounds": lay.rounds,
-                "destination_weight": lay.destination_weight,
-                "delivery_drones": ";".join(
-                    f"{b.base}:{b.delivery_drone}" for b in lay.bases.itertuples()
-                ),
-                "unreachable": ";".join(lay.unreachable),
-                "n_unreachable": len(lay.unreachable),
-                "shortfall_km": lay.total_shortfall_km,
-                "shortfalls": shortfall_text(lay.shortfalls_km),
-                "tight": ";".join(lay.assignment.loc[lay.assignment["tight"], "destination"]),
-                "bases": ";".join(f"({b.lat:.4f}, {b.lon:.4f})" for b in lay.bases.itertuples()),
-                "chosen": lay.k == chosen.k,
-            }
-            for lay in layouts
-        ]
-    )
-
-
-def base_distances(bases: pd.DataFrame) -> pd.DataFrame:
-    """Geodesic distance (km) of every ordered pair of bases: from_base, to_base, distance_km."""
-    rows = []
-    for _, a in bases.iterrows():
-        for _, b in bases.iterrows():
-            if a["base"] != b["base"]:
-                rows.append(
-                    {
-                        "from_base": a["base"],
-                        "to_base": b["base"],
-                        "distance_km": float(geodesic_km(a["lon"], a["lat"], b["lon"], b["lat"])),
-                    }
-                )
-    return pd.DataFrame(rows, columns=["from_base", "to_base", "distance_km"])
-
-
-def bases_layers(
-    bases: pd.DataFrame, destinations: pd.DataFrame, assignment: pd.DataFrame
-) -> tuple[object, object]:
-    """The two EPSG:4326 point layers of ``results/bases/bases.gpkg``: the bases (the rows of
-    :func:`bases_table`) and the destinations with their assignment (base, margins, status)."""
-    import geopandas as gpd
-
-    points = gpd.GeoDataFrame(
-        bases, geometry=gpd.points_from_xy(bases["lon"], bases["lat"]), crs="EPSG:4326"
-    )
-    layer = destinations.merge(assignment, left_on="id", right_on="destination", how="left")
-    dest_points = gpd.GeoDataFrame(
-        layer.drop(columns=["destination"]),
-        geometry=gpd.points_from_xy(layer["lon"], layer["lat"]),
-        crs="EPSG:4326",
-    )
-    return points, dest_points

@@ -47,16 +47,15 @@ def base_origin(bases: pd.DataFrame, base: int) -> tuple[int, int]:
 
 
 def reconnaissance_drones(fleet_table: pd.DataFrame, base: int) -> float:
-    """Reconnaissance drones of a base in ``results/fleet/fleet.csv``: a drone row serving
-    several roles ("delivery+reconnaissance") counts for each role in equal parts."""
-    rows = fleet_table[fleet_table["base"] == base]
-    return float(
-        sum(
-            r.count / (r.role.count("+") + 1)
-            for r in rows.itertuples()
-            if "reconnaissance" in r.role
-        )
-    )
+    """Reconnaissance drones of a base that fly, in ``results/fleet/fleet.csv``: the
+    ``flying`` drones of every row with the reconnaissance role (a row serving both roles,
+    "delivery+reconnaissance", flies all its flying drones on the campaign, the delivery
+    drones among them sharing their timeline); without a ``flying`` column (tables of
+    before it), a row serving several roles counts for each in equal parts."""
+    rows = fleet_table[(fleet_table["base"] == base) & fleet_table["role"].str.contains("recon")]
+    if "flying" in rows.columns:
+        return float(rows["flying"].sum())
+    return float(sum(r.count / (r.role.count("+") + 1) for r in rows.itertuples()))
 
 
 def base_drones(fleet_table: pd.DataFrame, base: int, routes: int | None = None) -> int:

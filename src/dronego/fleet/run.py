@@ -13,20 +13,14 @@ from pathlib import Path
 
 import pandas as pd
 
-from dronego.data.destinations import locate_destinations, read_destinations
+from dronego.data.destinations import destinations_on
 from dronego.data.field import Field, read_field
 from dronego.files import StrPath, atomic_path
 from dronego.fleet.base_settings import BaseSettings
-from dronego.fleet.bases import (
-    BaseLayout,
-    bases_layers,
-    bases_table,
-    choose_bases,
-    layouts_table,
-    tight_text,
-    unreachable_text,
-)
+from dronego.fleet.base_tables import bases_layers, bases_table, layouts_table
+from dronego.fleet.bases import BaseLayout, choose_bases, tight_text, unreachable_text
 from dronego.fleet.loads import range_speeds_kmh, reach_options
+from dronego.fleet.selection import select_fleet
 from dronego.fleet.tables import RANGE_MODELS, Fleet
 
 log = logging.getLogger(__name__)
@@ -105,13 +99,7 @@ def run_bases(
     (results/fleet/load_splits.csv) and the ``fleet`` tables, reach is judged by the load
     splits (:func:`reach_by_model`) instead of one sortie per day's demand."""
     field = read_field(field_path)
-    destinations = locate_destinations(
-        read_destinations(destinations_path),
-        field.grid,
-        field.land,
-        source=str(destinations_path),
-        no_fly=field.no_fly,
-    )
+    destinations = destinations_on(field, destinations_path)
     chosen, layouts, sample = choose_bases(
         field=field,
         destinations=destinations,
@@ -155,3 +143,29 @@ def run_bases(
         dest_points.to_file(tmp, layer="destinations", driver="GPKG")
     log.info("k=%d bases at %s", chosen.k, by_k.loc[by_k["chosen"], "bases"].iloc[0])
     return BasesRun(field, destinations, chosen, bases, sample)
+
+
+def paper_fleet(
+    bases: pd.DataFrame,
+    assignment: pd.DataFrame,
+    splits: pd.DataFrame,
+    fleet: Fleet,
+    settings: BaseSettings,
+    spares_factor: int,
+    tethered_per_base: int,
+) -> pd.DataFrame:
+    """The drones of every base the paper's way (docs/model.md section 5,
+    :func:`~dronego.fleet.selection.select_fleet`): each base's delivery drone (bases.csv)
+    and the reconnaissance drone, ``spares_factor`` times, and the tethered drones, with the
+    delivery reach judged by the load ``splits`` (load_splits.csv) under the range model."""
+    reach = reach_by_model(splits, fleet, settings)[settings.range_model]
+    return select_fleet(
+        assignment,
+        bases,
+        reach,
+        fleet,
+        settings.range_model,
+        spares_factor,
+        tethered_per_base,
+        settings.tight_margin_km,
+    )

@@ -221,11 +221,13 @@ def select_fleet(
 
     The delivery drone is the one the bases stage chose (``bases["delivery_drone"]``,
     decided by :func:`delivery_choice`); without that column it is decided here by the
-    same function. Returns rows base, drone, role, count, worst_margin_km (km, under
-    ``range_model``), reaches_all, shortfall_km (km the worst destination falls short, 0
-    when reached), tight (reached with a worst margin below ``tight_margin_km``), unreached
-    (destinations missed, ``"CMC:4.34"`` or ``"T1:no plan"``), length_in, width_in,
-    height_in; the reach columns are empty on the other roles' rows.
+    same function. Returns rows base, drone, role, count, flying (the drones of the row
+    that fly: one per role, the other ``spares_factor - 1`` of each are spares; every
+    tethered drone), worst_margin_km (km, under ``range_model``), reaches_all, shortfall_km
+    (km the worst destination falls short, 0 when reached), tight (reached with a worst
+    margin below ``tight_margin_km``), unreached (destinations missed, ``"CMC:4.34"`` or
+    ``"T1:no plan"``), length_in, width_in, height_in; the reach columns are empty on the
+    other roles' rows.
     """
     recon = reconnaissance_drone(fleet)
     tethered = fleet.drones.index[fleet.drones["tethered"]]
@@ -258,6 +260,7 @@ def select_fleet(
         for drone, role in roles.items():
             row = {"base": base, "drone": drone, "role": "+".join(role)}
             row["count"] = len(role) * spares_factor
+            row["flying"] = len(role)  # one flies per role, the others are spares
             if "delivery" in role:
                 worst = choice.worst_margin_km
                 row.update(
@@ -277,6 +280,7 @@ def select_fleet(
                     "drone": tethered[0],
                     "role": "tethered",
                     "count": tethered_per_base,
+                    "flying": tethered_per_base,
                     **empty,
                 }
             )
@@ -357,3 +361,34 @@ def medicine_transfers(
                 )
     columns = ["from_base", "to_base", "distance_km", "drone", "package", "range_km", "feasible"]
     return pd.DataFrame(rows, columns=columns)
+
+
+def add_reconnaissance(
+    table: pd.DataFrame, base: int, extra: int, fleet: Fleet, spares_factor: int
+) -> pd.DataFrame:
+    """A :func:`select_fleet` table with ``extra`` more flying reconnaissance drones at
+    ``base`` (docs/model.md section 14): a row of the reconnaissance drone, role
+    ``reconnaissance``, ``extra`` flying and ``extra * spares_factor`` shipped (spares kept),
+    after the base's rows. ``extra`` 0 returns the table as it is."""
+    if extra < 0:
+        raise ValueError(f"extra reconnaissance drones {extra} is not >= 0")
+    if extra == 0:
+        return table
+    drone = reconnaissance_drone(fleet)
+    row = {column: np.nan for column in table.columns}
+    row.update(
+        {
+            "base": base,
+            "drone": drone,
+            "role": "reconnaissance",
+            "count": int(extra) * int(spares_factor),
+            "flying": int(extra),
+            "reaches_all": None,
+            "tight": None,
+            "unreached": "",
+            **{c: float(fleet.drones.loc[drone, c]) for c in SIZE if c in table.columns},
+        }
+    )
+    position = int(np.flatnonzero(table["base"].to_numpy() == base).max()) + 1
+    top, bottom = table.iloc[:position], table.iloc[position:]
+    return pd.concat([top, pd.DataFrame([row]), bottom], ignore_index=True)

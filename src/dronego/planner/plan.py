@@ -272,6 +272,7 @@ def starting_visits(
     rng = np.random.default_rng(settings.seed)
     for _ in range(routes - len(starts)):
         best, best_coverage = np.zeros(0, dtype=np.int64), -1.0
+        best_path = None
         for visits in _candidate_starts(prepared, settings, left, rng):
             visits = _trim(prepared, visits[~taken[visits]], budget)
             (filled,) = insertion_routes(
@@ -280,17 +281,22 @@ def starting_visits(
             path, length = fly(prepared, filled)
             coverage = float(left[np.unique(path)].sum()) if length <= prepared.budget_m else -1
             if coverage > best_coverage:
-                best, best_coverage = filled, coverage
-        starts.append(_accept(prepared, best, taken, left))
+                best, best_coverage, best_path = filled, coverage, path
+        starts.append(_accept(prepared, best, taken, left, best_path))
     return starts
 
 
 def _accept(
-    prepared: Prepared, visits: np.ndarray, taken: np.ndarray, left: np.ndarray
+    prepared: Prepared,
+    visits: np.ndarray,
+    taken: np.ndarray,
+    left: np.ndarray,
+    path: np.ndarray | None = None,
 ) -> list[int]:
-    """Take a route's clients and clear the importance of the cells it flies over."""
+    """Take a route's clients and clear the importance of the cells it flies over (``path``:
+    the route flown through them, when already flown)."""
     taken[visits] = True
-    left[fly(prepared, visits)[0]] = 0.0
+    left[fly(prepared, visits)[0] if path is None else path] = 0.0
     return [int(v) for v in visits]
 
 

@@ -1,10 +1,10 @@
 """The report (docs/report.md): the paper's reference numbers (:mod:`.paper`), the tables and
 computed sentences of the notebooks, one module per notebook (:mod:`.answer` and
 :mod:`.field_and_fleet` for the first, :mod:`.routes`, :mod:`.analyses`, :mod:`.planner`,
-:mod:`.campaign`, :mod:`.missions`; the display helpers they share in :mod:`.display`),
-data sources (:mod:`.provenance`), figures (:mod:`.images`), the offline interactive map
-(:mod:`.map`) and the rendering into one HTML file (:mod:`.render`). The notebooks use these
-names as ``report.<name>``."""
+:mod:`.campaign`, :mod:`.missions`, :mod:`.tradeoffs`; the display helpers they share in
+:mod:`.display`), data sources (:mod:`.provenance`), figures (:mod:`.images`), the offline
+interactive map (:mod:`.map`) and the rendering into one HTML file (:mod:`.render`). The
+notebooks use these names as ``report.<name>``."""
 
 from dronego.report.analyses import (
     headline_table,
@@ -90,6 +90,12 @@ from dronego.report.render import (
 from dronego.report.routes import (
     pair_comparison,
 )
+from dronego.report.tradeoffs import (
+    bases_k_table,
+    container_mix_table,
+    reasons_text,
+    recommendation_sentence,
+)
 
 __all__ = [
     "ANSWER_SECTIONS",
@@ -100,10 +106,12 @@ __all__ = [
     "PARTS",
     "SECTIONS",
     "answer_bases_table",
+    "bases_k_table",
     "campaign_sentence",
     "campaign_table",
     "clock_sentence",
     "compact_image",
+    "container_mix_table",
     "deliveries_table",
     "delivery_sentence",
     "delivery_timetable",
@@ -141,6 +149,8 @@ __all__ = [
     "range_comparison",
     "reach_sentence",
     "read_plan_tables",
+    "reasons_text",
+    "recommendation_sentence",
     "reconnaissance_text",
     "render_notebooks",
     "say",

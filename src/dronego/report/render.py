@@ -54,6 +54,7 @@ SECTIONS: tuple[str, ...] = (
     "Planner vs walk",
     "Campaign",
     "Flight plans",
+    "Trade-offs",
 )
 
 
