@@ -191,4 +191,4 @@ tradeoff:
   target: 0.8
   time_limit_s: 5
   iteration_limit: null
-  k: [1, 2, 3]
+  k: null  # the numbers of bases compared: 1 to bases.k_max

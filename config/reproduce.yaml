@@ -20,5 +20,6 @@ campaign:
   iteration_limit: 5000
   hours: 72
 
+# The trade-offs' pools (docs/model.md section 14) likewise: per pool, as the campaign's.
 tradeoff:
   iteration_limit: 5000

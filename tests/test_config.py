@@ -48,16 +48,18 @@ def test_shipped_configs_are_valid(root, default, schema):
 
 def test_reproduce_config_only_replaces_the_time_limits(root, default, schema):
     # config/reproduce.yaml makes the default run deterministic: valid, and it changes only
-    # the planner's and the campaign's iteration limits (and the campaign's horizon, three
-    # days), so every other figure is the default's.
+    # the planner's, the campaign's and the trade-off pools' iteration limits (and the
+    # campaign's horizon, three days), so every other figure is the default's.
     reproduce = yaml.safe_load((root / "config" / "reproduce.yaml").read_text())
     validate_config(merged(default, reproduce), schema)
     assert reproduce == {
         "planner": {"iteration_limit": reproduce["planner"]["iteration_limit"]},
         "campaign": {"iteration_limit": reproduce["campaign"]["iteration_limit"], "hours": 72},
+        "tradeoff": {"iteration_limit": reproduce["tradeoff"]["iteration_limit"]},
     }
     assert reproduce["planner"]["iteration_limit"] >= 1
     assert reproduce["campaign"]["iteration_limit"] >= 1
+    assert reproduce["tradeoff"]["iteration_limit"] >= 1
 
 
 def test_defaults_equal_the_model(default):

@@ -185,7 +185,8 @@ def test_the_recommended_fill_is_shipped_and_followed(shared_run, tmp_path):
         "results/campaign/planner/schedule.csv",
         "results/memo/memo.md",
     )
-    result = run_workflow(run, override, extra=targets)
+    # an option after the config files, so that the targets are not read as config files
+    result = run_workflow(run, override, extra=("--cores", "2", *targets))
     assert result.returncode == 0, result.stderr[-3000:]
     recommendation = read(run, "tradeoffs/recommendation.csv")
     fleet = read(run, "fleet/fleet.csv")

@@ -178,6 +178,9 @@ def test_settings_errors_name_the_key():
     with pytest.raises(ConfigError, match=r"tradeoff.k: \[4\] bases for 3 destination"):
         check_tradeoff(config, 3)
     assert check_tradeoff(config, 5).k == (1, 2, 4)
+    config["tradeoff"]["k"] = None  # 1 to bases.k_max
+    assert check_tradeoff(config, 5).k == (1, 2, 3, 4)
+    config["tradeoff"]["k"] = [1, 2, 4]
     config["tradeoff"]["target"] = 0.9
     with pytest.raises(ConfigError, match=r"tradeoff\.target"):
         check_tradeoff(config, 5)

@@ -22,6 +22,8 @@ ROOT = workflow.basedir
 validate_config(config, os.path.join(ROOT, "workflow", "schemas", "config.schema.yaml"))
 
 check_consistency(config, ROOT)
+# The numbers of bases the trade-offs compare (tradeoff.k; null: 1 to bases.k_max).
+TRADEOFF_K = config["tradeoff"]["k"] or list(range(1, config["bases"]["k_max"] + 1))
 DATA_SOURCE = data_source(config, ROOT)
 
 # The settings of every experiment that runs (walks.run, in its order): walks.defaults with the

@@ -124,7 +124,7 @@ rule evaluate_bases:
 rule summarise_tradeoffs:
     input:
         mixes=mix_rows,
-        bases_k=expand(rules.evaluate_bases.output.row, k=config["tradeoff"]["k"]),
+        bases_k=expand(rules.evaluate_bases.output.row, k=TRADEOFF_K),
     output:
         container_mix="results/tradeoffs/container_mix.csv",
         recommendation="results/tradeoffs/recommendation.csv",

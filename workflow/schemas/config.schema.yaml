@@ -850,13 +850,15 @@ properties:
           - {type: "null"}
       k:
         description: >-
-          The numbers of bases compared (default [1, 2, 3]), each at most bases.k_max and the
-          number of destinations: each placed as the bases stage does, flown with the
-          paper's fill.
-        type: array
-        minItems: 1
-        uniqueItems: true
-        items: {type: integer, minimum: 1}
+          The numbers of bases compared, each at most bases.k_max and the number of
+          destinations, each placed as the bases stage does and flown with the paper's fill;
+          null (default): 1 to bases.k_max (1, 2, 3).
+        oneOf:
+          - {type: "null"}
+          - type: array
+            minItems: 1
+            uniqueItems: true
+            items: {description: A number of bases., type: integer, minimum: 1}
   missions:
     description: The exported flight plans (GeoJSON, KML, QGroundControl).
     type: object

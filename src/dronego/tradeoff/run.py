@@ -67,9 +67,12 @@ def system_settings(params, fleet: Fleet) -> tuple[DeliverySettings, CampaignRun
     return delivery, campaign
 
 
-def _system(inputs: SystemInputs, bases: pd.DataFrame, assignment: pd.DataFrame, fleet: Fleet):
-    """The :class:`System` of ``bases`` and ``assignment`` (base_destinations.csv's rows)."""
-    field = read_field(inputs.field)
+def _system(
+    inputs: SystemInputs, bases: pd.DataFrame, assignment: pd.DataFrame, fleet: Fleet, field=None
+) -> System:
+    """The :class:`System` of ``bases`` and ``assignment`` (base_destinations.csv's rows), on
+    ``field`` (None: read from ``inputs.field``)."""
+    field = read_field(inputs.field) if field is None else field
     before = filmed_before(field, inputs.filmed) if inputs.filmed else None
     return System(
         field=field,
@@ -249,7 +252,7 @@ def run_bases_k(
         delivery.spares_factor,
         tethered_per_base,
     )
-    system = _system(inputs, bases, layout.assignment, fleet)
+    system = _system(inputs, bases, layout.assignment, fleet, field)
     if pool_paths:
         if not is_chosen:
             raise ValueError(f"k={k}: the pools given are not those of its bases")

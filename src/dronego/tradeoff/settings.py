@@ -4,7 +4,7 @@ from the config alone so that a bad key stops the run before anything runs."""
 from __future__ import annotations
 
 from collections.abc import Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Any
 
 from dronego.errors import ConfigError
@@ -20,7 +20,8 @@ class TradeoffSettings:
     ``max_drones``: the most flying reconnaissance drones a base's sweep goes to (None: up
     to the stock floor or a full container); ``target``: the share of a base's reach the
     recommendation films soonest; ``time_limit_s`` and ``iteration_limit``: the solver of
-    each base's sweep pool; ``k``: the numbers of bases compared."""
+    each base's sweep pool; ``k``: the numbers of bases compared (empty: 1 to
+    ``bases.k_max``, :func:`check_tradeoff`)."""
 
     min_supporting_days: float = 30.0
     step_drones: int = 2
@@ -47,7 +48,7 @@ class TradeoffSettings:
             raise ConfigError(f"config key tradeoff.target: {self.target} is not in (0, 1]")
         if not self.time_limit_s > 0:
             raise ConfigError(f"config key tradeoff.time_limit_s: {self.time_limit_s} is not > 0")
-        if not self.k or any(k < 1 for k in self.k) or len(set(self.k)) != len(self.k):
+        if any(k < 1 for k in self.k) or len(set(self.k)) != len(self.k):
             raise ConfigError(
                 f"config key tradeoff.k: {list(self.k)} is not a list of distinct numbers of "
                 "bases >= 1"
@@ -66,7 +67,7 @@ class TradeoffSettings:
             "target": float,
             "time_limit_s": float,
             "iteration_limit": lambda v: None if v is None else int(v),
-            "k": lambda v: tuple(int(k) for k in v),
+            "k": lambda v: () if v is None else tuple(int(k) for k in v),
         }
         unknown = sorted(set(given) - set(casts))
         if unknown:
@@ -87,15 +88,18 @@ def check_tradeoff(config: Mapping[str, Any], destinations: int) -> TradeoffSett
     """The ``tradeoff`` settings of ``config``, with the cross-key rules: every k of
     ``tradeoff.k`` at most the number of ``destinations`` and ``bases.k_max``, ``fleet.fill``
     one of :data:`FILLS`, and ``tradeoff.target`` one of ``campaign.targets`` (the hours to
-    it are the campaign's). Raises :class:`ConfigError` naming the key."""
+    it are the campaign's). ``tradeoff.k`` null is 1 to ``bases.k_max``. Raises
+    :class:`ConfigError` naming the key."""
     settings = TradeoffSettings.from_config(config["tradeoff"])
+    k_max = int(config["bases"]["k_max"])
+    if not settings.k:  # null: every k the bases stage may place
+        settings = replace(settings, k=tuple(range(1, k_max + 1)))
     too_many = [k for k in settings.k if k > destinations]
     if too_many:
         raise ConfigError(
             f"config key tradeoff.k: {too_many} bases for {destinations} destination(s); a k "
             "must not exceed the number of destinations"
         )
-    k_max = int(config["bases"]["k_max"])
     if max(settings.k) > k_max:
         raise ConfigError(
             f"config key tradeoff.k: {max(settings.k)} exceeds bases.k_max ({k_max}), the most "
