@@ -3,7 +3,6 @@
 # Rules pass each job only the config keys its script reads, so that editing another key does
 # not rerun it (Snakemake's params rerun trigger).
 import re
-from dataclasses import asdict
 
 from dronego.campaign.filmed import filmed_paths
 from dronego.config import (
@@ -14,7 +13,7 @@ from dronego.config import (
     validate_config,
 )
 from dronego.data.retrieve import manifest_entries
-from dronego.fleet.base_settings import BaseSettings
+from dronego.tradeoff.run import system_params
 from dronego.walk.shards import shard_walkers
 
 ROOT = workflow.basedir
@@ -263,31 +262,7 @@ def system_inputs(wildcards):
 
 
 # What a system the trade-offs fly reads: the reach (bases), the deliveries and the campaign.
-SYSTEM_PARAMS = {
-    "reach": asdict(BaseSettings.from_config(config)),
-    "delivery": config["delivery"],
-    "delivery_campaign": {
-        key: config["campaign"][key]
-        for key in ("hours", "turnaround_min", "start", "timezone", "windows")
-    },
-    "campaign": {
-        key: config["campaign"][key]
-        for key in (
-            "hours",
-            "turnaround_min",
-            "targets",
-            "start",
-            "timezone",
-            "windows",
-            "min_new_share",
-        )
-    },
-    "planner": planner_keys("routes", "reserve_share", "exact_radius_m"),
-    "mfd_km": config["walks"]["mfd_km"],
-    "missions": config["missions"],
-    "spares_factor": config["fleet"]["spares_factor"],
-    "bbox": config["region"]["bbox"],
-}
+SYSTEM_PARAMS = system_params(config)
 
 
 def sweep_given_pool(wildcards):

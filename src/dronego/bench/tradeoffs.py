@@ -9,12 +9,13 @@ from __future__ import annotations
 import os
 import time
 from pathlib import Path
+from types import SimpleNamespace
 
 import pandas as pd
 
 from dronego.bench.runs import needed_files, out_folder, run_config
 from dronego.fleet.tables import read_fleet_folder
-from dronego.tradeoff.run import SystemInputs, run_mix, system_settings
+from dronego.tradeoff.run import SystemInputs, run_mix, system_params, system_settings
 
 #: The trade-off rules whose benchmark files make up the sweep.
 SWEEP_RULES = (
@@ -24,26 +25,6 @@ SWEEP_RULES = (
     "evaluate_bases",
     "summarise_tradeoffs",
 )
-
-
-class _Params:
-    """The attributes :func:`~dronego.tradeoff.run.system_settings` reads, from a config."""
-
-    def __init__(self, config: dict) -> None:
-        from dataclasses import asdict
-
-        from dronego.fleet.base_settings import BaseSettings
-
-        campaign = config["campaign"]
-        self.reach = asdict(BaseSettings.from_config(config))
-        self.delivery = config["delivery"]
-        self.delivery_campaign = campaign
-        self.campaign = campaign
-        self.planner = config["planner"]
-        self.mfd_km = config["walks"]["mfd_km"]
-        self.missions = config["missions"]
-        self.spares_factor = config["fleet"]["spares_factor"]
-        self.bbox = config["region"]["bbox"]
 
 
 def sweep_times(benchmarks: Path) -> pd.DataFrame:
@@ -89,7 +70,7 @@ def bench_tradeoffs(
     if not pools:
         raise SystemExit(f"bench tradeoffs: no sweep pools in {tradeoffs / 'pools'}")
     fleet = read_fleet_folder(root / "config" / "fleet")
-    delivery, campaign = system_settings(_Params(config), fleet)
+    delivery, campaign = system_settings(SimpleNamespace(**system_params(config)), fleet)
     mixes = pd.read_csv(files["mixes"])
     base = int(mixes["base"].min())
     mix = int(mixes.loc[mixes["base"] == base, "mix"].max())
