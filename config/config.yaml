@@ -18,10 +18,11 @@ region:
 # Delivery locations and daily demand (docs/model.md section 1).
 destinations: config/destinations.csv
 
-# Raw inputs: the mirror or downloads (docs/data-sources.md).
+# Raw inputs: the Puerto Rico data kept in the repository (data/puerto-rico, verified against
+# its MANIFEST.csv), downloads or the user's own files (docs/data-sources.md).
 data:
-  source: auto
-  mirror: ../shared/data/puerto-rico
+  source: mirror
+  mirror: data/puerto-rico
   # data.source: files reads these (paths relative to the project root)
   files:
     roads: null

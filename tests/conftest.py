@@ -94,9 +94,11 @@ def root() -> Path:
 
 @pytest.fixture(scope="session")
 def mirror() -> Path:
-    """The shared Puerto Rico mirror (tests that need it are skipped without it)."""
-    if not (MIRROR / "MANIFEST.csv").is_file():
-        pytest.skip(f"data mirror {MIRROR} not available")
+    """The Puerto Rico data in the repository (data/puerto-rico), which every checkout holds:
+    a missing manifest is an error, not a skip."""
+    assert (MIRROR / "MANIFEST.csv").is_file(), (
+        f"{MIRROR}/MANIFEST.csv is missing from the checkout"
+    )
     return MIRROR
 
 

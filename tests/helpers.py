@@ -31,8 +31,8 @@ from plan_reader import check_flight, json_plan
 # ---------------------------------------------------------------------------- project paths
 
 ROOT = Path(__file__).resolve().parents[1]
-#: The shared Puerto Rico data mirror (the ``mirror`` fixture skips tests without it).
-MIRROR = (ROOT / ".." / "shared" / "data" / "puerto-rico").resolve()
+#: The Puerto Rico data kept in the repository (the default config's data.mirror).
+MIRROR = ROOT / "data" / "puerto-rico"
 ALBERS = (
     "+proj=aea +lat_0=15 +lon_0=-66.5 +lat_1=8 +lat_2=18 +x_0=0 +y_0=0 +datum=NAD83 "
     "+units=m +no_defs"

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import copy
 
+import pandas as pd
 import pytest
 import yaml
 
@@ -17,7 +18,7 @@ from dronego.config import (
 )
 from dronego.errors import ConfigError
 
-from helpers import dry_run, job_counts
+from helpers import dry_run, job_counts, write_yaml
 
 
 @pytest.fixture(scope="module")
@@ -70,8 +71,20 @@ def test_defaults_equal_the_model(default):
         {"motorway": 2.0, "trunk": 3**0.5, "primary": 2**0.5, "secondary": 1.0}
     )
     assert field["crs"].startswith("+proj=aea +lat_0=15 +lon_0=-66.5 +lat_1=8 +lat_2=18")
-    assert default["data"]["source"] == "auto"
-    assert default["data"]["mirror"] == "../shared/data/puerto-rico"
+    assert default["data"]["source"] == "mirror"
+    assert default["data"]["mirror"] == "data/puerto-rico"
+
+
+def test_the_default_data_are_in_the_repository(root, default):
+    """The default run reads the Puerto Rico inputs from the checkout, never from a folder
+    beside it, and every file the manifest lists is there with its size."""
+    assert data_source(default, root) == "mirror"
+    folder = (root / default["data"]["mirror"]).resolve()
+    assert folder.is_relative_to(root.resolve())
+    manifest = pd.read_csv(folder / "MANIFEST.csv")
+    assert set(manifest["role"]) == {"elevation_tile", "contours", "land", "roads"}
+    for row in manifest.itertuples():
+        assert (folder / row.path).stat().st_size == row.bytes, row.path
 
 
 @pytest.mark.parametrize(
@@ -112,7 +125,7 @@ def test_campaign_walk_experiment_must_run(root, default):
 
 
 def test_data_source_auto(tmp_path, default):
-    config = merged(default, {"data": {"mirror": str(tmp_path)}})
+    config = merged(default, {"data": {"source": "auto", "mirror": str(tmp_path)}})
     assert data_source(config, "/") == "download"
     (tmp_path / "MANIFEST.csv").write_text("path\n")
     assert data_source(config, "/") == "mirror"
@@ -342,3 +355,45 @@ def test_every_schema_key_has_a_description(schema):
     }
     missing = [p for p, sub in nodes if not str(sub.get("description", "")).strip()]
     assert not missing, f"schema keys without a description: {missing}"
+
+
+# ------------------------------------------------------------- settings checked at start-up
+
+
+@pytest.mark.parametrize(
+    ("override", "message"),
+    [
+        (
+            {"campaign": {"windows": [["18:00", "06:00"]]}},
+            r"config key campaign\.windows\[0\]: start 18:00 is not before end 06:00",
+        ),
+        (
+            {"delivery": {"windows": [["09:00", "08:00"]]}},
+            r"config key delivery\.windows\[0\]: start 09:00 is not before end 08:00",
+        ),
+        ({"campaign": {"windows": [["6:61", "18:00"]]}}, r"config key campaign\.windows: '6:61'"),
+        ({"campaign": {"timezone": "Mars/Olympus"}}, r"config key campaign\.timezone: unknown"),
+        ({"campaign": {"start": "21 Sept"}}, r"config key campaign\.start: '21 Sept' is not"),
+        (
+            {"walks": {"experiments": {"modified": {"alpha": {"mean": 0, "variance": 1}}}}},
+            r"config key walks\.experiments\.modified\.alpha\.mean: 0",
+        ),
+    ],
+)
+def test_job_settings_are_checked_from_the_config_alone(root, default, override, message):
+    from dronego.settings_check import check_settings
+
+    check_settings(default, root)
+    with pytest.raises(ConfigError, match=message):
+        check_settings(merged(default, override), root)
+
+
+def test_a_bad_window_stops_the_workflow_before_any_job(tmp_path):
+    """The windows are read by plan_campaign, after the walks and the planner: the dry run
+    (which runs no job) must already refuse them, naming the key."""
+    bad = write_yaml(tmp_path / "bad.yaml", {"campaign": {"windows": [["18:00", "06:00"]]}})
+    result = dry_run(tmp_path / "work", bad)
+    assert result.returncode != 0
+    output = result.stdout + result.stderr
+    assert "config key campaign.windows[0]: start 18:00 is not before end 06:00" in output
+    assert "Job stats" not in output

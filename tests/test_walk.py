@@ -339,13 +339,12 @@ def test_shard_parquet_has_the_walker_table_and_routes(tmp_path):
 def test_walk_benchmark_prints_its_figures(capsys, root, mirror, tmp_path):
     from dronego.bench import main
 
-    # Without results/ the benchmark builds the field from the mirror and uses the paper's
-    # base 1; a small run keeps the test short.
+    # Without results/ the benchmark builds the field from the data in the repository and
+    # uses the paper's base 1; a small run keeps the test short.
     project = tmp_path / "project"
     project.mkdir()
     (project / "config").symlink_to(root / "config")
-    (tmp_path / "shared" / "data").mkdir(parents=True)
-    (tmp_path / "shared" / "data" / "puerto-rico").symlink_to(mirror)
+    (project / "data").symlink_to(root / "data")
     assert (
         main(
             [

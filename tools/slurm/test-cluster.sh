@@ -2,7 +2,7 @@
 # `make test-cluster`: bring up the local one-node SLURM cluster (tools/slurm/start.sh), run
 # tests/test_cluster.py against it (config/test.yaml locally and through profiles/slurm,
 # compared), and stop the cluster whatever happened. Needs root on Debian (start.sh installs
-# slurm-wlm and munge with apt-get when they are missing) and the data mirror ../shared.
+# slurm-wlm and munge with apt-get when they are missing).
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 PYTHON=${PYTHON:-.venv/bin/python}

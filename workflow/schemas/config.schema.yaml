@@ -67,8 +67,9 @@ properties:
           "mirror": a local folder with a MANIFEST.csv (data.mirror), every file verified by
           sha256 before it is copied; "download": the internet (Overpass for roads, elevation
           from data.download.elevation, data.download.land and contours as given); "files": the
-          user's own files (data.files), no manifest needed; "auto" (default): mirror when
-          data.mirror holds a MANIFEST.csv, else download.
+          user's own files (data.files), no manifest needed; "auto": mirror when data.mirror
+          holds a MANIFEST.csv, else download. Default "mirror", so that a missing folder is an
+          error rather than a silent download of today's data.
         type: string
         enum: [auto, mirror, download, files]
       files:
@@ -119,8 +120,8 @@ properties:
             minLength: 1
       mirror:
         description: >-
-          Offline copy of the raw inputs, a folder with MANIFEST.csv (default
-          ../shared/data/puerto-rico, the shared Puerto Rico mirror).
+          Offline copy of the raw inputs, a folder with MANIFEST.csv, relative to the project
+          root (default data/puerto-rico, the Puerto Rico inputs kept in the repository).
         type: string
         minLength: 1
       http:

@@ -180,7 +180,7 @@ def bench_data(root: Path, ways: int, nodes_per_way: int, keep: Path | None) -> 
         f"pyosmium (locations + WKB factory): {osm['ways']} ways in {osm['s']:.1f} s "
         f"({size / osm['s']:.1f} MB/s), peak memory {osm['peak']:.0f} MB (+{osm['mb']:.0f} MB)"
     )
-    mirror = (root / ".." / "shared" / "data" / "puerto-rico").resolve()
+    mirror = (root / "data" / "puerto-rico").resolve()
     if (mirror / "MANIFEST.csv").is_file():
         out = folder / "roads"
         out.mkdir(exist_ok=True)
