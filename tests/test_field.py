@@ -303,8 +303,12 @@ ISLAND_DESTINATIONS = {
 @pytest.mark.parametrize("outline", [True, False])
 def test_run_field_writes_the_field_and_its_summary(tmp_path, caplog, outline):
     """The entry point of rule build_field, on synthetic retrieved folders: with the land
-    outline and contours, or with neither (land from the DEM)."""
+    outline and contours, or with neither (land from the DEM: the primary road then starts on
+    the DEM, since a road cell outside every DEM is an error without an outline)."""
     data = synthetic_inputs(tmp_path)
+    if not outline:
+        primary = data["roads"]["highway"] == "primary"
+        data["roads"].loc[primary, "geometry"] = LineString([(-66.14, 18.35), (-66.10, 18.35)])
     provenance = [
         retrieved_folder(tmp_path / "elevation", "east.tif", data["tiles"][0], "elevation"),
         retrieved_folder(tmp_path / "roads", "roads.gpkg", data["roads"], "roads"),

@@ -5,6 +5,7 @@ equivalence with the mirror run, and every bad input failing early with the file
 from __future__ import annotations
 
 import json
+import re
 from pathlib import Path
 
 import geopandas as gpd
@@ -15,8 +16,8 @@ from pyproj import Transformer
 from scipy.ndimage import binary_erosion
 from shapely.geometry import LineString, MultiLineString, box
 
-from dronego.data.elevation import mosaic_to_grid
-from dronego.data.field import FieldSettings, build_field
+from dronego.data.elevation import SOURCE_NEIGHBOURS, SOURCE_NONE, mosaic_to_grid
+from dronego.data.field import FieldSettings, build_field, field_grid, road_importance
 from dronego.data.files import (
     copy_elevation_files,
     copy_layer_file,
@@ -210,6 +211,136 @@ def test_report_lists_each_file_with_its_sha256(tmp_path):
     assert table["mode"].tolist() == ["files", "files"] and table["files"].tolist() == [1, 1]
 
 
+# ---------------------------------------------------------------------------- coastal regions
+
+#: The land of the coastal region: the west half of BBOX, the only part its DEM covers (the
+#: east half is open sea, for which e.g. Copernicus GLO-30 publishes no tile).
+WEST = (-66.10, 18.40, -66.075, 18.45)
+
+
+#: Roads on the DEM's part of BBOX only: (class, lon/lat points).
+COASTAL_WAYS = [
+    ("motorway", [(-66.095, 18.425), (-66.082, 18.425)]),
+    ("primary", [(-66.09, 18.405), (-66.09, 18.445)]),
+]
+
+
+def coastal_roads(*extra):
+    """:data:`COASTAL_WAYS` plus ``extra`` ways, as a roads layer (EPSG:4326)."""
+    ways = [*COASTAL_WAYS, *extra]
+    return gpd.GeoDataFrame(
+        {"highway": [c for c, _ in ways]},
+        geometry=[LineString(points) for _, points in ways],
+        crs="EPSG:4326",
+    )
+
+
+def outside_dem(grid, dem):
+    """Cells of ``grid`` whose centre lies outside the bounds of ``dem``: the centres
+    projected to the DEM's CRS and compared with its bounds (not the library's footprint)."""
+    with rasterio.open(dem) as src:
+        left, bottom, right, top = src.bounds
+        crs = src.crs
+    xs, ys = grid.centres()
+    ux, uy = Transformer.from_crs(grid.crs, crs, always_xy=True).transform(xs, ys)
+    return ~((ux >= left) & (ux <= right) & (uy >= bottom) & (uy <= top))
+
+
+def test_coastal_region_from_files_is_copied_and_built_with_its_sea(tmp_path, caplog):
+    """A DEM on the west half of the bbox only: retrieval copies it with a warning (no error),
+    and the field makes the uncovered east half sea and states its share in summary.json."""
+    folders = {name: tmp_path / name for name in ("roads", "elevation", "field")}
+    for folder in folders.values():
+        folder.mkdir()
+    dem = write_utm_dem(tmp_path / "west.tif", bbox=WEST, hole=False)
+    pbf = write_pbf(tmp_path / "coast.osm.pbf", COASTAL_WAYS)
+    with caplog.at_level("WARNING", logger="dronego.data.files"):
+        record = copy_elevation_files(str(dem), BBOX, folders["elevation"])
+    assert [p.name for p in dataset_files(folders["elevation"])] == ["west.tif"]
+    assert 0.35 < record["uncovered_share"] < 0.45
+    (message,) = [r.getMessage() for r in caplog.records if r.name == "dronego.data.files"]
+    assert f"{100 * record['uncovered_share']:.1f} % of the bbox" in message
+    assert "the field stage decides" in message and "sea unless they hold a road" in message
+    for folder, rec in (
+        (folders["roads"], copy_roads_file(pbf, CLASSES, folders["roads"] / "roads.gpkg")),
+        (folders["elevation"], record),
+    ):
+        (folder / "provenance.json").write_text(json.dumps(rec))
+    destinations = tmp_path / "destinations.csv"
+    destinations.write_text("id,name,lat,lon,MED1,MED2,MED3\nH,Hospital,18.425,-66.09,1,0,0\n")
+    run = run_field(
+        FieldInputs(folders["elevation"], folders["roads"], destinations),
+        field_settings(BBOX),
+        FieldOutputs.in_folder(folders["field"]),
+    )
+    outside = outside_dem(run.field.grid, dem)
+    assert outside[:, -1].all() and not outside[:, 0].any()
+    assert (run.field.land[outside] == 0).all()
+    summary = json.loads((folders["field"] / "summary.json").read_text())
+    assert summary["land"]["uncovered_sea_share"] == pytest.approx(outside.mean(), abs=2e-4)
+    assert summary["land"]["uncovered_sea_km2"] == pytest.approx(outside.sum() / 100, abs=0.02)
+
+
+@pytest.mark.parametrize("outline", [False, True])
+def test_cells_outside_every_dem_are_sea_and_voids_inside_are_filled(tmp_path, caplog, outline):
+    """The coastal region (its DEM with a nodata void in the middle) with or without a land
+    outline: every cell outside the DEM's footprint is sea (land 0, importance 0, never
+    filled from its neighbours), the void inside it is filled, and the share made sea is
+    logged and in the diagnostics."""
+    dem = write_utm_dem(tmp_path / "west.tif", bbox=WEST, hole=True)
+    land = None
+    if outline:  # the coast a little west of the DEM's east edge; the grid 1 km beyond it
+        land = gpd.GeoDataFrame(geometry=[box(-66.10, 18.40, -66.078, 18.45)], crs="EPSG:4326")
+    settings = field_settings(BBOX, margin_m=1000.0 if outline else 0.0)
+    with caplog.at_level("WARNING", logger="dronego.data.field"):
+        field, diagnostics = build_field(settings, tiles=[dem], roads=coastal_roads(), land=land)
+    outside = outside_dem(field.grid, dem)
+    assert 0.2 < outside.mean() < 0.8
+    assert (field.land[outside] == 0).all() and (field.importance[outside] == 0).all()
+    assert (field.elevation[outside] == 0).all()
+    assert (field.elevation_source[outside] == SOURCE_NONE).all()
+    assert field.land.sum() > 0.3 * field.land.size
+    assert (field.importance > 0).sum() > 40
+    # The void inside the DEM (600 x 600 m of nodata) is land, filled from its neighbours.
+    void = np.isnan(mosaic_to_grid([dem], field.grid)) & ~outside
+    assert void.sum() >= 16
+    assert (field.land[void] == 1).all() and (
+        field.elevation_source[void] == SOURCE_NEIGHBOURS
+    ).all()
+    block = diagnostics["land"]
+    assert block["uncovered_sea_share"] == pytest.approx(outside.mean(), abs=2 / outside.size)
+    assert block["uncovered_sea_km2"] == pytest.approx(outside.sum() / 100, abs=0.03)
+    (message,) = [r.getMessage() for r in caplog.records if "outside every DEM" in r.getMessage()]
+    assert f"{100 * block['uncovered_sea_share']:.1f} % of the grid" in message
+    assert f"{block['uncovered_sea_km2']:.2f} km²" in message
+
+
+@pytest.mark.parametrize("contours", [False, True])
+def test_a_road_outside_every_dem_is_an_error_naming_its_cells_and_the_fix(tmp_path, contours):
+    """Without a land outline (contours are then not used) a road running off the DEM into
+    the uncovered part of the bbox stops build_field, before anything is written."""
+    dem = write_utm_dem(tmp_path / "west.tif", bbox=WEST, hole=False)
+    roads = coastal_roads(("secondary", [(-66.085, 18.43), (-66.055, 18.43)]))
+    layer = None
+    if contours:
+        layer = gpd.GeoDataFrame(
+            {"Contour": [50.0]}, geometry=[box(*BBOX).buffer(-0.01).exterior], crs="EPSG:4326"
+        )
+    settings = field_settings(BBOX)
+    grid = field_grid(BBOX, None, settings.crs, settings.cell_size_m, settings.margin_m)
+    stray = (road_importance(roads, grid, WEIGHTS, 50.0) > 0) & outside_dem(grid, dem)
+    assert stray.sum() > 10
+    with pytest.raises(InputDataError) as info:
+        build_field(settings, tiles=[dem], roads=roads, contours=layer)
+    message = str(info.value)
+    assert re.search(rf"\b{stray.sum()} road cells\b", message), message
+    assert re.search(r"lat 18\.4[23]\d*, lon -66\.0[5-8]\d*", message), message
+    assert f"{100 * outside_dem(grid, dem).mean():.1f} % of the grid" in message
+    assert "add the DEM tiles that cover them (data.files.elevation), or shrink region.bbox" in (
+        message
+    )
+
+
 # ---------------------------------------------------------------------------- equivalence
 
 
@@ -344,15 +475,6 @@ def test_pbf_without_configured_classes_names_the_classes_found(tmp_path):
     ):
         copy_roads_file(src, CLASSES, out, bbox=BBOX)
     assert not out.exists()
-
-
-def test_dem_not_covering_the_bbox_says_the_share_missing(tmp_path):
-    dem = write_utm_dem(tmp_path / "half.tif", bbox=(-66.10, 18.40, -66.08, 18.45))
-    out = tmp_path / "elevation"
-    out.mkdir()
-    with pytest.raises(InputDataError, match=r"half\.tif.*leave 5\d\.\d % of the region's bbox"):
-        copy_elevation_files(str(dem), BBOX, out)
-    assert list(out.iterdir()) == []
 
 
 def test_dem_without_crs(tmp_path):

@@ -11,6 +11,7 @@ from pathlib import Path
 import geopandas as gpd
 import numpy as np
 import rasterio
+import rasterio.features
 import rasterio.fill
 import rasterio.merge
 import shapely
@@ -76,6 +77,34 @@ def mosaic_to_grid(tiles: Sequence[str | os.PathLike[str]], grid: Grid) -> np.nd
         for d in datasets:
             d.close()
     return out
+
+
+def footprint_mask(tiles: Sequence[str | os.PathLike[str]], grid: Grid) -> np.ndarray:
+    """True on the cells of ``grid`` whose centre lies inside the footprint of at least one DEM
+    tile: its bounds in its own CRS, densified (64 vertices a side) and projected to the grid
+    CRS, whatever nodata it holds inside. False on the cells outside every tile (uncovered:
+    e.g. the open sea, for which no tile is published). Tiles whose bounds miss the grid's
+    are skipped."""
+    footprints = []
+    for tile in tiles:
+        with rasterio.open(raster_path(tile)) as dataset:
+            crs, bounds = dataset.crs, dataset.bounds
+        west, south, east, north = transform_bounds(grid.crs, crs, *grid.bounds, densify_pts=21)
+        if (
+            bounds.left >= east
+            or bounds.right <= west
+            or bounds.bottom >= north
+            or bounds.top <= south
+        ):
+            continue
+        step = max(bounds.right - bounds.left, bounds.top - bounds.bottom) / 64
+        footprint = gpd.GeoSeries([shapely.box(*bounds)], crs=crs).segmentize(step)
+        footprints.append(footprint.to_crs(grid.crs).iloc[0])
+    if not footprints:
+        return np.zeros(grid.shape, dtype=bool)
+    return rasterio.features.geometry_mask(
+        footprints, out_shape=grid.shape, transform=grid.transform, invert=True
+    )
 
 
 def _mosaic_one_crs(datasets: Sequence, grid: Grid) -> np.ndarray:

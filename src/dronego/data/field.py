@@ -105,7 +105,9 @@ ELEVATION_LAND_RULE = (
     "elevation: sea is every cell at or below 0 m or without elevation that is 8-connected to "
     "the grid's edge through such cells; land is every other cell with an elevation (so a "
     "closed depression at or below 0 m is land), on each 8-connected landmass holding at least "
-    "one road cell; landmasses without a road cell are dropped"
+    "one road cell; landmasses without a road cell are dropped. A cell whose centre lies outside "
+    "every DEM file has no elevation (it is never filled from its neighbours, unlike a void "
+    "inside a DEM), so it is never land"
 )
 #: How land is found from a land outline.
 OUTLINE_LAND_RULE = (
@@ -179,6 +181,24 @@ def no_road_error(roads: gpd.GeoDataFrame, weights: Mapping[str, float]) -> Inpu
         f"the roads input holds {held}. Give the classes to film a weight in field.importance "
         "(and list them in data.highway_classes), or check region.bbox and the land against "
         "the roads input"
+    )
+
+
+def uncovered_road_error(stray: np.ndarray, uncovered: np.ndarray, grid: Grid) -> InputDataError:
+    """The error of a region without a land outline where road cells (``stray``, bool) lie
+    outside every DEM: it names how many, one of them (lat/lon of its centre), the share of
+    the grid that the DEMs leave uncovered (``uncovered``, bool) and the fix."""
+    from pyproj import Transformer
+
+    rows, cols = np.nonzero(stray)
+    xs, ys = grid.centres()
+    to_lonlat = Transformer.from_crs(grid.crs, "EPSG:4326", always_xy=True)
+    lon, lat = to_lonlat.transform(xs[rows[0], cols[0]], ys[rows[0], cols[0]])
+    return InputDataError(
+        f"{len(rows)} road cells lie outside every DEM (e.g. the cell at lat {lat:.5f}, "
+        f"lon {lon:.5f}), where {100 * uncovered.mean():.1f} % of the grid is uncovered: "
+        "without a land outline such a cell would be sea, and a road says it is land; add the "
+        "DEM tiles that cover them (data.files.elevation), or shrink region.bbox"
     )
 
 
@@ -263,8 +283,14 @@ def build_field(
     cell; an inland region has no sea). Elevation is the DEM
     mosaic (``tiles``) averaged onto the grid; land cells without a DEM value are filled by
     linear interpolation of the contour lines (coastline = 0 m) when
-    ``contours`` is given (needs ``land``), else from the surrounding values. Road
-    importance comes from ``roads`` (OSM highways). Every cell that a polygon of ``no_fly``
+    ``contours`` is given (needs ``land``), else from the surrounding values. Without
+    ``land``, only the voids inside a DEM's footprint are filled
+    (:func:`~dronego.data.elevation.footprint_mask`): a cell whose centre lies outside every
+    DEM is sea, and such a cell inside the bbox that holds a road is an
+    :class:`InputDataError` (:func:`uncovered_road_error`). The share of the grid outside
+    every DEM and made sea is logged and recorded in the ``land`` block
+    (``uncovered_sea_share``, 0..1, and ``uncovered_sea_km2``). Road importance comes
+    from ``roads`` (OSM highways). Every cell that a polygon of ``no_fly``
     (no-fly zones from :func:`dronego.data.no_fly.read_no_fly`, any CRS) touches gets
     no_fly 1, land 0 and importance 0 (its elevation is kept).
     No road cell of a weighted class on land is an :class:`InputDataError`
@@ -286,7 +312,12 @@ def build_field(
 
     dem = elev.mosaic_to_grid(tiles, grid)
     has_dem = ~np.isnan(dem)
-    log.info("DEM covers %.1f %% of the grid", 100 * has_dem.mean())
+    uncovered = ~elev.footprint_mask(tiles, grid)
+    log.info(
+        "DEM values on %.1f %% of the grid; %.1f %% of it outside every DEM",
+        100 * has_dem.mean(),
+        100 * uncovered.mean(),
+    )
     source = np.where(has_dem, elev.SOURCE_DEM, elev.SOURCE_NONE).astype(np.uint8)
     elevation = np.where(has_dem, dem, np.nan).astype(np.float32)
     fill_cells = max(1, math.ceil(fill_max_distance_m / grid.cell_size))
@@ -296,12 +327,20 @@ def build_field(
         else "field.crs"
     }
     importance = road_importance(roads, grid, weights, road_buffer_m)
+    if land_geom is None:
+        # Without an outline a cell outside every DEM is sea: a road there (inside the
+        # region's bbox; the margin beyond it is not the region's) says the DEMs miss land.
+        stray = uncovered & (importance > 0) & (rasterize_land(box(*bbox), grid) == 1)
+        if stray.any():
+            raise uncovered_road_error(stray, uncovered, grid)
 
     if land_geom is not None:
         land_mask = rasterize_land(land_geom, grid)
         diagnostics["land"] = {"rule": OUTLINE_LAND_RULE, "flyable": FLYABLE_RULE}
     else:
         filled = elev.fill_from_neighbours(elevation, has_dem, fill_cells)
+        # Only the voids inside a DEM are filled; outside every DEM there is no elevation.
+        filled[uncovered] = np.nan
         land_mask, diagnostics["land"] = road_landmasses(filled, importance)
         elevation = np.where(land_mask == 1, filled, elevation)
         source[(land_mask == 1) & ~has_dem] = elev.SOURCE_NEIGHBOURS
@@ -310,6 +349,17 @@ def build_field(
     on_land = land_mask == 1
     if not importance[on_land].any():
         raise no_road_error(roads, weights)
+    made_sea = uncovered & ~on_land
+    sea_km2 = float(made_sea.sum()) * grid.cell_size**2 / 1e6
+    diagnostics["land"]["uncovered_sea_share"] = round(float(made_sea.mean()), 4)
+    diagnostics["land"]["uncovered_sea_km2"] = round(sea_km2, 2)
+    if made_sea.any():
+        log.warning(
+            "%.1f %% of the grid's cells (%.2f km²) lie outside every DEM and off the land: "
+            "they are sea",
+            100 * made_sea.mean(),
+            sea_km2,
+        )
 
     gap = on_land & np.isnan(elevation)
     if contours is not None and land_geom is not None:

@@ -4,9 +4,11 @@ Roads come from an OpenStreetMap extract (``.osm.pbf``, ``.osm``), read with GDA
 driver through pyogrio (layer ``lines``) and filtered by ``data.highway_classes``, or from a
 vector file (GeoPackage, GeoJSON, Shapefile) whose class is the attribute
 ``data.files.roads_attribute``. Elevation comes from one or more GeoTIFFs in any CRS, each
-checked to open and to have a CRS, and together to cover the region's bbox. Land and
-contours come from any vector file. Every dataset lands in the same layout as the mirror and
-download modes (``resources/data/<dataset>/``: roads and vector layers as one GeoPackage,
+checked to open and to have a CRS; the share of the region's bbox they leave uncovered (the
+open sea, say, of which Copernicus GLO-30 publishes no tile) is recorded and logged, not an
+error: the field stage decides, a cell outside every DEM being sea unless it holds a road.
+Land and contours come from any vector file. Every dataset lands in the same layout as the
+mirror and download modes (``resources/data/<dataset>/``: roads and vector layers as one GeoPackage,
 the DEMs copied as they are), so the field is built the same way; the provenance record
 lists each input file's path, size (bytes) and sha256. No manifest and no licence is
 assumed: the user's files are their own.
@@ -41,7 +43,8 @@ OSM_SUFFIXES = (".osm.pbf", ".osm")
 VECTOR_SUFFIXES = (".gpkg", ".geojson", ".json", ".shp")
 #: Elevation rasters.
 DEM_SUFFIXES = (".tif", ".tiff")
-#: Share of the bbox (0..1) that the DEMs may leave uncovered (edge pixels, rounding).
+#: Share of the bbox (0..1) that the DEMs may leave uncovered (edge pixels, rounding) before
+#: :func:`copy_elevation_files` warns of it (an info line below).
 COVERAGE_TOLERANCE = 0.01
 
 _REF = re.compile(r'"ref"=>"([^"]*)"')
@@ -295,25 +298,17 @@ def copy_elevation_files(
     contours: bool = False,
 ) -> dict[str, Any]:
     """Check the DEMs of ``data.files.elevation`` (:func:`elevation_paths`,
-    :func:`check_dem`) and that together they cover ``bbox`` (lon/lat) but for ``tolerance``
-    of it (with ``contours``, a contour layer fills the rest: a warning, not an error), then
-    copy each into ``folder`` (atomically, keeping its name) and return the
-    provenance record. Nothing is copied when a check fails."""
+    :func:`check_dem`), measure the share of ``bbox`` (lon/lat) that they leave uncovered
+    (:func:`uncovered_share`), then copy each into ``folder`` (atomically, keeping its name)
+    and return the provenance record, with that share as ``uncovered_share``.
+
+    The uncovered share is not an error: it is logged (a warning above ``tolerance``, saying
+    that the field stage decides: cells outside every DEM are sea unless they hold a road;
+    with ``contours``, the contour layer fills those the land outline makes land). Nothing is
+    copied when a check fails."""
     paths = elevation_paths(spec)
     dems = [check_dem(p) for p in paths]
     missing = uncovered_share(dems, bbox)
-    if missing > tolerance and contours:
-        log.warning(
-            "the DEM(s) leave %.1f %% of the bbox uncovered: the contours fill it",
-            100 * missing,
-        )
-    elif missing > tolerance:
-        raise InputDataError(
-            f"the DEM(s) {[str(p) for p in paths]} (data.files.elevation) leave "
-            f"{100 * missing:.1f} % of the region's bbox {list(bbox)} uncovered (more than "
-            f"{100 * tolerance:g} %); add the DEM tiles of the missing part, or shrink "
-            "region.bbox"
-        )
     files = []
     names: set[str] = set()
     for i, path in enumerate(paths):
@@ -323,7 +318,16 @@ def copy_elevation_files(
         with atomic_path(dest) as tmp:
             shutil.copyfile(path, tmp)
         files.append(file_record(path, dest))
-    log.info("copied %d DEM file(s), %.2f %% of the bbox uncovered", len(files), 100 * missing)
+    log.log(
+        logging.WARNING if missing > tolerance else logging.INFO,
+        "copied %d DEM file(s); they leave %.1f %% of the bbox %s uncovered: the field stage "
+        "decides, cells outside every DEM are sea unless they hold a road (an error then: "
+        "add the DEM tiles that cover them)%s",
+        len(files),
+        100 * missing,
+        list(bbox),
+        "; with a land outline, the contours fill the land among them" if contours else "",
+    )
     return files_record("elevation_tile", files, uncovered_share=missing)
 
 
