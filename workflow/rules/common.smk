@@ -13,7 +13,7 @@ from dronego.config import (
     validate_config,
 )
 from dronego.data.retrieve import manifest_entries
-from dronego.tradeoff.run import system_params
+from dronego.tradeoff.settings import system_params
 from dronego.walk.shards import shard_walkers
 
 ROOT = workflow.basedir
@@ -21,6 +21,13 @@ ROOT = workflow.basedir
 validate_config(config, os.path.join(ROOT, "workflow", "schemas", "config.schema.yaml"))
 
 check_consistency(config, ROOT)
+# Every job's settings built once from the config (flying windows, time zone, walk models, ...),
+# so that a bad value stops the run before the first job; in the main process only, as the
+# jobs, which read this file again, would repeat it.
+if workflow.is_main_process:
+    from dronego.settings_check import check_settings
+
+    check_settings(config, ROOT)
 # The numbers of bases the trade-offs compare (tradeoff.k; null: 1 to bases.k_max).
 TRADEOFF_K = config["tradeoff"]["k"] or list(range(1, config["bases"]["k_max"] + 1))
 DATA_SOURCE = data_source(config, ROOT)
@@ -193,9 +200,13 @@ def campaign_candidates(wildcards):
 
 
 def campaign_filmed(wildcards):
-    """The files of campaign.filmed (routes already flown; a folder: its .plan files), so
+    """The files of campaign.filmed (routes already flown; a folder: its .plan files), its
+    paths resolved like every config path (from the project root, whatever --directory), so
     that a change re-plans the campaign; [] when it is null."""
-    return [str(p) for p in filmed_paths(config["campaign"]["filmed"])]
+    filmed = config["campaign"]["filmed"]
+    if filmed is not None:
+        filmed = [project_path(p) for p in ([filmed] if isinstance(filmed, str) else filmed)]
+    return [str(p) for p in filmed_paths(filmed)]
 
 
 def briefing_campaign(name):
