@@ -15,7 +15,8 @@ import pandas as pd
 
 from dronego.bench.runs import needed_files, out_folder, run_config
 from dronego.fleet.tables import read_fleet_folder
-from dronego.tradeoff.run import SystemInputs, run_mix, system_params, system_settings
+from dronego.tradeoff.run import SystemInputs, run_mix, system_settings
+from dronego.tradeoff.settings import system_params
 
 #: The trade-off rules whose benchmark files make up the sweep.
 SWEEP_RULES = (

@@ -181,8 +181,8 @@ def bench_missions(root: Path, results: Path, walkers: int) -> None:
     """Items per plan before and after simplification, and flight_track's time; print."""
     import numpy as np
 
-    from dronego.export.flight import MissionSettings
     from dronego.export.missions import PlanBuilder, plan_items
+    from dronego.export.settings import MissionSettings
     from dronego.walk.engine import simulate
 
     field, where, origin, base_from, settings, seed = _walk_inputs(root, results)

@@ -40,7 +40,7 @@ from dronego.briefing.tables import (
 from dronego.campaign.summary import first_day
 from dronego.data.destinations import read_destinations
 from dronego.data.field import read_field
-from dronego.export.flight import MissionSettings
+from dronego.export.settings import MissionSettings
 from dronego.files import StrPath
 from dronego.fleet.reconnaissance import base_origin, sortie_budget_m
 from dronego.fleet.selection import reconnaissance_drone

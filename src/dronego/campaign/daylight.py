@@ -11,6 +11,7 @@ local day, computed with astral), as daily local windows ``[[HH:MM, HH:MM], ...]
 from __future__ import annotations
 
 import datetime as dt
+import functools
 from collections.abc import Sequence
 from dataclasses import dataclass
 from zoneinfo import ZoneInfo, ZoneInfoNotFoundError
@@ -27,6 +28,15 @@ def bbox_centre(bbox: Sequence[float]) -> tuple[float, float]:
     return (west + east) / 2.0, (south + north) / 2.0
 
 
+@functools.lru_cache(maxsize=16)
+def _zone_at(lon: float, lat: float) -> str | None:
+    """The IANA zone name at (``lon``, ``lat``) degrees by timezonefinder, or None at sea far
+    from any zone; looked up once per place (loading its data takes a tenth of a second)."""
+    from timezonefinder import TimezoneFinder
+
+    return TimezoneFinder().timezone_at(lng=lon, lat=lat)
+
+
 def resolve_timezone(timezone: str, bbox: Sequence[float] | None) -> ZoneInfo:
     """The IANA zone ``timezone``, or with ``auto`` the zone at the centre of ``bbox`` (found
     with timezonefinder). A ConfigError names ``campaign.timezone`` when it is unknown."""
@@ -34,10 +44,8 @@ def resolve_timezone(timezone: str, bbox: Sequence[float] | None) -> ZoneInfo:
     if name == "auto":
         if bbox is None:
             raise ConfigError("config key campaign.timezone: auto needs region.bbox")
-        from timezonefinder import TimezoneFinder
-
         lon, lat = bbox_centre(bbox)
-        found = TimezoneFinder().timezone_at(lng=lon, lat=lat)
+        found = _zone_at(lon, lat)
         if found is None:
             raise ConfigError(
                 f"config key campaign.timezone: auto found no time zone at {lat:.3f} N, "

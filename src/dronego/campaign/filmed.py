@@ -14,14 +14,17 @@ import itertools
 import json
 from collections.abc import Sequence
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 import shapely
 from pyproj import Transformer
 
-from dronego.data.field import Field
 from dronego.errors import InputDataError
 from dronego.files import StrPath
+
+if TYPE_CHECKING:  # the workflow imports this module in every job: no raster imports
+    from dronego.data.field import Field
 
 #: MAVLink mission commands whose params[4:6] are a position flown through: waypoint (16),
 #: take-off (22) and land (21).

@@ -16,7 +16,7 @@ from typing import Any
 
 from dronego.campaign.schedule import CampaignSettings
 from dronego.errors import ConfigError
-from dronego.export.flight import MissionSettings
+from dronego.export.settings import MissionSettings
 from dronego.fleet.reconnaissance import sortie_budget_m
 from dronego.fleet.selection import reconnaissance_drone
 from dronego.fleet.tables import Fleet

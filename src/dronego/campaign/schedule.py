@@ -42,7 +42,7 @@ from dronego.campaign.daylight import (
     resolve_timezone,
 )
 from dronego.errors import ConfigError, InputDataError
-from dronego.export.flight import MissionSettings
+from dronego.export.settings import MissionSettings
 from dronego.fleet.selection import reconnaissance_drone
 from dronego.fleet.tables import Fleet
 from dronego.routes.geometry import route_cells

@@ -8,7 +8,7 @@ from typing import Any
 
 from dronego.campaign.schedule import CampaignSettings
 from dronego.errors import ConfigError
-from dronego.export.flight import MissionSettings
+from dronego.export.settings import MissionSettings
 from dronego.fleet.base_settings import BaseSettings
 from dronego.fleet.tables import Fleet
 

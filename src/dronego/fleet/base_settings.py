@@ -7,7 +7,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from dronego.errors import ConfigError
-from dronego.export.flight import MissionSettings
+from dronego.export.settings import MissionSettings
 from dronego.fleet.tables import RANGE_MODELS
 
 #: How a base-to-destination distance is measured (config ``delivery.path``).

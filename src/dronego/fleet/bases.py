@@ -22,7 +22,7 @@ from pyproj import Geod, Transformer
 
 from dronego.data.field import Field
 from dronego.errors import ConfigError, InputDataError
-from dronego.export.flight import MissionSettings
+from dronego.export.settings import MissionSettings
 from dronego.fleet.base_settings import BaseSettings
 from dronego.fleet.ranges import reach_radius_km
 from dronego.fleet.selection import delivery_choice, drone_margins, split_sorties

@@ -8,9 +8,8 @@ from __future__ import annotations
 
 import logging
 import time
-from collections.abc import Mapping, Sequence
-from dataclasses import asdict, dataclass, replace
-from typing import Any
+from collections.abc import Sequence
+from dataclasses import dataclass, replace
 
 import numpy as np
 import pandas as pd
@@ -47,37 +46,6 @@ class SystemInputs:
     destinations: StrPath
     splits: StrPath
     filmed: Sequence[StrPath] = ()
-
-
-def system_params(config: Mapping[str, Any]) -> dict[str, Any]:
-    """The config keys a system the trade-offs fly reads (the rules' params, SYSTEM_PARAMS of
-    the workflow, and what :func:`system_settings` takes): the reach (bases), the
-    deliveries and the campaign."""
-    campaign = config["campaign"]
-    return {
-        "reach": asdict(BaseSettings.from_config(config)),
-        "delivery": config["delivery"],
-        "delivery_campaign": {
-            k: campaign[k] for k in ("hours", "turnaround_min", "start", "timezone", "windows")
-        },
-        "campaign": {
-            k: campaign[k]
-            for k in (
-                "hours",
-                "turnaround_min",
-                "targets",
-                "start",
-                "timezone",
-                "windows",
-                "min_new_share",
-            )
-        },
-        "planner": {k: config["planner"][k] for k in ("routes", "reserve_share", "exact_radius_m")},
-        "mfd_km": config["walks"]["mfd_km"],
-        "missions": config["missions"],
-        "spares_factor": config["fleet"]["spares_factor"],
-        "bbox": config["region"]["bbox"],
-    }
 
 
 def system_settings(params, fleet: Fleet) -> tuple[DeliverySettings, CampaignRunSettings]:

@@ -4,10 +4,11 @@ from the config alone so that a bad key stops the run before anything runs."""
 from __future__ import annotations
 
 from collections.abc import Mapping
-from dataclasses import dataclass, replace
+from dataclasses import asdict, dataclass, replace
 from typing import Any
 
 from dronego.errors import ConfigError
+from dronego.fleet.base_settings import BaseSettings
 
 #: The container fills ``fleet.fill`` may ship.
 FILLS = ("paper", "recommended")
@@ -115,3 +116,34 @@ def check_tradeoff(config: Mapping[str, Any], destinations: int) -> TradeoffSett
             f"({targets}): the campaign reports the hours to those shares only"
         )
     return settings
+
+
+def system_params(config: Mapping[str, Any]) -> dict[str, Any]:
+    """The config keys a system the trade-offs fly reads (the rules' params, SYSTEM_PARAMS of
+    the workflow, and what :func:`system_settings` takes): the reach (bases), the
+    deliveries and the campaign."""
+    campaign = config["campaign"]
+    return {
+        "reach": asdict(BaseSettings.from_config(config)),
+        "delivery": config["delivery"],
+        "delivery_campaign": {
+            k: campaign[k] for k in ("hours", "turnaround_min", "start", "timezone", "windows")
+        },
+        "campaign": {
+            k: campaign[k]
+            for k in (
+                "hours",
+                "turnaround_min",
+                "targets",
+                "start",
+                "timezone",
+                "windows",
+                "min_new_share",
+            )
+        },
+        "planner": {k: config["planner"][k] for k in ("routes", "reserve_share", "exact_radius_m")},
+        "mfd_km": config["walks"]["mfd_km"],
+        "missions": config["missions"],
+        "spares_factor": config["fleet"]["spares_factor"],
+        "bbox": config["region"]["bbox"],
+    }
