@@ -10,7 +10,7 @@ STAMP := $(VENV)/.installed
 # (environment.lock) rather than a per-rule conda environment or container.
 ALLOWED_LINT := Specify a conda environment or container for each rule
 
-.PHONY: install run test test-fast test-cluster lint pytest pytest-fast lock clean
+.PHONY: install run reproduce test test-fast test-cluster lint pytest pytest-fast lock clean
 
 $(STAMP): environment.lock pyproject.toml
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
@@ -23,6 +23,14 @@ install: $(STAMP)
 
 run: $(STAMP)
 	$(BIN)/snakemake --cores all
+
+# The reproducible run (config/reproduce.yaml: iteration limits, 72 h campaign) in runs/reproduce,
+# then the figures the docs publish: docs/results.json, docs/results.md and README's headline
+# table (python -m dronego.published; tests/test_published.py checks that they agree).
+REPRODUCE := runs/reproduce
+reproduce: $(STAMP)
+	$(BIN)/snakemake --cores all --configfile config/reproduce.yaml --directory $(REPRODUCE)
+	$(BIN)/python -m dronego.published --results $(REPRODUCE)/results
 
 test: lint pytest
 

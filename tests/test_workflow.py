@@ -150,7 +150,8 @@ def test_corrupt_mirror_fails_before_copying(tmp_path, mirror):
 
 @pytest.fixture(scope="module")
 def download_run(tmp_path_factory, make_httpserver, mirror):
-    """The working directory of one finished run of two variants of the test config merged:
+    """The working directory of one run of two variants of the test config merged, up to the
+    deliveries:
     data.source = download, with tiles, Overpass and a land file all served on 127.0.0.1; and a
     destination that no drone can serve in one sortie (T1's daily MED3 demand raised to 9) with one
     reweighting of the bases. Each test of it checks what its own change makes: the downloads
@@ -200,8 +201,12 @@ def download_run(tmp_path_factory, make_httpserver, mirror):
         },
     )
     work = tmp_path / "work"
+    # Only what its tests read (the field, the fleet and bases, the containers and the
+    # deliveries): the walks, planner, campaign and report are the shared run's to test.
+    targets = ("results/field/summary.json", "results/containers/containers.csv")
+    targets += ("results/delivery/schedule.csv",)
     try:
-        result = run_workflow(work, config)
+        result = run_workflow(work, config, extra=("--cores", "2", *targets))
     finally:
         httpserver.clear()
         httpserver.no_handler_status_code = default_status
