@@ -1,8 +1,9 @@
 # Reproducible default run: the Puerto Rico defaults with the planner and the campaign's
 # candidate sorties stopped by iteration limits instead of wall-clock time, so that every figure
 # of the run is the same on any machine and at any load:
-#   snakemake --cores 2 --configfile config/reproduce.yaml
-# docs/model.md quotes the figures of this run. The walk, field, fleet, bases and learning stages
+#   make reproduce   (.venv/bin/snakemake --cores all --configfile config/reproduce.yaml
+#                     --directory runs/reproduce, then python -m dronego.published)
+# docs/results.md holds the figures of this run, generated from it. The walk, field, fleet, bases and learning stages
 # are deterministic anyway (one seed). With an iteration limit the solver ignores the time limit
 # (docs/model.md sections 9 and 10), so the time limits stay as they are. The limits are about
 # the solver effort of the default time limits (60 s per base for the planner's two problems,

@@ -1,6 +1,6 @@
 # Test scenario: the same pipeline on a small clipped region (about 21 x 22 km around San Juan),
 # so that the end-to-end test is fast. Keys given here override config/config.yaml:
-#   snakemake --configfile config/test.yaml
+#   .venv/bin/snakemake --cores 2 --configfile config/test.yaml
 # The region straddles longitude 66 W, so its field takes elevation both from an SRTM tile
 # (east of 66 W) and from the contour interpolation (the missing tile N18W067, west of it).
 run:

@@ -31,8 +31,8 @@ PAPER_RANGES = pd.DataFrame(
 PAPER_BEST_CCR = 0.82
 
 #: The paper's headline results, each (key, quantity, the paper's value, where it is stated).
-#: Sources: the paper (../shared/paper/drunk-man-route-planning.tex), sections as numbered there,
-#: and docs/model.md.
+#: Sources: the paper ("Drunk Man" Saves Our Lives: Route Planning by a Biased Random Walk
+#: Model), sections as numbered there, and docs/model.md.
 PAPER_HEADLINES: tuple[tuple[str, str, str, str], ...] = (
     ("grid", "Field grid (rows x columns of 100 m cells)", "700 x 1900", "paper 3.2"),
     (
