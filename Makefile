@@ -1,5 +1,6 @@
 # DroneGo: `make run` runs the workflow, `make test` lints and runs every test,
-# `make test-fast` lints and runs the unit tests only (no end-to-end run, no data mirror),
+# `make test-fast` lints and runs the unit tests only (no end-to-end run, no test that reads the
+# whole Puerto Rico data),
 # `make test-cluster` runs the test config on a local one-node SLURM cluster (as root on
 # Debian: tools/slurm/). Each creates .venv from environment.lock when it is missing.
 PYTHON ?= python3

@@ -1,6 +1,7 @@
-"""Shared fixtures: paths of the project and of the real data mirror, small synthetic inputs,
-the one session-wide run of config/test.yaml (``shared_run``) that the end-to-end tests read;
-and the markers the test run adds (``mirror``, ``e2e``; registered in pyproject.toml).
+"""Shared fixtures: paths of the project and of the Puerto Rico data (data/puerto-rico), small
+synthetic inputs, the one session-wide run of config/test.yaml (``shared_run``) that the
+end-to-end tests read; and the markers the test run adds (``mirror``, ``e2e``; registered in
+pyproject.toml).
 
 Plain helper functions and constants live in helpers.py; test modules import them from there,
 never from this file or from one another."""
@@ -22,7 +23,7 @@ os.environ.setdefault("MPLBACKEND", "Agg")
 
 
 def pytest_collection_modifyitems(config, items):
-    """Mark ``mirror`` every test that uses the real data mirror (the ``mirror`` fixture,
+    """Mark ``mirror`` every test that uses the Puerto Rico data (the ``mirror`` fixture,
     directly or through another fixture such as ``pr_field``), and ``e2e`` every test that
     reads the shared run (the ``shared_run`` fixture, directly or through another fixture) and
     every test of a module that runs the workflow itself (one that holds the name
