@@ -155,7 +155,11 @@ def test_the_guide_runs_a_coastal_region_end_to_end_from_a_clean_copy(tmp_path):
     outside |= (np.asarray(lat) < BBOX[1]) | (np.asarray(lat) > BBOX[3])
     assert summary["land"]["uncovered_sea_share"] == pytest.approx(outside.mean(), abs=0.005)
     assert not land[outside].any()
-    assert "sea" in output and "%" in output
+    # ... and the run warned of it, in build_field's log.
+    assert (
+        "lie outside every DEM and off the land: they are sea"
+        in (work / "logs" / "build_field.log").read_text()
+    )
     assert summary["elevation_source_share"]["dem_tile"] > 0.99
     for path in ("results/report/report.html", "results/memo/memo.pdf"):
         assert (work / path).stat().st_size > 0, path
