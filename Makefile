@@ -54,8 +54,9 @@ lint: $(STAMP)
 	  echo "snakemake --lint findings:"; echo "$$findings"; exit 1; fi; \
 	echo "snakemake --lint: no finding other than '$(ALLOWED_LINT)'"
 
+# The 15 slowest tests are listed at the end, so that a CI log shows where its time went.
 pytest: $(STAMP)
-	$(BIN)/python -m pytest
+	$(BIN)/python -m pytest --durations=15
 
 pytest-fast: $(STAMP)
 	$(BIN)/python -m pytest -m "not e2e and not mirror"

@@ -120,8 +120,9 @@ def check_tradeoff(config: Mapping[str, Any], destinations: int) -> TradeoffSett
 
 def system_params(config: Mapping[str, Any]) -> dict[str, Any]:
     """The config keys a system the trade-offs fly reads (the rules' params, SYSTEM_PARAMS of
-    the workflow, and what :func:`system_settings` takes): the reach (bases), the
-    deliveries and the campaign."""
+    the workflow, and what :func:`dronego.tradeoff.run.system_settings` takes): the reach
+    (bases), the deliveries and the campaign. Here, apart from the trade-offs' runs, so that
+    the workflow, which reads it in every job, imports no stage's code."""
     campaign = config["campaign"]
     return {
         "reach": asdict(BaseSettings.from_config(config)),
