@@ -166,27 +166,41 @@ def test_dems_in_two_crss_are_mosaicked_each_in_its_own(tmp_path):
 # ---------------------------------------------------------------------------- the field
 
 
-def test_field_from_files_end_to_end(tmp_path):
+def retrieved_folders(tmp_path):
+    """The folders of a files-mode run: roads, elevation and field, made empty."""
     folders = {name: tmp_path / name for name in ("roads", "elevation", "field")}
     for folder in folders.values():
         folder.mkdir()
+    return folders
+
+
+def field_from_records(tmp_path, folders, records, destination):
+    """``run_field`` on the retrieved ``folders`` after writing each (folder, provenance
+    record) of ``records`` beside its files, with one destination (a CSV row after
+    ``id,name,lat,lon,MED1,MED2,MED3``)."""
+    for folder, record in records:
+        (folder / "provenance.json").write_text(json.dumps(record))
+    destinations = tmp_path / "destinations.csv"
+    destinations.write_text(f"id,name,lat,lon,MED1,MED2,MED3\n{destination}\n")
+    return run_field(
+        FieldInputs(folders["elevation"], folders["roads"], destinations),
+        field_settings(BBOX),
+        FieldOutputs.in_folder(folders["field"]),
+    )
+
+
+def test_field_from_files_end_to_end(tmp_path):
+    folders = retrieved_folders(tmp_path)
     pbf = write_pbf(tmp_path / "region.osm.pbf", toy_ways())
     dem = write_utm_dem(tmp_path / "dem.tif", hole=False)
-    for folder, record in (
+    records = (
         (
             folders["roads"],
             copy_roads_file(pbf, CLASSES, folders["roads"] / "roads.gpkg", bbox=BBOX),
         ),
         (folders["elevation"], copy_elevation_files(str(dem), BBOX, folders["elevation"])),
-    ):
-        (folder / "provenance.json").write_text(json.dumps(record))
-    destinations = tmp_path / "destinations.csv"
-    destinations.write_text("id,name,lat,lon,MED1,MED2,MED3\nH,Hospital,18.425,-66.075,1,0,0\n")
-    run = run_field(
-        FieldInputs(folders["elevation"], folders["roads"], destinations),
-        field_settings(BBOX),
-        FieldOutputs.in_folder(folders["field"]),
     )
+    run = field_from_records(tmp_path, folders, records, "H,Hospital,18.425,-66.075,1,0,0")
     counts = {row["class"]: row["ways"] for row in run.summary["road_classes"]}
     assert counts == {"motorway": 1, "trunk": 0, "primary": 1, "secondary": 1}
     assert run.field.land.sum() == run.field.land.size  # no sea: the plane is above 0 m
@@ -249,9 +263,7 @@ def outside_dem(grid, dem):
 def test_coastal_region_from_files_is_copied_and_built_with_its_sea(tmp_path, caplog):
     """A DEM on the west half of the bbox only: retrieval copies it with a warning (no error),
     and the field makes the uncovered east half sea and states its share in summary.json."""
-    folders = {name: tmp_path / name for name in ("roads", "elevation", "field")}
-    for folder in folders.values():
-        folder.mkdir()
+    folders = retrieved_folders(tmp_path)
     dem = write_utm_dem(tmp_path / "west.tif", bbox=WEST, hole=False)
     pbf = write_pbf(tmp_path / "coast.osm.pbf", COASTAL_WAYS)
     with caplog.at_level("WARNING", logger="dronego.data.files"):
@@ -261,18 +273,11 @@ def test_coastal_region_from_files_is_copied_and_built_with_its_sea(tmp_path, ca
     (message,) = [r.getMessage() for r in caplog.records if r.name == "dronego.data.files"]
     assert f"{100 * record['uncovered_share']:.1f} % of the bbox" in message
     assert "the field stage decides" in message and "sea unless they hold a road" in message
-    for folder, rec in (
+    records = (
         (folders["roads"], copy_roads_file(pbf, CLASSES, folders["roads"] / "roads.gpkg")),
         (folders["elevation"], record),
-    ):
-        (folder / "provenance.json").write_text(json.dumps(rec))
-    destinations = tmp_path / "destinations.csv"
-    destinations.write_text("id,name,lat,lon,MED1,MED2,MED3\nH,Hospital,18.425,-66.09,1,0,0\n")
-    run = run_field(
-        FieldInputs(folders["elevation"], folders["roads"], destinations),
-        field_settings(BBOX),
-        FieldOutputs.in_folder(folders["field"]),
     )
+    run = field_from_records(tmp_path, folders, records, "H,Hospital,18.425,-66.09,1,0,0")
     outside = outside_dem(run.field.grid, dem)
     assert outside[:, -1].all() and not outside[:, 0].any()
     assert (run.field.land[outside] == 0).all()

@@ -79,6 +79,20 @@ def mosaic_to_grid(tiles: Sequence[str | os.PathLike[str]], grid: Grid) -> np.nd
     return out
 
 
+def _grid_window(grid: Grid, crs) -> tuple[float, float, float, float]:
+    """The grid's bounds (west, south, east, north) in ``crs``, densified at the edges."""
+    return transform_bounds(grid.crs, crs, *grid.bounds, densify_pts=21)
+
+
+def _overlaps(bounds, window: Sequence[float]) -> bool:
+    """Whether a dataset's ``bounds`` (left, bottom, right, top) overlap ``window`` (west,
+    south, east, north), both in the dataset's CRS."""
+    west, south, east, north = window
+    return (
+        bounds.left < east and bounds.right > west and bounds.bottom < north and bounds.top > south
+    )
+
+
 def footprint_mask(tiles: Sequence[str | os.PathLike[str]], grid: Grid) -> np.ndarray:
     """True on the cells of ``grid`` whose centre lies inside the footprint of at least one DEM
     tile: its bounds in its own CRS, densified (64 vertices a side) and projected to the grid
@@ -89,13 +103,7 @@ def footprint_mask(tiles: Sequence[str | os.PathLike[str]], grid: Grid) -> np.nd
     for tile in tiles:
         with rasterio.open(raster_path(tile)) as dataset:
             crs, bounds = dataset.crs, dataset.bounds
-        west, south, east, north = transform_bounds(grid.crs, crs, *grid.bounds, densify_pts=21)
-        if (
-            bounds.left >= east
-            or bounds.right <= west
-            or bounds.bottom >= north
-            or bounds.top <= south
-        ):
+        if not _overlaps(bounds, _grid_window(grid, crs)):
             continue
         step = max(bounds.right - bounds.left, bounds.top - bounds.bottom) / 64
         footprint = gpd.GeoSeries([shapely.box(*bounds)], crs=crs).segmentize(step)
@@ -111,16 +119,10 @@ def _mosaic_one_crs(datasets: Sequence, grid: Grid) -> np.ndarray:
     """:func:`mosaic_to_grid` of open datasets that share one CRS."""
     out = np.full(grid.shape, np.nan, dtype=np.float32)
     crs = datasets[0].crs
-    west, south, east, north = transform_bounds(grid.crs, crs, *grid.bounds, densify_pts=21)
+    window = _grid_window(grid, crs)
+    west, south, east, north = window
     pad = 2 * max(abs(datasets[0].res[0]), abs(datasets[0].res[1]))
-    overlapping = [
-        d
-        for d in datasets
-        if d.bounds.left < east
-        and d.bounds.right > west
-        and d.bounds.bottom < north
-        and d.bounds.top > south
-    ]
+    overlapping = [d for d in datasets if _overlaps(d.bounds, window)]
     if not overlapping:
         log.warning("no elevation tile overlaps the grid")
         return out

@@ -18,6 +18,7 @@ import numpy as np
 import rasterio
 import rasterio.features
 import shapely
+from pyproj import Transformer
 from scipy import ndimage
 from shapely.geometry import box
 
@@ -188,8 +189,6 @@ def uncovered_road_error(stray: np.ndarray, uncovered: np.ndarray, grid: Grid) -
     """The error of a region without a land outline where road cells (``stray``, bool) lie
     outside every DEM: it names how many, one of them (lat/lon of its centre), the share of
     the grid that the DEMs leave uncovered (``uncovered``, bool) and the fix."""
-    from pyproj import Transformer
-
     rows, cols = np.nonzero(stray)
     xs, ys = grid.centres()
     to_lonlat = Transformer.from_crs(grid.crs, "EPSG:4326", always_xy=True)

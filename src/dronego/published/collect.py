@@ -30,9 +30,7 @@ def _rows(table: pd.DataFrame, digits: Mapping[str, int] | None = None) -> list[
     table = table.copy()
     for column, n in (digits or {}).items():
         table[column] = table[column].astype(float).round(n)
-    table = table.astype(object).where(table.notna(), None)
-    return [{k: (v.item() if hasattr(v, "item") else v) for k, v in row.items()} for row in
-            table.to_dict("records")]  # fmt: skip
+    return json.loads(table.to_json(orient="records"))
 
 
 def _read(results: Path, name: str) -> pd.DataFrame:
